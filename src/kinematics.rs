@@ -1,0 +1,616 @@
+//! One leg: forward kinematics (Eq. 1), exact inverse kinematics (MODEL §2, replacing the printed
+//! Eq. 2), the Jacobian (Eq. 4, with row 1's side sign corrected) and joint rates (Eq. 3).
+//!
+//! Everything here is in the leg's heel frame G_i: origin at the heel (coxa) joint, axes parallel
+//! to the body frame B. With the mount yaw ψ and side sign σ of the leg, the foot is
+//!
+//! ```text
+//! φ = ψ + σ·θ1,   r = l1 + l2·c2 + l3·c23,   z = l2·s2 + l3·s23
+//! G_P = (r·cos φ, r·sin φ, z)
+//! ```
+//!
+//! which is Eq. 1 exactly for the paper's legs (ψ = π, σ = -1 on the left; ψ = 0, σ = +1 on the
+//! right).
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::error::{f64_of, Error, Joint, LimitKind};
+use crate::robot::Leg;
+use crate::scalar::{all_finite, c, Real};
+
+/// An inverse-kinematics solution with the intermediate values that the Jacobian and the joint
+/// rates reuse, so that no trigonometric function is evaluated twice.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegSolution<T: Real> {
+    /// The joint angles (θ1, θ2, θ3) (rad).
+    pub joints: Vector3<T>,
+    cos_phi: T,
+    sin_phi: T,
+    r: T,
+    z: T,
+    s23: T,
+    c23: T,
+    s3: T,
+}
+
+/// Which of the two inverse-kinematics families a solution belongs to (MODEL §2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Family {
+    /// r ≥ 0: the foot is in front of the coxa axis, the usual case.
+    Ahead,
+    /// r < 0: the foot is behind the coxa axis; θ1 is turned by π.
+    Behind,
+}
+
+impl<T: Real> Leg<T> {
+    /// Forward kinematics, Eq. 1 generalised to a mount yaw: the foot in the heel frame G_i (m)
+    /// from the joint angles (rad).
+    ///
+    /// Non-finite angles give non-finite positions; use [`Leg::try_forward`] to have them
+    /// refused instead.
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// // Leg 2 with every joint at zero points straight right, fully stretched.
+    /// let p = robot.legs()[1].forward(&Vector3::zeros());
+    /// assert_relative_eq!(p, Vector3::new(0.06 + 0.07 + 0.13, 0.0, 0.0), epsilon = 1e-15);
+    /// ```
+    pub fn forward(&self, q: &Vector3<T>) -> Vector3<T> {
+        let (s1, c1) = q.x.sin_cos();
+        let (s2, c2) = q.y.sin_cos();
+        let (s23, c23) = (q.y + q.z).sin_cos();
+        let l = &self.spec.links;
+        let r = l.coxa + l.femur * c2 + l.tibia * c23;
+        let z = l.femur * s2 + l.tibia * s23;
+        let (cphi, sphi) = self.foot_direction(c1, s1);
+        Vector3::new(r * cphi, r * sphi, z)
+    }
+
+    /// [`Leg::forward`], refusing non-finite joint angles with [`Error::NonFinite`].
+    ///
+    /// # Example
+    /// ```
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = nalgebra::Vector3::new(f64::NAN, 0.0, 0.0);
+    /// assert!(robot.legs()[0].try_forward(&q).is_err());
+    /// ```
+    pub fn try_forward(&self, q: &Vector3<T>) -> Result<Vector3<T>, Error> {
+        if !all_finite(q) {
+            return Err(Error::NonFinite {
+                what: "joint angles",
+                leg: None,
+            });
+        }
+        Ok(self.forward(q))
+    }
+
+    /// The foot in the body frame B: `B_P_Gi + G_P_i` (Eq. 6).
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let leg = &robot.legs()[1];
+    /// let q = nalgebra::Vector3::new(0.1, 0.2, -1.0);
+    /// assert_relative_eq!(leg.foot_in_body(&q), leg.mount() + leg.forward(&q));
+    /// ```
+    pub fn foot_in_body(&self, q: &Vector3<T>) -> Vector3<T> {
+        self.mount + self.forward(q)
+    }
+
+    /// The unit direction (cos φ, sin φ) of the leg's vertical plane, φ = ψ + σ·θ1.
+    #[inline(always)]
+    fn foot_direction(&self, c1: T, s1: T) -> (T, T) {
+        let s1 = self.sigma * s1;
+        (
+            self.cos_yaw * c1 - self.sin_yaw * s1,
+            self.sin_yaw * c1 + self.cos_yaw * s1,
+        )
+    }
+
+    /// Exact inverse kinematics (MODEL §2): the joint angles that put the foot at `p` in the heel
+    /// frame, on the knee-down branch (θ3 ≤ 0), inside the joint limits.
+    ///
+    /// Both families of MODEL §2 are tried: the foot ahead of the coxa axis (r ≥ 0) first, then
+    /// behind it (θ1 + π), and the first inside the limits is returned.
+    ///
+    /// # Errors
+    /// - [`Error::NonFinite`] for a NaN or infinite `p`;
+    /// - [`Error::OutOfReach`] when the femur and tibia cannot span the distance (`|D| > 1`),
+    ///   never a silent clamp;
+    /// - [`Error::JointLimit`] when the point is reachable only outside the limits; it names the
+    ///   joint, the angle and the bound.
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let leg = &robot.legs()[0];
+    /// let q = Vector3::new(19.4f64, -5.0, -54.2).map(f64::to_radians);
+    /// let back = leg.inverse(&leg.forward(&q))?;
+    /// assert_relative_eq!(back, q, epsilon = 1e-12);
+    /// // Twice the leg's length away is out of reach.
+    /// assert!(leg.inverse(&Vector3::new(-0.6, 0.0, 0.0)).is_err());
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn inverse(&self, p: &Vector3<T>) -> Result<Vector3<T>, Error> {
+        self.solve(p).map(|s| s.joints)
+    }
+
+    /// [`Leg::inverse`], keeping the intermediates for [`Leg::rates_at`] and
+    /// [`LegSolution::jacobian`].
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let leg = &robot.legs()[2];
+    /// let q = nalgebra::Vector3::new(0.0, 10f64.to_radians(), -100f64.to_radians());
+    /// let sol = leg.solve(&leg.forward(&q))?;
+    /// assert_relative_eq!(sol.jacobian(leg), leg.jacobian(&q), epsilon = 1e-12);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn solve(&self, p: &Vector3<T>) -> Result<LegSolution<T>, Error> {
+        if !all_finite(p) {
+            return Err(Error::NonFinite {
+                what: "foot position",
+                leg: None,
+            });
+        }
+        let rho = (p.x * p.x + p.y * p.y).sqrt();
+        let tiny = T::default_epsilon() * self.spec.links.coxa.max(T::one());
+        let (cu, su) = if rho > tiny {
+            (p.x / rho, p.y / rho)
+        } else {
+            // The foot is on the coxa axis: θ1 is free; take θ1 = 0.
+            (self.cos_yaw, self.sin_yaw)
+        };
+        let ahead = self.solve_family(Family::Ahead, cu, su, rho, p.z);
+        let ahead_err = match ahead {
+            Ok(s) => match self.check_limits(&s.joints) {
+                Ok(q) => return Ok(LegSolution { joints: q, ..s }),
+                Err(e) => e,
+            },
+            Err(e) => e,
+        };
+        let behind = self.solve_family(Family::Behind, cu, su, rho, p.z);
+        match behind {
+            Ok(s) => match self.check_limits(&s.joints) {
+                Ok(q) => Ok(LegSolution { joints: q, ..s }),
+                // Report the more natural family's reason, unless only the other one reaches.
+                Err(e) => Err(if matches!(ahead_err, Error::OutOfReach { .. }) {
+                    e
+                } else {
+                    ahead_err
+                }),
+            },
+            Err(_) => Err(ahead_err),
+        }
+    }
+
+    fn solve_family(
+        &self,
+        family: Family,
+        cu: T,
+        su: T,
+        rho: T,
+        z: T,
+    ) -> Result<LegSolution<T>, Error> {
+        let l = &self.spec.links;
+        let (cphi, sphi, r) = match family {
+            Family::Ahead => (cu, su, rho),
+            Family::Behind => (-cu, -su, -rho),
+        };
+        let xp = r - l.coxa;
+        let d2 = xp * xp + z * z;
+        let two = c::<T>(2.0);
+        let d = (d2 - l.femur * l.femur - l.tibia * l.tibia) / (two * l.femur * l.tibia);
+        let slack = c::<T>(64.0) * T::default_epsilon();
+        if d > T::one() + slack || d < -T::one() - slack {
+            return Err(Error::OutOfReach {
+                leg: None,
+                distance: f64_of(d2.sqrt()),
+                min: f64_of((l.femur - l.tibia).abs()),
+                max: f64_of(l.femur + l.tibia),
+            });
+        }
+        // Only rounding (|D| - 1 below 64 ε) is absorbed here.
+        let c3 = d.clamp(-T::one(), T::one());
+        let s3 = -(T::one() - c3 * c3).max(T::zero()).sqrt();
+        let k1 = l.femur + l.tibia * c3;
+        let k2 = l.tibia * s3;
+        let n = k1 * k1 + k2 * k2;
+        let (c2, s2) = if n > T::zero() {
+            ((k1 * xp + k2 * z) / n, (k1 * z - k2 * xp) / n)
+        } else {
+            (T::one(), T::zero())
+        };
+        // Normalise so the reused intermediates are exact unit values.
+        let norm = (c2 * c2 + s2 * s2).sqrt();
+        let (c2, s2) = if norm > T::zero() {
+            (c2 / norm, s2 / norm)
+        } else {
+            (T::one(), T::zero())
+        };
+        let theta2 = s2.atan2(c2);
+        let theta3 = s3.atan2(c3);
+        // θ1 = σ·(φ - ψ), wrapped to (-π, π] by atan2 of the relative direction.
+        let rel_s = sphi * self.cos_yaw - cphi * self.sin_yaw;
+        let rel_c = cphi * self.cos_yaw + sphi * self.sin_yaw;
+        let theta1 = self.sigma * rel_s.atan2(rel_c);
+        let c23 = c2 * c3 - s2 * s3;
+        let s23 = s2 * c3 + c2 * s3;
+        Ok(LegSolution {
+            joints: Vector3::new(theta1, theta2, theta3),
+            cos_phi: cphi,
+            sin_phi: sphi,
+            r,
+            z,
+            s23,
+            c23,
+            s3,
+        })
+    }
+
+    /// Checks joint angles against the limits. Angles past a bound by rounding only (64 ε
+    /// relative) are set onto the bound; anything further is [`Error::JointLimit`] naming the
+    /// joint, the value and the bound. NaN is [`Error::NonFinite`].
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Error, Joint};
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = nalgebra::Vector3::new(0.0, 0.0, 0.5); // knee bent the wrong way
+    /// match robot.legs()[0].check_limits(&q) {
+    ///     Err(Error::JointLimit { joint: Joint::Tibia, bound, .. }) => assert_eq!(bound, 0.0),
+    ///     other => panic!("{other:?}"),
+    /// }
+    /// ```
+    pub fn check_limits(&self, q: &Vector3<T>) -> Result<Vector3<T>, Error> {
+        let mut out = *q;
+        for joint in Joint::ALL {
+            let i = joint.index();
+            let lim = self.spec.limits.get(joint);
+            let v = q[i];
+            if !v.is_finite() {
+                return Err(Error::NonFinite {
+                    what: "joint angle",
+                    leg: None,
+                });
+            }
+            if lim.contains(v) {
+                continue;
+            }
+            let bound = lim.nearest_bound(v);
+            let tol = c::<T>(64.0) * T::default_epsilon() * (T::one() + bound.abs());
+            if (v - bound).abs() <= tol {
+                out[i] = bound;
+            } else {
+                return Err(Error::JointLimit {
+                    leg: None,
+                    joint,
+                    kind: LimitKind::Angle,
+                    value: f64_of(v),
+                    bound: f64_of(bound),
+                    time: None,
+                });
+            }
+        }
+        Ok(out)
+    }
+
+    /// The smallest distance (rad) from any joint angle to its nearer bound: positive when all
+    /// three are inside their limits.
+    ///
+    /// # Example
+    /// ```
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = nalgebra::Vector3::new(0.0, 0.0, -1.0);
+    /// approx::assert_relative_eq!(robot.legs()[0].limit_clearance(&q), 30f64.to_radians());
+    /// ```
+    pub fn limit_clearance(&self, q: &Vector3<T>) -> T {
+        Joint::ALL
+            .iter()
+            .map(|&j| self.spec.limits.get(j).clearance(q[j.index()]))
+            .fold(
+                T::max_value().unwrap_or(T::one() / T::default_epsilon()),
+                |a, b| a.min(b),
+            )
+    }
+
+    /// The Jacobian `∂G_P/∂θ` (Eq. 4 with row 1 multiplied by σ, MODEL §2, and generalised to a
+    /// mount yaw).
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let leg = &robot.legs()[0];
+    /// let q = Vector3::new(0.2, 0.3, -1.2);
+    /// let h = 1e-6;
+    /// let fd = (leg.forward(&(q + Vector3::x() * h)) - leg.forward(&(q - Vector3::x() * h))) / (2.0 * h);
+    /// assert_relative_eq!(leg.jacobian(&q).column(0).into_owned(), fd, epsilon = 1e-8);
+    /// ```
+    pub fn jacobian(&self, q: &Vector3<T>) -> Matrix3<T> {
+        let (s1, c1) = q.x.sin_cos();
+        let (s2, c2) = q.y.sin_cos();
+        let (s23, c23) = (q.y + q.z).sin_cos();
+        let l = &self.spec.links;
+        let r = l.coxa + l.femur * c2 + l.tibia * c23;
+        let z = l.femur * s2 + l.tibia * s23;
+        let (cphi, sphi) = self.foot_direction(c1, s1);
+        jacobian_from(self.sigma, l.coxa, l.tibia, cphi, sphi, r, z, s23, c23)
+    }
+
+    /// Joint rates from a foot velocity in the heel frame (Eq. 3, `θ̇ = J⁻¹·Ṗ`), solved in closed
+    /// form. Non-finite inputs give [`Error::NonFinite`].
+    ///
+    /// # Errors
+    /// [`Error::Singular`] when the knee is within `√ε` of straight (`|sin θ3|`) or the foot is
+    /// within `√ε·(l1 + l2 + l3)` of the coxa axis (`|r|`).
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let leg = &robot.legs()[1];
+    /// let q = Vector3::new(0.1, 0.3, -1.5);
+    /// let qd = Vector3::new(0.5, -0.2, 0.7);
+    /// let v = leg.jacobian(&q) * qd;
+    /// assert_relative_eq!(leg.joint_rates(&q, &v)?, qd, epsilon = 1e-12);
+    /// // A straight knee is singular.
+    /// assert!(leg.joint_rates(&Vector3::zeros(), &v).is_err());
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn joint_rates(
+        &self,
+        q: &Vector3<T>,
+        foot_velocity: &Vector3<T>,
+    ) -> Result<Vector3<T>, Error> {
+        if !all_finite(q) {
+            return Err(Error::NonFinite {
+                what: "joint angles",
+                leg: None,
+            });
+        }
+        let (s1, c1) = q.x.sin_cos();
+        let (s2, c2) = q.y.sin_cos();
+        let (s3, _) = q.z.sin_cos();
+        let (s23, c23) = (q.y + q.z).sin_cos();
+        let l = &self.spec.links;
+        let r = l.coxa + l.femur * c2 + l.tibia * c23;
+        let z = l.femur * s2 + l.tibia * s23;
+        let (cphi, sphi) = self.foot_direction(c1, s1);
+        let sol = LegSolution {
+            joints: *q,
+            cos_phi: cphi,
+            sin_phi: sphi,
+            r,
+            z,
+            s23,
+            c23,
+            s3,
+        };
+        self.rates_at(&sol, foot_velocity)
+    }
+
+    /// Joint rates for a foot velocity at an inverse-kinematics solution, reusing its
+    /// intermediates (no trigonometry). Same errors as [`Leg::joint_rates`].
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let leg = &robot.legs()[5];
+    /// let q = Vector3::new(-10f64, 2.0, -92.0).map(f64::to_radians);
+    /// let sol = leg.solve(&leg.forward(&q))?;
+    /// let v = Vector3::new(0.01, 0.0, -0.02);
+    /// assert_relative_eq!(leg.rates_at(&sol, &v)?, leg.joint_rates(&q, &v)?, epsilon = 1e-9);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn rates_at(&self, sol: &LegSolution<T>, v: &Vector3<T>) -> Result<Vector3<T>, Error> {
+        if !all_finite(v) {
+            return Err(Error::NonFinite {
+                what: "foot velocity",
+                leg: None,
+            });
+        }
+        let l = &self.spec.links;
+        let knee_tol = T::default_epsilon().sqrt();
+        if sol.s3.abs() < knee_tol {
+            return Err(Error::Singular {
+                leg: None,
+                value: f64_of(sol.s3),
+                reason: "straight knee",
+            });
+        }
+        if sol.r.abs() < knee_tol * (l.coxa + l.femur + l.tibia) {
+            return Err(Error::Singular {
+                leg: None,
+                value: f64_of(sol.r),
+                reason: "foot on the coxa axis",
+            });
+        }
+        let vu = v.x * sol.cos_phi + v.y * sol.sin_phi;
+        let vv = v.y * sol.cos_phi - v.x * sol.sin_phi;
+        let det = l.femur * l.tibia * sol.s3;
+        let rl = sol.r - l.coxa;
+        Ok(Vector3::new(
+            vv / (self.sigma * sol.r),
+            l.tibia * (sol.c23 * vu + sol.s23 * v.z) / det,
+            -(rl * vu + sol.z * v.z) / det,
+        ))
+    }
+}
+
+impl<T: Real> LegSolution<T> {
+    /// The Jacobian at this solution (Eq. 4, corrected), without trigonometry.
+    pub fn jacobian(&self, leg: &Leg<T>) -> Matrix3<T> {
+        let l = leg.links();
+        jacobian_from(
+            leg.side_sign(),
+            l.coxa,
+            l.tibia,
+            self.cos_phi,
+            self.sin_phi,
+            self.r,
+            self.z,
+            self.s23,
+            self.c23,
+        )
+    }
+
+    /// `r = l1 + l2·c2 + l3·c23`, the foot's signed horizontal distance from the coxa axis (m).
+    pub fn reach(&self) -> T {
+        self.r
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn jacobian_from<T: Real>(
+    sigma: T,
+    l1: T,
+    l3: T,
+    cphi: T,
+    sphi: T,
+    r: T,
+    z: T,
+    s23: T,
+    c23: T,
+) -> Matrix3<T> {
+    let sr = sigma * r;
+    let a = l3 * s23;
+    Matrix3::new(
+        -sr * sphi,
+        -z * cphi,
+        -a * cphi,
+        sr * cphi,
+        -z * sphi,
+        -a * sphi,
+        T::zero(),
+        r - l1,
+        l3 * c23,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::paper_prototype;
+    use approx::assert_relative_eq;
+
+    fn deg(v: [f64; 3]) -> Vector3<f64> {
+        Vector3::new(v[0], v[1], v[2]).map(f64::to_radians)
+    }
+
+    #[test]
+    fn eq1_matches_printed_form_for_paper_legs() {
+        let robot = paper_prototype::<f64>();
+        let q = deg([19.4, -5.0, -54.2]);
+        for (i, leg) in robot.legs().iter().enumerate() {
+            let side = if (i + 1) % 2 == 0 { 1.0 } else { -1.0 };
+            let (l1, l2, l3) = (0.06, 0.07, 0.13);
+            let r = l1 + l2 * q.y.cos() + l3 * (q.y + q.z).cos();
+            let printed = Vector3::new(
+                side * q.x.cos() * r,
+                q.x.sin() * r,
+                l2 * q.y.sin() + l3 * (q.y + q.z).sin(),
+            );
+            assert_relative_eq!(leg.forward(&q), printed, epsilon = 1e-15);
+        }
+    }
+
+    #[test]
+    fn printed_eq2_gets_leg1_sign_wrong_but_ours_does_not() {
+        // MODEL §2: the printed θ1 = sgn(y)·arctan(y/x) returns -19.4° for leg 1's +19.4°.
+        let robot = paper_prototype::<f64>();
+        let leg = &robot.legs()[0];
+        let q = deg([19.4, -5.0, -54.2]);
+        let p = leg.forward(&q);
+        let printed = p.y.signum() * (p.y / p.x).atan();
+        assert_relative_eq!(printed.to_degrees(), -19.4, epsilon = 1e-9);
+        assert_relative_eq!(leg.inverse(&p).expect("reachable"), q, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn behind_the_coxa_axis_is_solved_by_the_second_family() {
+        let robot = paper_prototype::<f64>();
+        for leg in robot.legs() {
+            let q = deg([12.0, -90.0, -150.0]);
+            let p = leg.forward(&q);
+            let sol = leg.solve(&p).expect("in limits");
+            assert!(sol.reach() < 0.0);
+            assert_relative_eq!(sol.joints, q, epsilon = 1e-12);
+        }
+    }
+
+    #[test]
+    fn jacobian_row1_carries_the_side_sign() {
+        let robot = paper_prototype::<f64>();
+        let q = deg([10.0, 20.0, -108.0]);
+        let left = robot.legs()[0].jacobian(&q);
+        let right = robot.legs()[1].jacobian(&q);
+        for j in 0..3 {
+            assert_relative_eq!(left[(0, j)], -right[(0, j)], epsilon = 1e-15);
+            assert_relative_eq!(left[(1, j)], right[(1, j)], epsilon = 1e-15);
+        }
+    }
+
+    #[test]
+    fn bad_input_gives_typed_errors() {
+        let robot = paper_prototype::<f64>();
+        let leg = &robot.legs()[0];
+        assert!(matches!(
+            leg.inverse(&Vector3::new(f64::NAN, 0.0, 0.0)),
+            Err(Error::NonFinite { .. })
+        ));
+        assert!(matches!(
+            leg.inverse(&Vector3::new(f64::INFINITY, 0.0, 0.0)),
+            Err(Error::NonFinite { .. })
+        ));
+        assert!(matches!(
+            leg.inverse(&Vector3::new(-0.4, 0.0, 0.0)),
+            Err(Error::OutOfReach { .. })
+        ));
+        // Reachable but the knee would have to bend backwards (θ3 > 0 only) or θ1 out of range.
+        assert!(matches!(
+            leg.inverse(&Vector3::new(0.0, 0.15, -0.05)),
+            Err(Error::JointLimit {
+                joint: Joint::Coxa,
+                ..
+            })
+        ));
+        assert!(matches!(
+            leg.joint_rates(&Vector3::new(0.0, 0.2, 0.0), &Vector3::x()),
+            Err(Error::Singular {
+                reason: "straight knee",
+                ..
+            })
+        ));
+        assert!(matches!(
+            leg.joint_rates(
+                &Vector3::new(0.0, 0.2, -1.0),
+                &Vector3::new(f64::NAN, 0.0, 0.0)
+            ),
+            Err(Error::NonFinite { .. })
+        ));
+    }
+
+    #[test]
+    fn f32_round_trip() {
+        let robot = paper_prototype::<f32>();
+        let q = Vector3::new(0.2f32, 0.4, -1.6);
+        for leg in robot.legs() {
+            let back = leg.inverse(&leg.forward(&q)).expect("reachable");
+            assert_relative_eq!(back, q, epsilon = 1e-4);
+        }
+    }
+}

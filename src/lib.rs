@@ -1,0 +1,94 @@
+//! # hexapose
+//!
+//! Smooth body-attitude changes for multi-legged robots, after *Research on the Stationarity of
+//! Hexapod Robot Posture Adjustment*: keep the support feet fixed, move the body along a
+//! jerk-limited attitude profile, and turn that into joint angles and rates for every support leg.
+//!
+//! The crate is `no_std` (enable `libm` instead of `std`), allocation-free in its planning and
+//! sampling paths, and generic over the scalar (`f32` or `f64`, anything
+//! `nalgebra::RealField + Copy`).
+//!
+//! ## Conventions
+//!
+//! - **Units:** SI throughout: metres, radians, seconds. Helpers such as
+//!   [`Attitude::from_degrees`] convert from the paper's degrees.
+//! - **World frame W:** origin at the centre of mass, z up (against gravity), y forward
+//!   (horizontal), x to the right.
+//! - **Body frame B:** origin at the centre of mass, z normal to the body, y forward, x right.
+//! - **Heel frame G_i:** origin at leg i's heel (coxa) joint, axes parallel to B. Single-leg
+//!   kinematics ([`Leg::forward`], [`Leg::inverse`], [`Leg::jacobian`]) work in this frame.
+//! - **Legs:** numbered from 1 in messages and errors, as in the paper: 1 front-left,
+//!   2 front-right, 3 middle-left, 4 middle-right, 5 rear-left, 6 rear-right. Arrays and
+//!   indices in the API are 0-based (`robot.legs()[0]` is leg 1).
+//! - **Side sign:** σ = -1 for a leg on the left (x < 0), +1 on the right ([`Side`]).
+//! - **Joints:** θ1 coxa (heel), θ2 femur (hip), θ3 tibia (knee). θ1 > 0 swings the foot forward
+//!   on both sides; θ2 > 0 lifts the femur; θ3 ≤ 0 is the knee-down branch.
+//! - **Mount yaw ψ:** the direction a leg points at θ1 = 0, counter-clockwise from +x. The
+//!   paper's left legs have ψ = π, its right legs ψ = 0.
+//! - **Attitude:** E = [α, β, γ] = [`Attitude`] `{ yaw, pitch, roll }`, with yaw about z, pitch
+//!   about x and roll about y, composed as **R = Rz(α)·Rx(β)·Ry(γ)** (body to world). Positive
+//!   pitch raises the front; positive roll lowers the right side.
+//! - **Angular velocity:** ω is world-frame, ω = α̇·ẑ + β̇·Rz(α)·x̂ + γ̇·Rz(α)·Rx(β)·ŷ
+//!   ([`Attitude::angular_velocity`]); Euler rates are never used as an angular velocity.
+//!
+//! ## Where the paper's printed equations are not used
+//!
+//! `MODEL.md` (shipped beside the repository's specification) lists them; in short:
+//! Eq. 2 (IK) is replaced by the exact inverse of Eq. 1 with both solution families; Eq. 4's
+//! row 1 is multiplied by σ; Eq. 5's printed matrix is the Z-Y-X one and is replaced by the
+//! stated composition; Eq. 19's Euler-rate skew matrix is replaced by the true angular velocity.
+//!
+//! ## Example
+//! ```
+//! use approx::assert_relative_eq;
+//! use hexapose::{paper_prototype, Attitude, BodyPose, Stance};
+//! use nalgebra::Vector3;
+//!
+//! let robot = paper_prototype::<f64>();
+//! // Table 3's measured angles of leg 2, at the start attitude E_f = [0, 5, 0]°.
+//! let q2 = Vector3::new(10f64, 20.0, -108.0).map(f64::to_radians);
+//! let start = BodyPose::from_attitude(Attitude::from_degrees([0.0, 5.0, 0.0]));
+//! let mut joints = [q2; 6];
+//! let stance = Stance::measure(&robot, &joints, [false, true, false, false, false, false], &start)?;
+//! // With the foot fixed, the joint angles at the target attitude E_a = [5, 18, 10]°:
+//! let target = BodyPose::from_attitude(Attitude::from_degrees([5.0, 18.0, 10.0]));
+//! joints = robot.joints_at(&stance, &target)?;
+//! assert_relative_eq!(
+//!     joints[1].map(f64::to_degrees),
+//!     Vector3::new(-6.155, 23.510, -97.645),
+//!     epsilon = 1e-3
+//! );
+//! # Ok::<(), hexapose::Error>(())
+//! ```
+#![cfg_attr(not(feature = "std"), no_std)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("hexapose needs float math: enable the `std` feature (default) or `libm`");
+
+#[cfg(any(feature = "std", test))]
+extern crate std;
+
+mod attitude;
+mod error;
+pub mod kinematics;
+mod mapping;
+mod robot;
+mod scalar;
+
+pub use attitude::Attitude;
+pub use error::{DriverFault, Error, Joint, LimitKind};
+pub use kinematics::LegSolution;
+pub use mapping::{BodyPose, BodyRates, LegMotion, Stance};
+pub use robot::{
+    corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
+    LinkLengths, Robot, Side, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
+};
+pub use scalar::Real;
+
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -1,0 +1,417 @@
+//! The whole-body pose-to-joint mapping with the feet fixed in the world (Eq. 6-9 and 17-22,
+//! MODEL §4-5), for the full 6-DoF body pose.
+//!
+//! With a body origin `c` and rotation `R` (body to world), a grounded foot at `W_P` is, in its
+//! heel frame,
+//!
+//! ```text
+//! G_P = Rᵀ·(W_P − c) − B_P_G                      (Eq. 9, with translation)
+//! G_Ṗ = −Rᵀ·(ω × (W_P − c) + ċ)                   (Eq. 21, ω the world angular velocity)
+//! θ = IK(G_P),   θ̇ = J⁻¹·G_Ṗ                      (Eq. 2 → MODEL §2, Eq. 22)
+//! ```
+//!
+//! With `c = 0` and `ċ = 0` this is the paper's attitude-only mapping.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::attitude::Attitude;
+use crate::error::Error;
+use crate::robot::Robot;
+use crate::scalar::{all_finite, Real};
+
+/// The body's pose in the world frame W: the position of the body origin (the CoM, m) and the
+/// attitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct BodyPose<T: Real> {
+    /// The body origin in W (m). The paper keeps it at zero.
+    pub position: Vector3<T>,
+    /// The attitude.
+    pub attitude: Attitude<T>,
+}
+
+impl<T: Real> BodyPose<T> {
+    /// A pure attitude at the world origin, as in the paper.
+    ///
+    /// # Example
+    /// ```
+    /// let pose = hexapose::BodyPose::from_attitude(hexapose::Attitude::new(0.0, 0.1, 0.0));
+    /// assert_eq!(pose.position, nalgebra::Vector3::zeros());
+    /// ```
+    pub fn from_attitude(attitude: Attitude<T>) -> Self {
+        BodyPose {
+            position: Vector3::zeros(),
+            attitude,
+        }
+    }
+
+    fn check_finite(&self) -> Result<(), Error> {
+        if all_finite(&self.position) && self.attitude.is_finite() {
+            Ok(())
+        } else {
+            Err(Error::NonFinite {
+                what: "body pose",
+                leg: None,
+            })
+        }
+    }
+}
+
+/// The body's velocity: the rate of the body origin (m/s) and the Euler rates (rad/s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct BodyRates<T: Real> {
+    /// The body origin's velocity in W (m/s).
+    pub velocity: Vector3<T>,
+    /// The Euler rates (α̇, β̇, γ̇) (rad/s).
+    pub attitude_rates: Attitude<T>,
+}
+
+impl<T: Real> BodyRates<T> {
+    /// Euler rates only, no translation.
+    pub fn from_attitude_rates(attitude_rates: Attitude<T>) -> Self {
+        BodyRates {
+            velocity: Vector3::zeros(),
+            attitude_rates,
+        }
+    }
+
+    fn check_finite(&self) -> Result<(), Error> {
+        if all_finite(&self.velocity) && self.attitude_rates.is_finite() {
+            Ok(())
+        } else {
+            Err(Error::NonFinite {
+                what: "body rates",
+                leg: None,
+            })
+        }
+    }
+}
+
+/// One leg's joint angles and joint rates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LegMotion<T: Real> {
+    /// (θ1, θ2, θ3) (rad).
+    pub joints: Vector3<T>,
+    /// (θ̇1, θ̇2, θ̇3) (rad/s).
+    pub rates: Vector3<T>,
+}
+
+/// Which feet stay fixed, where they are in the world, and the joints of the legs in the air.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stance<T: Real, const N: usize> {
+    /// Each foot's position in W (m). Only grounded feet are used by the mapping.
+    pub feet: [Vector3<T>; N],
+    /// Which legs have their foot fixed on the ground.
+    pub grounded: [bool; N],
+    /// The joint angles that legs in the air hold.
+    pub held: [Vector3<T>; N],
+}
+
+impl<T: Real, const N: usize> Stance<T, N> {
+    /// The stance from measured joint angles at a measured pose (MODEL §4):
+    /// `W_P_i = c + R·(B_P_Gi + FK(θ_i))`. Legs in the air hold their measured angles.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for a non-finite angle (naming the leg) or pose.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Attitude, BodyPose, Stance};
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let pose = BodyPose::from_attitude(Attitude::new(0.0, 0.05, 0.0));
+    /// let stance = Stance::measure(&robot, &[q; 6], [true; 6], &pose)?;
+    /// approx::assert_relative_eq!(
+    ///     stance.feet[2],
+    ///     pose.attitude.matrix() * robot.legs()[2].foot_in_body(&q),
+    /// );
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn measure(
+        robot: &Robot<T, N>,
+        joints: &[Vector3<T>; N],
+        grounded: [bool; N],
+        pose: &BodyPose<T>,
+    ) -> Result<Self, Error> {
+        pose.check_finite()?;
+        for (i, q) in joints.iter().enumerate() {
+            if !all_finite(q) {
+                return Err(Error::NonFinite {
+                    what: "measured joint angles",
+                    leg: Some(i + 1),
+                });
+            }
+        }
+        Ok(Stance {
+            feet: robot.feet_in_world(joints, pose),
+            grounded,
+            held: *joints,
+        })
+    }
+
+    /// How many legs are grounded.
+    pub fn grounded_count(&self) -> usize {
+        self.grounded.iter().filter(|&&g| g).count()
+    }
+}
+
+/// The pose quantities shared by every leg, computed once per pose.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PoseFrame<T: Real> {
+    rt: Matrix3<T>,
+    position: Vector3<T>,
+    omega: Vector3<T>,
+    velocity: Vector3<T>,
+}
+
+impl<T: Real> PoseFrame<T> {
+    pub(crate) fn new(pose: &BodyPose<T>, rates: &BodyRates<T>) -> Self {
+        PoseFrame {
+            rt: pose.attitude.matrix().transpose(),
+            position: pose.position,
+            omega: pose.attitude.angular_velocity(&rates.attitude_rates),
+            velocity: rates.velocity,
+        }
+    }
+
+    /// A foot's position and velocity in the heel frame of a leg mounted at `mount`.
+    #[inline(always)]
+    pub(crate) fn foot_in_heel(
+        &self,
+        mount: &Vector3<T>,
+        foot_world: &Vector3<T>,
+    ) -> (Vector3<T>, Vector3<T>) {
+        let rel = foot_world - self.position;
+        let p = self.rt * rel - mount;
+        let v = -(self.rt * (self.omega.cross(&rel) + self.velocity));
+        (p, v)
+    }
+}
+
+impl<T: Real, const N: usize> Robot<T, N> {
+    /// Every foot in the world frame from joint angles at a pose (Eq. 1, 6, 8):
+    /// `W_P_i = c + R·(B_P_Gi + FK(θ_i))`.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Attitude, BodyPose};
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let feet = robot.feet_in_world(&[nalgebra::Vector3::zeros(); 6], &BodyPose::default());
+    /// approx::assert_relative_eq!(feet[1].x, 0.02 + 0.26);
+    /// ```
+    pub fn feet_in_world(&self, joints: &[Vector3<T>; N], pose: &BodyPose<T>) -> [Vector3<T>; N] {
+        let r = pose.attitude.matrix();
+        let mut out = [Vector3::zeros(); N];
+        for ((o, leg), q) in out.iter_mut().zip(self.legs()).zip(joints) {
+            *o = pose.position + r * leg.foot_in_body(q);
+        }
+        out
+    }
+
+    /// The joint angles of leg `i` (0-based) with its foot fixed at `foot_world`, at `pose`
+    /// (Eq. 9 + MODEL §2 IK, inside the limits).
+    ///
+    /// # Errors
+    /// Those of [`Leg::inverse`](crate::Leg::inverse), naming leg `i + 1`, and
+    /// [`Error::InvalidParameter`] for a leg index past the last leg.
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use hexapose::{Attitude, BodyPose};
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = nalgebra::Vector3::new(10f64, 20.0, -108.0).map(f64::to_radians);
+    /// let start = BodyPose::from_attitude(Attitude::from_degrees([0.0, 5.0, 0.0]));
+    /// let foot = robot.feet_in_world(&[q; 6], &start)[1];
+    /// let target = BodyPose::from_attitude(Attitude::from_degrees([5.0, 18.0, 10.0]));
+    /// let at_target = robot.leg_joints_at(1, &foot, &target)?;
+    /// let want = nalgebra::Vector3::new(-6.155, 23.510, -97.645);
+    /// assert_relative_eq!(at_target.map(f64::to_degrees), want, epsilon = 1e-3);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn leg_joints_at(
+        &self,
+        i: usize,
+        foot_world: &Vector3<T>,
+        pose: &BodyPose<T>,
+    ) -> Result<Vector3<T>, Error> {
+        self.leg_solve(i, foot_world, pose).map(|s| s.joints)
+    }
+
+    fn leg_solve(
+        &self,
+        i: usize,
+        foot_world: &Vector3<T>,
+        pose: &BodyPose<T>,
+    ) -> Result<crate::LegSolution<T>, Error> {
+        let leg = self.leg(i).ok_or(Error::InvalidParameter {
+            name: "leg index",
+            reason: "is past the last leg",
+            value: i as f64,
+        })?;
+        pose.check_finite()?;
+        let frame = PoseFrame::new(pose, &BodyRates::default());
+        let (p, _) = frame.foot_in_heel(leg.mount(), foot_world);
+        leg.solve(&p).map_err(|e| e.with_leg(i + 1))
+    }
+
+    /// The joint angles and rates of leg `i` (0-based) with its foot fixed at `foot_world`, for a
+    /// body moving at `rates` through `pose` (Eq. 9 and 22, MODEL §5).
+    ///
+    /// # Errors
+    /// Those of [`Robot::leg_joints_at`], and [`Error::Singular`] when the rates are undefined.
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use hexapose::{Attitude, BodyPose, BodyRates};
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let foot = robot.feet_in_world(&[q; 6], &BodyPose::default())[2];
+    /// let pose = |t: f64| BodyPose::from_attitude(Attitude::new(0.1 * t, 0.2 * t, -0.1 * t));
+    /// let rates = BodyRates::from_attitude_rates(Attitude::new(0.1, 0.2, -0.1));
+    /// let m = robot.leg_motion_at(2, &foot, &pose(0.5), &rates)?;
+    /// let h = 1e-6;
+    /// let fd = (robot.leg_joints_at(2, &foot, &pose(0.5 + h))?
+    ///     - robot.leg_joints_at(2, &foot, &pose(0.5 - h))?) / (2.0 * h);
+    /// assert_relative_eq!(m.rates, fd, epsilon = 1e-7);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn leg_motion_at(
+        &self,
+        i: usize,
+        foot_world: &Vector3<T>,
+        pose: &BodyPose<T>,
+        rates: &BodyRates<T>,
+    ) -> Result<LegMotion<T>, Error> {
+        let leg = self.leg(i).ok_or(Error::InvalidParameter {
+            name: "leg index",
+            reason: "is past the last leg",
+            value: i as f64,
+        })?;
+        pose.check_finite()?;
+        rates.check_finite()?;
+        if !all_finite(foot_world) {
+            return Err(Error::NonFinite {
+                what: "foot position",
+                leg: Some(i + 1),
+            });
+        }
+        let frame = PoseFrame::new(pose, rates);
+        leg_motion(leg, &frame, foot_world).map_err(|e| e.with_leg(i + 1))
+    }
+
+    /// The whole robot at once: the joint angles and rates of every grounded leg with its foot
+    /// fixed, and the held angles (zero rates) of every leg in the air. The rotation and ω are
+    /// computed once; nothing is allocated.
+    ///
+    /// # Errors
+    /// The first failing grounded leg's error, naming the leg; `out` is then partly written.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Attitude, BodyPose, BodyRates, LegMotion, Stance};
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let stance = Stance::measure(&robot, &[q; 6], [true; 6], &BodyPose::default())?;
+    /// let mut out = [LegMotion::default(); 6];
+    /// let pose = BodyPose::from_attitude(Attitude::new(0.0, 0.05, 0.02));
+    /// let rates = BodyRates::from_attitude_rates(Attitude::new(0.0, 0.1, 0.0));
+    /// robot.map_pose(&stance, &pose, &rates, &mut out)?;
+    /// assert!(out.iter().all(|m| m.rates.iter().all(|r| r.is_finite())));
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn map_pose(
+        &self,
+        stance: &Stance<T, N>,
+        pose: &BodyPose<T>,
+        rates: &BodyRates<T>,
+        out: &mut [LegMotion<T>; N],
+    ) -> Result<(), Error> {
+        pose.check_finite()?;
+        rates.check_finite()?;
+        let frame = PoseFrame::new(pose, rates);
+        for (i, (o, leg)) in out.iter_mut().zip(self.legs()).enumerate() {
+            *o = if stance.grounded[i] {
+                leg_motion(leg, &frame, &stance.feet[i]).map_err(|e| e.with_leg(i + 1))?
+            } else {
+                LegMotion {
+                    joints: stance.held[i],
+                    rates: Vector3::zeros(),
+                }
+            };
+        }
+        Ok(())
+    }
+
+    /// The joint angles of every leg at `pose` (grounded legs by Eq. 9 + IK, legs in the air
+    /// holding their angles).
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{BodyPose, Stance};
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let stance = Stance::measure(&robot, &[q; 6], [true; 6], &BodyPose::default())?;
+    /// let joints = robot.joints_at(&stance, &BodyPose::default())?;
+    /// approx::assert_relative_eq!(joints[4], q, epsilon = 1e-12);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn joints_at(
+        &self,
+        stance: &Stance<T, N>,
+        pose: &BodyPose<T>,
+    ) -> Result<[Vector3<T>; N], Error> {
+        pose.check_finite()?;
+        let frame = PoseFrame::new(pose, &BodyRates::default());
+        let mut out = stance.held;
+        for (i, (o, leg)) in out.iter_mut().zip(self.legs()).enumerate() {
+            if stance.grounded[i] {
+                let (p, _) = frame.foot_in_heel(leg.mount(), &stance.feet[i]);
+                *o = leg.solve(&p).map_err(|e| e.with_leg(i + 1))?.joints;
+            }
+        }
+        Ok(out)
+    }
+}
+
+impl<T: Real> Default for BodyPose<T> {
+    /// Level, at the world origin.
+    fn default() -> Self {
+        BodyPose::from_attitude(Attitude::zero())
+    }
+}
+
+impl<T: Real> Default for BodyRates<T> {
+    /// At rest.
+    fn default() -> Self {
+        BodyRates::from_attitude_rates(Attitude::zero())
+    }
+}
+
+impl<T: Real> Default for LegMotion<T> {
+    /// All joints at zero, at rest.
+    fn default() -> Self {
+        LegMotion {
+            joints: Vector3::zeros(),
+            rates: Vector3::zeros(),
+        }
+    }
+}
+
+#[inline(always)]
+fn leg_motion<T: Real>(
+    leg: &crate::Leg<T>,
+    frame: &PoseFrame<T>,
+    foot_world: &Vector3<T>,
+) -> Result<LegMotion<T>, Error> {
+    let (p, v) = frame.foot_in_heel(leg.mount(), foot_world);
+    let sol = leg.solve(&p)?;
+    let rates = leg.rates_at(&sol, &v)?;
+    Ok(LegMotion {
+        joints: sol.joints,
+        rates,
+    })
+}

@@ -1,0 +1,564 @@
+//! The robot description: legs, their mounts, link lengths and joint limits (paper Table 2, Eq. 7).
+//!
+//! A [`LegSpec`] is plain data with public fields, the form a user writes or loads from a file.
+//! [`Leg::new`] validates it once; every kinematic function then works on the validated [`Leg`].
+//! A [`Robot`] holds `N` legs, so a quadruped is `Robot<T, 4>` and a hexapod is
+//! [`Hexapod<T>`] = `Robot<T, 6>`.
+
+use nalgebra::Vector3;
+
+use crate::error::{f64_of, Error, Joint};
+use crate::scalar::{c, is_finite, Real};
+
+mod presets;
+pub use presets::{
+    corner_hexapod, paper_prototype, quadruped, PAPER_TABLE2_RATE_LIMITS_DEG_S,
+    PRESET_SERVO_RATE_DEG_S,
+};
+
+/// Which side of the body a leg is on. It fixes the side sign σ of MODEL §1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Side {
+    /// Left of the body (x < 0): σ = -1. The paper's odd legs.
+    Left,
+    /// Right of the body (x > 0): σ = +1. The paper's even legs.
+    Right,
+}
+
+impl Side {
+    /// The side sign σ: -1 on the left, +1 on the right.
+    pub fn sign<T: Real>(self) -> T {
+        match self {
+            Side::Left => -T::one(),
+            Side::Right => T::one(),
+        }
+    }
+}
+
+/// Lengths of a leg's three links (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LinkLengths<T> {
+    /// l1: heel (coxa) joint to hip (femur) joint.
+    pub coxa: T,
+    /// l2: hip joint to knee joint.
+    pub femur: T,
+    /// l3: knee joint to foot.
+    pub tibia: T,
+}
+
+/// Limits of one joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct JointLimits<T> {
+    /// Lowest angle (rad).
+    pub min: T,
+    /// Highest angle (rad).
+    pub max: T,
+    /// Largest rate magnitude (rad/s).
+    pub max_rate: T,
+    /// Largest acceleration magnitude (rad/s²), when the servo has one worth enforcing.
+    #[cfg_attr(feature = "serde", serde(default = "no_limit"))]
+    pub max_acceleration: Option<T>,
+}
+
+#[cfg(feature = "serde")]
+fn no_limit<T>() -> Option<T> {
+    None
+}
+
+impl<T: Real> JointLimits<T> {
+    /// Limits from degrees: `[min, max]` in degrees and a rate limit in degrees per second.
+    ///
+    /// # Example
+    /// ```
+    /// let l = hexapose::JointLimits::<f64>::from_degrees(-30.0, 30.0, 300.0);
+    /// approx::assert_relative_eq!(l.max, 30f64.to_radians());
+    /// assert!(l.max_acceleration.is_none());
+    /// ```
+    pub fn from_degrees(min_deg: f64, max_deg: f64, max_rate_deg_s: f64) -> Self {
+        JointLimits {
+            min: c(min_deg.to_radians()),
+            max: c(max_deg.to_radians()),
+            max_rate: c(max_rate_deg_s.to_radians()),
+            max_acceleration: None,
+        }
+    }
+
+    /// `true` when `q` lies in `[min, max]`.
+    pub fn contains(&self, q: T) -> bool {
+        q >= self.min && q <= self.max
+    }
+
+    /// The distance from `q` to the nearer bound: positive inside, negative outside.
+    pub fn clearance(&self, q: T) -> T {
+        (q - self.min).min(self.max - q)
+    }
+
+    /// The bound nearest to an out-of-range `q` (or nearest bound in general).
+    pub fn nearest_bound(&self, q: T) -> T {
+        if (q - self.min).abs() <= (self.max - q).abs() {
+            self.min
+        } else {
+            self.max
+        }
+    }
+}
+
+/// The limits of a leg's three joints.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LegLimits<T> {
+    /// θ1, the heel joint.
+    pub coxa: JointLimits<T>,
+    /// θ2, the hip joint.
+    pub femur: JointLimits<T>,
+    /// θ3, the knee joint.
+    pub tibia: JointLimits<T>,
+}
+
+impl<T> LegLimits<T> {
+    /// The limits of one joint.
+    pub fn get(&self, joint: Joint) -> &JointLimits<T> {
+        match joint {
+            Joint::Coxa => &self.coxa,
+            Joint::Femur => &self.femur,
+            Joint::Tibia => &self.tibia,
+        }
+    }
+}
+
+/// The plain description of one leg, as a user writes it. Validate it with [`Leg::new`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LegSpec<T> {
+    /// The heel (coxa) joint's position in the body frame B (m): `B_P_Gi` of Eq. 7.
+    pub mount: [T; 3],
+    /// The direction the leg points at θ1 = 0, counter-clockwise from +x (rad): ψ of MODEL §1.
+    /// The paper's left legs have ψ = π and its right legs ψ = 0.
+    pub mount_yaw: T,
+    /// The side of the body, which fixes the sign of θ1 (θ1 > 0 swings the foot forward).
+    pub side: Side,
+    /// The link lengths.
+    pub links: LinkLengths<T>,
+    /// The joint limits.
+    pub limits: LegLimits<T>,
+}
+
+/// One validated leg. Build it with [`Leg::new`]; its kinematics live in
+/// [`kinematics`](crate::kinematics).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        try_from = "LegSpec<T>",
+        into = "LegSpec<T>",
+        bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
+    )
+)]
+pub struct Leg<T: Real> {
+    pub(crate) spec: LegSpec<T>,
+    pub(crate) mount: Vector3<T>,
+    pub(crate) sigma: T,
+    pub(crate) cos_yaw: T,
+    pub(crate) sin_yaw: T,
+}
+
+impl<T: Real> From<Leg<T>> for LegSpec<T> {
+    fn from(leg: Leg<T>) -> Self {
+        leg.spec
+    }
+}
+
+impl<T: Real> TryFrom<LegSpec<T>> for Leg<T> {
+    type Error = Error;
+    fn try_from(spec: LegSpec<T>) -> Result<Self, Error> {
+        Leg::new(spec)
+    }
+}
+
+impl<T: Real> Leg<T> {
+    /// Validates a leg description.
+    ///
+    /// Rejects non-finite values, non-positive link lengths, `min > max` limits, non-positive
+    /// rate or acceleration limits, and a mount yaw outside `[-2π, 2π]`, each with
+    /// [`Error::InvalidRobot`] naming the field.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Leg, LegSpec, LegLimits, JointLimits, LinkLengths, Side};
+    /// let spec = LegSpec {
+    ///     mount: [0.02, 0.10, 0.0],
+    ///     mount_yaw: 0.0,
+    ///     side: Side::Right,
+    ///     links: LinkLengths { coxa: 0.06, femur: 0.07, tibia: 0.13 },
+    ///     limits: LegLimits {
+    ///         coxa: JointLimits::from_degrees(-30.0, 30.0, 300.0),
+    ///         femur: JointLimits::from_degrees(-90.0, 90.0, 300.0),
+    ///         tibia: JointLimits::from_degrees(-150.0, 0.0, 300.0),
+    ///     },
+    /// };
+    /// let leg = Leg::new(spec)?;
+    /// assert_eq!(leg.spec().links.femur, 0.07);
+    ///
+    /// let mut bad = spec;
+    /// bad.links.tibia = -0.1;
+    /// assert!(Leg::new(bad).is_err());
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn new(spec: LegSpec<T>) -> Result<Self, Error> {
+        Self::validate(&spec, None)?;
+        Ok(Self::from_valid(spec))
+    }
+
+    pub(crate) fn from_valid(spec: LegSpec<T>) -> Self {
+        Leg {
+            spec,
+            mount: Vector3::new(spec.mount[0], spec.mount[1], spec.mount[2]),
+            sigma: spec.side.sign(),
+            cos_yaw: spec.mount_yaw.cos(),
+            sin_yaw: spec.mount_yaw.sin(),
+        }
+    }
+
+    pub(crate) fn validate(spec: &LegSpec<T>, leg: Option<usize>) -> Result<(), Error> {
+        let bad = |field: &'static str, reason: &'static str, value: T| Error::InvalidRobot {
+            leg,
+            field,
+            reason,
+            value: f64_of(value),
+        };
+        for (&m, field) in spec.mount.iter().zip(["mount x", "mount y", "mount z"]) {
+            if !is_finite(m) {
+                return Err(bad(field, "is not finite", m));
+            }
+        }
+        let y = spec.mount_yaw;
+        if !is_finite(y) || y.abs() > T::two_pi() {
+            return Err(bad("mount yaw", "must be finite and within [-2π, 2π]", y));
+        }
+        for (l, field) in [
+            (spec.links.coxa, "coxa length"),
+            (spec.links.femur, "femur length"),
+            (spec.links.tibia, "tibia length"),
+        ] {
+            if !is_finite(l) {
+                return Err(bad(field, "is not finite", l));
+            }
+        }
+        // A zero coxa length is a real design (the femur on the heel axis); femur and tibia
+        // must be positive for the knee triangle to exist.
+        if spec.links.coxa < T::zero() {
+            return Err(bad("coxa length", "must not be negative", spec.links.coxa));
+        }
+        for (l, field) in [
+            (spec.links.femur, "femur length"),
+            (spec.links.tibia, "tibia length"),
+        ] {
+            if l <= T::zero() {
+                return Err(bad(field, "must be positive", l));
+            }
+        }
+        for joint in Joint::ALL {
+            let lim = spec.limits.get(joint);
+            let field = match joint {
+                Joint::Coxa => "coxa limits",
+                Joint::Femur => "femur limits",
+                Joint::Tibia => "tibia limits",
+            };
+            if !is_finite(lim.min) || !is_finite(lim.max) {
+                return Err(bad(field, "min and max must be finite", lim.min));
+            }
+            if lim.min > lim.max {
+                return Err(bad(field, "min must not exceed max", lim.min));
+            }
+            if lim.max - lim.min > c::<T>(2.0) * T::two_pi() {
+                return Err(bad(field, "span more than two turns", lim.max - lim.min));
+            }
+            if !is_finite(lim.max_rate) || lim.max_rate <= T::zero() {
+                return Err(bad(
+                    field,
+                    "rate limit must be positive and finite",
+                    lim.max_rate,
+                ));
+            }
+            if let Some(a) = lim.max_acceleration {
+                if !is_finite(a) || a <= T::zero() {
+                    return Err(bad(
+                        field,
+                        "acceleration limit must be positive and finite",
+                        a,
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The description this leg was built from.
+    pub fn spec(&self) -> &LegSpec<T> {
+        &self.spec
+    }
+
+    /// The heel joint's position in the body frame, `B_P_Gi` (Eq. 7).
+    pub fn mount(&self) -> &Vector3<T> {
+        &self.mount
+    }
+
+    /// The side sign σ (MODEL §1): -1 on the left, +1 on the right.
+    pub fn side_sign(&self) -> T {
+        self.sigma
+    }
+
+    /// The link lengths.
+    pub fn links(&self) -> &LinkLengths<T> {
+        &self.spec.links
+    }
+
+    /// The joint limits.
+    pub fn limits(&self) -> &LegLimits<T> {
+        &self.spec.limits
+    }
+}
+
+/// A robot with `N` three-joint legs. Legs are stored in order; leg `i` (0-based) is the paper's
+/// leg `i + 1`, and errors name legs 1-based.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Robot<T: Real, const N: usize> {
+    legs: [Leg<T>; N],
+}
+
+/// A six-legged robot.
+pub type Hexapod<T> = Robot<T, 6>;
+
+impl<T: Real, const N: usize> Robot<T, N> {
+    /// Validates `N` leg descriptions into a robot. Errors name the leg (1-based).
+    ///
+    /// # Example
+    /// ```
+    /// let paper = hexapose::paper_prototype::<f64>();
+    /// let rebuilt = hexapose::Robot::new(paper.specs())?;
+    /// assert_eq!(rebuilt, paper);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn new(specs: [LegSpec<T>; N]) -> Result<Self, Error> {
+        for (i, s) in specs.iter().enumerate() {
+            Leg::validate(s, Some(i + 1))?;
+        }
+        Ok(Robot {
+            legs: specs.map(Leg::from_valid),
+        })
+    }
+
+    /// A robot from legs that are already validated.
+    ///
+    /// # Example
+    /// ```
+    /// let paper = hexapose::paper_prototype::<f64>();
+    /// let same = hexapose::Robot::from_legs(*paper.legs());
+    /// assert_eq!(same, paper);
+    /// ```
+    pub fn from_legs(legs: [Leg<T>; N]) -> Self {
+        Robot { legs }
+    }
+
+    /// The legs.
+    pub fn legs(&self) -> &[Leg<T>; N] {
+        &self.legs
+    }
+
+    /// Leg `i` (0-based), or `None` past the last leg.
+    pub fn leg(&self, i: usize) -> Option<&Leg<T>> {
+        self.legs.get(i)
+    }
+
+    /// The plain descriptions of the legs.
+    pub fn specs(&self) -> [LegSpec<T>; N] {
+        self.legs.map(|l| l.spec)
+    }
+
+    /// The number of legs, `N`.
+    pub const fn leg_count(&self) -> usize {
+        N
+    }
+}
+
+#[cfg(feature = "serde")]
+mod serde_impl {
+    use super::*;
+    use core::fmt;
+    use core::marker::PhantomData;
+    use serde::de::{self, MapAccess, SeqAccess, Visitor};
+    use serde::ser::{SerializeSeq, SerializeStruct};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    struct Legs<'a, T: Real, const N: usize>(&'a [Leg<T>; N]);
+
+    impl<T: Real + Serialize, const N: usize> Serialize for Legs<'_, T, N> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut seq = s.serialize_seq(Some(N))?;
+            for leg in self.0 {
+                seq.serialize_element(&leg.spec)?;
+            }
+            seq.end()
+        }
+    }
+
+    impl<T: Real + Serialize, const N: usize> Serialize for Robot<T, N> {
+        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+            let mut st = s.serialize_struct("Robot", 1)?;
+            st.serialize_field("legs", &Legs(&self.legs))?;
+            st.end()
+        }
+    }
+
+    struct LegsVisitor<T, const N: usize>(PhantomData<T>);
+
+    impl<'de, T: Real + Deserialize<'de>, const N: usize> Visitor<'de> for LegsVisitor<T, N> {
+        type Value = [LegSpec<T>; N];
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "a list of exactly {N} legs")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+            // Every slot is overwritten below before it is returned.
+            let mut out = [placeholder::<T>(); N];
+            for (i, slot) in out.iter_mut().enumerate() {
+                *slot = seq
+                    .next_element()?
+                    .ok_or_else(|| de::Error::invalid_length(i, &self))?;
+            }
+            if seq.next_element::<de::IgnoredAny>()?.is_some() {
+                return Err(de::Error::invalid_length(N + 1, &self));
+            }
+            Ok(out)
+        }
+    }
+
+    fn placeholder<T: Real>() -> LegSpec<T> {
+        let lim = JointLimits {
+            min: T::zero(),
+            max: T::zero(),
+            max_rate: T::one(),
+            max_acceleration: None,
+        };
+        LegSpec {
+            mount: [T::zero(); 3],
+            mount_yaw: T::zero(),
+            side: Side::Right,
+            links: LinkLengths {
+                coxa: T::zero(),
+                femur: T::one(),
+                tibia: T::one(),
+            },
+            limits: LegLimits {
+                coxa: lim,
+                femur: lim,
+                tibia: lim,
+            },
+        }
+    }
+
+    struct LegsSeed<T, const N: usize>(PhantomData<T>);
+    impl<'de, T: Real + Deserialize<'de>, const N: usize> de::DeserializeSeed<'de> for LegsSeed<T, N> {
+        type Value = [LegSpec<T>; N];
+        fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+            d.deserialize_seq(LegsVisitor::<T, N>(PhantomData))
+        }
+    }
+
+    struct RobotVisitor<T, const N: usize>(PhantomData<T>);
+    impl<'de, T: Real + Deserialize<'de>, const N: usize> Visitor<'de> for RobotVisitor<T, N> {
+        type Value = Robot<T, N>;
+        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            write!(f, "a robot description with a `legs` list of {N} legs")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+            let mut legs = None;
+            while let Some(key) = map.next_key::<&str>()? {
+                if key == "legs" {
+                    if legs.is_some() {
+                        return Err(de::Error::duplicate_field("legs"));
+                    }
+                    legs = Some(map.next_value_seed(LegsSeed::<T, N>(PhantomData))?);
+                } else {
+                    return Err(de::Error::unknown_field(key, &["legs"]));
+                }
+            }
+            let legs = legs.ok_or_else(|| de::Error::missing_field("legs"))?;
+            Robot::new(legs).map_err(de::Error::custom)
+        }
+    }
+
+    impl<'de, T: Real + Deserialize<'de>, const N: usize> Deserialize<'de> for Robot<T, N> {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            d.deserialize_struct("Robot", &["legs"], RobotVisitor::<T, N>(PhantomData))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validation_names_the_leg_and_field() {
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[3].limits.tibia.min = 0.5;
+        specs[3].limits.tibia.max = -0.5;
+        match Robot::new(specs) {
+            Err(Error::InvalidRobot {
+                leg: Some(4),
+                field: "tibia limits",
+                ..
+            }) => {}
+            other => panic!("unexpected {other:?}"),
+        }
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[0].links.femur = f64::NAN;
+        assert!(matches!(
+            Robot::new(specs),
+            Err(Error::InvalidRobot {
+                leg: Some(1),
+                field: "femur length",
+                ..
+            })
+        ));
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[5].limits.coxa.max_rate = 0.0;
+        assert!(matches!(
+            Robot::new(specs),
+            Err(Error::InvalidRobot { leg: Some(6), .. })
+        ));
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[2].mount[1] = f64::INFINITY;
+        assert!(Robot::new(specs).is_err());
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[2].limits.femur.max_acceleration = Some(-1.0);
+        assert!(Robot::new(specs).is_err());
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn serde_round_trip_and_validation() {
+        let paper = paper_prototype::<f64>();
+        let json = serde_json::to_string(&paper).expect("serialise");
+        let back: Hexapod<f64> = serde_json::from_str(&json).expect("deserialise");
+        assert_eq!(back, paper);
+        // Wrong leg count.
+        assert!(serde_json::from_str::<Robot<f64, 4>>(&json).is_err());
+        // Invalid value is rejected by the validating constructor.
+        let bad = json.replacen("\"femur\":0.07", "\"femur\":-0.07", 1);
+        assert_ne!(bad, json);
+        let err = serde_json::from_str::<Hexapod<f64>>(&bad)
+            .expect_err("negative femur must be refused")
+            .to_string();
+        assert!(err.contains("femur length"), "{err}");
+        // One leg on its own.
+        let leg_json = serde_json::to_string(&paper.legs()[0]).expect("leg");
+        let leg: Leg<f64> = serde_json::from_str(&leg_json).expect("leg back");
+        assert_eq!(leg, paper.legs()[0]);
+    }
+}
