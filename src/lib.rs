@@ -77,6 +77,7 @@ mod error;
 pub mod kinematics;
 mod mapping;
 mod robot;
+pub mod profile;
 mod scalar;
 
 pub use attitude::Attitude;
@@ -87,6 +88,7 @@ pub use robot::{
     corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
     LinkLengths, Robot, Side, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
 };
+pub use profile::{Knots, Profile, ProfileSample};
 pub use scalar::Real;
 
 #[cfg(doctest)]

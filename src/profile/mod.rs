@@ -1,0 +1,67 @@
+//! Normalised rest-to-rest motion profiles s: [0, T] → [0, 1] (Eq. 10, 12-16, MODEL §6).
+//!
+//! Every attitude change moves along the straight line `E(s) = E_f + (E_a − E_f)·s` in Euler
+//! space (MODEL §7); a profile only decides the time law `s(t)`. Profiles know nothing of
+//! robots.
+
+use crate::scalar::Real;
+
+/// One sample of a normalised profile: position and its first three time derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ProfileSample<T> {
+    /// s(t), from 0 to 1.
+    pub position: T,
+    /// s'(t) (1/s).
+    pub velocity: T,
+    /// s''(t) (1/s²).
+    pub acceleration: T,
+    /// s'''(t) (1/s³). At a knot, the value of the segment that starts there.
+    pub jerk: T,
+}
+
+/// The knots (segment boundaries) of a piecewise profile, at most 8, in increasing order.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Knots<T> {
+    times: [T; 8],
+    len: usize,
+}
+
+impl<T: Real> Knots<T> {
+    /// Knots from a slice of at most 8 increasing times; extra entries are ignored.
+    pub fn from_slice(times: &[T]) -> Self {
+        let mut out = [T::zero(); 8];
+        let len = times.len().min(8);
+        out[..len].copy_from_slice(&times[..len]);
+        Knots { times: out, len }
+    }
+
+    /// The knot times (s).
+    pub fn as_slice(&self) -> &[T] {
+        &self.times[..self.len]
+    }
+}
+
+/// A normalised rest-to-rest profile: s(0) = 0, s(T) = 1, at rest at both ends.
+///
+/// Sampling is O(1), allocation-free and `no_std`. Outside `[0, T]` a sample clamps to the end
+/// states (s = 0 or 1, all derivatives zero).
+pub trait Profile<T: Real> {
+    /// The duration T (s).
+    fn duration(&self) -> T;
+
+    /// The position, velocity, acceleration and jerk at time `t` (s).
+    fn sample(&self, t: T) -> ProfileSample<T>;
+
+    /// The largest |s'| over the profile (1/s).
+    fn peak_velocity(&self) -> T;
+
+    /// The largest |s''| over the profile (1/s²).
+    fn peak_acceleration(&self) -> T;
+
+    /// The largest |s'''| over the profile (1/s³); infinite when s'' jumps.
+    fn peak_jerk(&self) -> T;
+
+    /// The segment boundaries, including 0 and T.
+    fn knots(&self) -> Knots<T>;
+}
