@@ -82,7 +82,7 @@ impl fmt::Display for LimitKind {
     }
 }
 
-/// The kind of a hardware driver failure, as reported by a [`hal`](crate::hal) implementation.
+/// The kind of a hardware driver failure, as reported by a `hal` driver implementation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[non_exhaustive]
 pub enum DriverFault {
