@@ -79,6 +79,7 @@ mod mapping;
 pub mod profile;
 mod robot;
 mod scalar;
+mod stability;
 
 pub use attitude::Attitude;
 pub use error::{DriverFault, Error, Joint, LimitKind};
@@ -90,6 +91,7 @@ pub use robot::{
     LinkLengths, Robot, Side, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
 };
 pub use scalar::Real;
+pub use stability::{pressure_centre, support_margin, BodyMotion, MassProperties, Plane};
 
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]

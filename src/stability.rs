@@ -1,0 +1,517 @@
+//! Support plane, support polygon and the centre-of-pressure stability margin (MODEL §8). This
+//! replaces the paper's Eq. 11, which multiplies a mass by an angular acceleration.
+//!
+//! The gravito-inertial force on the body is `F = m·(g − a)`. On a support plane with unit normal
+//! `n` through `o`, with the CoM `c` at height `h = n·(c − o)`, the pressure centre is
+//!
+//! ```text
+//! p = c − (h·F + n × Ḣ) / (n·F),      Ḣ = I_w·ω̇ + ω × I_w·ω,   I_w = R·I_B·Rᵀ
+//! ```
+//!
+//! and the margin is the signed distance from `p` to the nearest edge of the support polygon
+//! (the support feet projected on the plane), positive inside.
+
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+use crate::error::Error;
+use crate::scalar::{all_finite, c, is_finite, Real};
+
+/// A plane: a unit normal pointing up (against gravity) and a point on it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Plane<T: Real> {
+    /// Unit normal, pointing away from the ground (z ≥ 0 in W).
+    pub normal: Vector3<T>,
+    /// A point on the plane (m).
+    pub point: Vector3<T>,
+}
+
+impl<T: Real> Plane<T> {
+    /// A plane from a normal (normalised here, and flipped to point up) and a point.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] for non-finite input, [`Error::Degenerate`] for a zero or horizontal
+    /// normal (a vertical plane cannot carry a robot).
+    ///
+    /// # Example
+    /// ```
+    /// use nalgebra::Vector3;
+    /// let ground = hexapose::Plane::new(Vector3::new(0.0, 0.0, -2.0), Vector3::new(0.0, 0.0, -0.1))?;
+    /// assert_eq!(ground.normal, Vector3::z());
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn new(normal: Vector3<T>, point: Vector3<T>) -> Result<Self, Error> {
+        if !all_finite(&normal) || !all_finite(&point) {
+            return Err(Error::NonFinite {
+                what: "plane",
+                leg: None,
+            });
+        }
+        let len = normal.norm();
+        if len <= T::default_epsilon() {
+            return Err(Error::Degenerate {
+                what: "plane normal has zero length",
+            });
+        }
+        let mut n = normal / len;
+        if n.z < T::zero() {
+            n = -n;
+        }
+        if n.z <= c(1e-6) {
+            return Err(Error::Degenerate {
+                what: "support plane is vertical",
+            });
+        }
+        Ok(Plane { normal: n, point })
+    }
+
+    /// The horizontal plane at height `z` (m).
+    pub fn horizontal(z: T) -> Self {
+        Plane {
+            normal: Vector3::z(),
+            point: Vector3::new(T::zero(), T::zero(), z),
+        }
+    }
+
+    /// The plane through the given points: exact for three, least squares for more (the normal
+    /// is the direction of least spread of the points about their centroid).
+    ///
+    /// # Errors
+    /// [`Error::TooFewSupportLegs`] for fewer than three points, [`Error::Degenerate`] when they
+    /// are (nearly) collinear or span a vertical plane, [`Error::NonFinite`] for NaN input.
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use nalgebra::Vector3;
+    /// let pts = [Vector3::new(0.0, 0.0, -0.1), Vector3::new(1.0, 0.0, -0.1), Vector3::new(0.0, 1.0, -0.1)];
+    /// let p = hexapose::Plane::through_points(&pts)?;
+    /// assert_relative_eq!(p.normal, Vector3::z(), epsilon = 1e-12);
+    /// assert_relative_eq!(p.height_of(&Vector3::zeros()), 0.1, epsilon = 1e-12);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn through_points(points: &[Vector3<T>]) -> Result<Self, Error> {
+        if points.len() < 3 {
+            return Err(Error::TooFewSupportLegs {
+                count: points.len(),
+                required: 3,
+            });
+        }
+        if !points.iter().all(all_finite) {
+            return Err(Error::NonFinite {
+                what: "support foot",
+                leg: None,
+            });
+        }
+        let count: T = c(points.len() as f64);
+        let centroid = points.iter().fold(Vector3::zeros(), |a, p| a + p) / count;
+        let scale = points
+            .iter()
+            .map(|p| (p - centroid).norm())
+            .fold(T::zero(), |a, b| a.max(b));
+        if scale <= T::default_epsilon() {
+            return Err(Error::Degenerate {
+                what: "support feet coincide",
+            });
+        }
+        let normal = if points.len() == 3 {
+            (points[1] - points[0]).cross(&(points[2] - points[0]))
+        } else {
+            let mut cov = Matrix3::zeros();
+            for p in points {
+                let d = (p - centroid) / scale;
+                cov += d * d.transpose();
+            }
+            let eig = cov.symmetric_eigen();
+            let mut k = 0;
+            for i in 1..3 {
+                if eig.eigenvalues[i] < eig.eigenvalues[k] {
+                    k = i;
+                }
+            }
+            // Collinear points have two vanishing eigenvalues.
+            let mut sorted = [eig.eigenvalues[0], eig.eigenvalues[1], eig.eigenvalues[2]];
+            sorted.sort_unstable_by(|a, b| a.partial_cmp(b).unwrap_or(core::cmp::Ordering::Equal));
+            if sorted[1] <= c::<T>(1e-12) * sorted[2] {
+                return Err(Error::Degenerate {
+                    what: "support feet are collinear",
+                });
+            }
+            eig.eigenvectors.column(k).into_owned()
+        };
+        if normal.norm() <= c::<T>(1e-9) * scale * scale {
+            return Err(Error::Degenerate {
+                what: "support feet are collinear",
+            });
+        }
+        Plane::new(normal, centroid)
+    }
+
+    /// The signed height of `x` above the plane (m).
+    pub fn height_of(&self, x: &Vector3<T>) -> T {
+        self.normal.dot(&(x - self.point))
+    }
+
+    /// `x` projected onto the plane along its normal.
+    pub fn project(&self, x: &Vector3<T>) -> Vector3<T> {
+        x - self.normal * self.height_of(x)
+    }
+
+    /// `x` projected onto the plane along the world vertical.
+    pub fn project_vertically(&self, x: &Vector3<T>) -> Vector3<T> {
+        x - Vector3::z() * (self.height_of(x) / self.normal.z)
+    }
+
+    /// Two unit vectors spanning the plane, `(u, v)` with `u × v = n`.
+    fn basis(&self) -> (Vector3<T>, Vector3<T>) {
+        let n = self.normal;
+        // n.z > 0 always, so x̂ is never parallel to n unless the plane is vertical.
+        let u = (Vector3::x() - n * n.x).normalize();
+        (u, n.cross(&u))
+    }
+}
+
+/// The mass properties the stability margin needs. The legs are neglected, as in the paper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct MassProperties<T: Real> {
+    /// Body plus load mass (kg).
+    pub mass: T,
+    /// The inertia tensor about the CoM in the body frame (kg·m²).
+    pub inertia: Matrix3<T>,
+    /// The CoM's offset from the body origin (the rotation centre), in the body frame (m). A load
+    /// placed off-centre moves it.
+    pub com_offset: Vector3<T>,
+}
+
+impl<T: Real> MassProperties<T> {
+    /// A uniform solid box of the given mass and size (x, y, z extents in m), with the CoM at
+    /// the body origin.
+    ///
+    /// # Example
+    /// ```
+    /// let m = hexapose::MassProperties::<f64>::uniform_box(1.2, [0.1, 0.2, 0.05]);
+    /// approx::assert_relative_eq!(m.inertia[(2, 2)], 1.2 / 12.0 * (0.01 + 0.04));
+    /// ```
+    pub fn uniform_box(mass: T, size: [T; 3]) -> Self {
+        let k = mass / c(12.0);
+        let [x, y, z] = size;
+        MassProperties {
+            mass,
+            inertia: Matrix3::from_diagonal(&Vector3::new(
+                k * (y * y + z * z),
+                k * (x * x + z * z),
+                k * (x * x + y * y),
+            )),
+            com_offset: Vector3::zeros(),
+        }
+    }
+
+    /// The default for the paper's prototype, which gives no mass or inertia: 2 kg spread as a
+    /// uniform box of 12 × 26 × 6 cm, the size of its body. The inertial shift of the pressure
+    /// centre is `Ḣ/(m·g)`, so it depends on the radius of gyration, not on the mass.
+    pub fn paper_default() -> Self {
+        Self::uniform_box(c(2.0), [c(0.12), c(0.26), c(0.06)])
+    }
+
+    /// Checks that every value is finite, the mass positive and the inertia symmetric with
+    /// non-negative diagonal.
+    pub fn validate(&self) -> Result<(), Error> {
+        let bad = |reason: &'static str, value: T| Error::InvalidParameter {
+            name: "mass properties",
+            reason,
+            value: crate::error::f64_of(value),
+        };
+        if !is_finite(self.mass) || self.mass <= T::zero() {
+            return Err(bad("mass must be positive and finite", self.mass));
+        }
+        if !self.inertia.iter().all(|x| x.is_finite()) || !all_finite(&self.com_offset) {
+            return Err(bad("inertia and CoM offset must be finite", T::zero()));
+        }
+        let asym = (self.inertia - self.inertia.transpose()).amax();
+        if asym > c::<T>(1e-9) * (T::one() + self.inertia.amax()) {
+            return Err(bad("inertia must be symmetric", asym));
+        }
+        for i in 0..3 {
+            if self.inertia[(i, i)] < T::zero() {
+                return Err(bad(
+                    "inertia diagonal must not be negative",
+                    self.inertia[(i, i)],
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The body's motion at one instant, as the stability margin needs it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyMotion<T: Real> {
+    /// The rotation body → world.
+    pub rotation: Matrix3<T>,
+    /// The body origin in W (m).
+    pub position: Vector3<T>,
+    /// The world angular velocity (rad/s).
+    pub omega: Vector3<T>,
+    /// The world angular acceleration (rad/s²).
+    pub omega_dot: Vector3<T>,
+    /// The body origin's acceleration in W (m/s²).
+    pub acceleration: Vector3<T>,
+}
+
+impl<T: Real> BodyMotion<T> {
+    /// A body at rest at a rotation.
+    pub fn at_rest(rotation: Matrix3<T>) -> Self {
+        BodyMotion {
+            rotation,
+            position: Vector3::zeros(),
+            omega: Vector3::zeros(),
+            omega_dot: Vector3::zeros(),
+            acceleration: Vector3::zeros(),
+        }
+    }
+}
+
+/// The pressure centre on `plane` for a body with `mass` in `motion`, under gravity `g` (m/s²,
+/// the magnitude; gravity points along −z of W). Returns the point on the plane.
+///
+/// # Errors
+/// [`Error::Degenerate`] when the gravito-inertial force is parallel to the plane or zero.
+///
+/// # Example
+/// ```
+/// use approx::assert_relative_eq;
+/// use hexapose::{pressure_centre, BodyMotion, MassProperties, Plane};
+/// use nalgebra::{Matrix3, Vector3};
+/// let mass = MassProperties::<f64>::paper_default();
+/// let ground = Plane::horizontal(-0.1);
+/// let p = pressure_centre(&ground, &mass, &BodyMotion::at_rest(Matrix3::identity()), 9.81)?;
+/// assert_relative_eq!(p, Vector3::new(0.0, 0.0, -0.1), epsilon = 1e-15);
+/// # Ok::<(), hexapose::Error>(())
+/// ```
+pub fn pressure_centre<T: Real>(
+    plane: &Plane<T>,
+    mass: &MassProperties<T>,
+    motion: &BodyMotion<T>,
+    g: T,
+) -> Result<Vector3<T>, Error> {
+    let r = motion.rotation;
+    let b = r * mass.com_offset;
+    let com = motion.position + b;
+    // CoM acceleration: body origin acceleration plus the rotation of the offset.
+    let a = motion.acceleration
+        + motion.omega_dot.cross(&b)
+        + motion.omega.cross(&motion.omega.cross(&b));
+    let f = (Vector3::new(T::zero(), T::zero(), -g) - a) * mass.mass;
+    let iw = r * mass.inertia * r.transpose();
+    let h_dot = iw * motion.omega_dot + motion.omega.cross(&(iw * motion.omega));
+    let nf = plane.normal.dot(&f);
+    if nf.abs() <= T::default_epsilon() * (T::one() + f.norm()) {
+        return Err(Error::Degenerate {
+            what: "gravito-inertial force is parallel to the support plane",
+        });
+    }
+    let h = plane.height_of(&com);
+    Ok(com - (f * h + plane.normal.cross(&h_dot)) / nf)
+}
+
+/// The signed distance (m) from `point` (on or near `plane`) to the boundary of the convex hull
+/// of `feet` projected on the plane: positive inside, negative outside. Only feet with
+/// `used[i]` count.
+///
+/// # Errors
+/// [`Error::TooFewSupportLegs`] for fewer than three used feet; [`Error::Degenerate`] when their
+/// projections are collinear.
+///
+/// # Example
+/// ```
+/// use approx::assert_relative_eq;
+/// use hexapose::{support_margin, Plane};
+/// use nalgebra::Vector3;
+/// let feet = [Vector3::new(-1.0, -1.0, 0.0), Vector3::new(1.0, -1.0, 0.0), Vector3::new(0.0, 1.0, 0.0)];
+/// let m = support_margin(&Plane::horizontal(0.0), &feet, &[true; 3], &Vector3::new(0.0, -0.5, 0.0))?;
+/// assert_relative_eq!(m, 0.5, epsilon = 1e-12);
+/// # Ok::<(), hexapose::Error>(())
+/// ```
+pub fn support_margin<T: Real, const N: usize>(
+    plane: &Plane<T>,
+    feet: &[Vector3<T>; N],
+    used: &[bool; N],
+    point: &Vector3<T>,
+) -> Result<T, Error> {
+    let (u, v) = plane.basis();
+    let to2 = |x: &Vector3<T>| {
+        let d = x - plane.point;
+        Vector2::new(d.dot(&u), d.dot(&v))
+    };
+    let mut pts = [Vector2::zeros(); N];
+    let mut n = 0;
+    for (f, &on) in feet.iter().zip(used) {
+        if on {
+            pts[n] = to2(f);
+            n += 1;
+        }
+    }
+    if n < 3 {
+        return Err(Error::TooFewSupportLegs {
+            count: n,
+            required: 3,
+        });
+    }
+    let (hull, h) = convex_hull::<T, N>(&pts[..n]);
+    if h < 3 {
+        return Err(Error::Degenerate {
+            what: "support feet are collinear",
+        });
+    }
+    let p = to2(point);
+    let mut inside = true;
+    let mut min_line = T::max_value().unwrap_or(T::one() / T::default_epsilon());
+    let mut min_seg = min_line;
+    for i in 0..h {
+        let a = hull[i];
+        let b = hull[(i + 1) % h];
+        let e = b - a;
+        let len = e.norm();
+        // Counter-clockwise hull: the inside is to the left of every edge.
+        let d = (e.x * (p.y - a.y) - e.y * (p.x - a.x)) / len;
+        if d < T::zero() {
+            inside = false;
+        }
+        min_line = min_line.min(d);
+        let t = ((p - a).dot(&e) / (len * len)).clamp(T::zero(), T::one());
+        min_seg = min_seg.min((p - (a + e * t)).norm());
+    }
+    Ok(if inside { min_line } else { -min_seg })
+}
+
+/// The convex hull (counter-clockwise, no collinear points) of up to `N` points, by gift
+/// wrapping. Returns the hull points and their count.
+fn convex_hull<T: Real, const N: usize>(pts: &[Vector2<T>]) -> ([Vector2<T>; N], usize) {
+    let mut hull = [Vector2::zeros(); N];
+    let n = pts.len().min(N);
+    if n == 0 {
+        return (hull, 0);
+    }
+    let scale = pts[..n]
+        .iter()
+        .map(|p| p.amax())
+        .fold(T::zero(), |a, b| a.max(b))
+        .max(T::default_epsilon());
+    let eps = c::<T>(1e-12) * scale * scale;
+    // Start from the lowest-leftmost point, which is on the hull.
+    let mut start = 0;
+    for i in 1..n {
+        if pts[i].y < pts[start].y || (pts[i].y == pts[start].y && pts[i].x < pts[start].x) {
+            start = i;
+        }
+    }
+    let mut h = 0;
+    let mut current = start;
+    loop {
+        if h == N {
+            break;
+        }
+        hull[h] = pts[current];
+        h += 1;
+        let mut next = (current + 1) % n;
+        for (j, pj) in pts[..n].iter().enumerate() {
+            if j == current {
+                continue;
+            }
+            let a = pts[next] - pts[current];
+            let b = pj - pts[current];
+            let cross = a.x * b.y - a.y * b.x;
+            // Take j if it is to the right of current→next, or collinear and farther.
+            if cross < -eps || (cross.abs() <= eps && b.norm_squared() > a.norm_squared()) {
+                next = j;
+            }
+        }
+        current = next;
+        if current == start {
+            break;
+        }
+    }
+    (hull, h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn hull_drops_interior_and_collinear_points() {
+        let pts = [
+            Vector2::new(0.0, 0.0),
+            Vector2::new(1.0, 0.0),
+            Vector2::new(0.5, 0.0),
+            Vector2::new(1.0, 1.0),
+            Vector2::new(0.5, 0.5),
+            Vector2::new(0.0, 1.0),
+        ];
+        let (hull, h) = convex_hull::<f64, 6>(&pts);
+        assert_eq!(h, 4);
+        assert_eq!(hull[0], Vector2::new(0.0, 0.0));
+        assert_eq!(hull[1], Vector2::new(1.0, 0.0));
+    }
+
+    #[test]
+    fn margin_is_negative_outside() {
+        let feet = [
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(0.0, 1.0, 0.0),
+        ];
+        let m = support_margin(
+            &Plane::horizontal(0.0),
+            &feet,
+            &[true; 3],
+            &Vector3::new(2.0, 0.0, 0.0),
+        )
+        .expect("valid");
+        assert_relative_eq!(m, -1.0, epsilon = 1e-12);
+    }
+
+    #[test]
+    fn flat_ground_reduces_to_the_simple_form() {
+        // MODEL §8: on flat ground with a = 0, p_x = c_x − Ḣ_y/(m·g), p_y = c_y + Ḣ_x/(m·g).
+        let mass = MassProperties::<f64>::paper_default();
+        let motion = BodyMotion {
+            omega_dot: Vector3::new(0.5, -1.0, 0.2),
+            ..BodyMotion::at_rest(Matrix3::identity())
+        };
+        let g = 9.81;
+        let p = pressure_centre(&Plane::horizontal(-0.1), &mass, &motion, g).expect("ok");
+        let h_dot = mass.inertia * motion.omega_dot;
+        assert_relative_eq!(p.x, -h_dot.y / (mass.mass * g), epsilon = 1e-15);
+        assert_relative_eq!(p.y, h_dot.x / (mass.mass * g), epsilon = 1e-15);
+    }
+
+    #[test]
+    fn collinear_feet_are_degenerate() {
+        let pts = [
+            Vector3::new(0.0, 0.0, 0.0),
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(2.0, 0.0, 0.0),
+            Vector3::new(3.0, 0.0, 0.0),
+        ];
+        assert!(matches!(
+            Plane::through_points(&pts),
+            Err(Error::Degenerate { .. })
+        ));
+        assert!(matches!(
+            Plane::through_points(&pts[..3]),
+            Err(Error::Degenerate { .. })
+        ));
+        assert!(matches!(
+            support_margin(
+                &Plane::horizontal(0.0),
+                &[pts[0], pts[1], pts[2]],
+                &[true; 3],
+                &pts[0]
+            ),
+            Err(Error::Degenerate { .. })
+        ));
+    }
+}
