@@ -76,22 +76,31 @@ mod attitude;
 mod error;
 pub mod kinematics;
 mod mapping;
+pub mod planner;
 pub mod profile;
 mod robot;
 mod scalar;
+#[cfg(feature = "serde")]
+mod serde_array;
 mod stability;
 
 pub use attitude::Attitude;
 pub use error::{DriverFault, Error, Joint, LimitKind};
 pub use kinematics::LegSolution;
 pub use mapping::{BodyPose, BodyRates, LegMotion, Stance};
+pub use planner::{
+    FootState, Ground, HexapodPlanner, LegRole, PeriodChoice, PlanRequest, PlanSample,
+    PlannerConfig, PosturePlan, PosturePlanner, Samples, SwingShape, ValidationReport,
+};
 pub use profile::{Knots, Profile, ProfileSample};
 pub use robot::{
     corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
     LinkLengths, Robot, Side, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
 };
 pub use scalar::Real;
-pub use stability::{pressure_centre, support_margin, BodyMotion, MassProperties, Plane};
+pub use stability::{
+    pressure_centre, support_margin, BodyMotion, MassProperties, Plane, SupportPolygon,
+};
 
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]

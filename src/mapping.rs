@@ -100,12 +100,20 @@ pub struct LegMotion<T: Real> {
 
 /// Which feet stay fixed, where they are in the world, and the joints of the legs in the air.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned")
+)]
 pub struct Stance<T: Real, const N: usize> {
     /// Each foot's position in W (m). Only grounded feet are used by the mapping.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub feet: [Vector3<T>; N],
     /// Which legs have their foot fixed on the ground.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub grounded: [bool; N],
     /// The joint angles that legs in the air hold.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub held: [Vector3<T>; N],
 }
 
@@ -176,16 +184,42 @@ impl<T: Real> PoseFrame<T> {
         }
     }
 
-    /// A foot's position and velocity in the heel frame of a leg mounted at `mount`.
+    /// A frame from a rotation computed elsewhere, so it is built once per instant.
+    pub(crate) fn from_rotation(
+        rotation: &Matrix3<T>,
+        position: &Vector3<T>,
+        omega: &Vector3<T>,
+        velocity: &Vector3<T>,
+    ) -> Self {
+        PoseFrame {
+            rt: rotation.transpose(),
+            position: *position,
+            omega: *omega,
+            velocity: *velocity,
+        }
+    }
+
+    /// A fixed foot's position and velocity in the heel frame of a leg mounted at `mount`.
     #[inline(always)]
     pub(crate) fn foot_in_heel(
         &self,
         mount: &Vector3<T>,
         foot_world: &Vector3<T>,
     ) -> (Vector3<T>, Vector3<T>) {
+        self.moving_foot_in_heel(mount, foot_world, &Vector3::zeros())
+    }
+
+    /// A foot moving at `foot_velocity` in W: `G_Ṗ = Rᵀ·(Ṗ_W − ω × (W_P − c) − ċ)`.
+    #[inline(always)]
+    pub(crate) fn moving_foot_in_heel(
+        &self,
+        mount: &Vector3<T>,
+        foot_world: &Vector3<T>,
+        foot_velocity: &Vector3<T>,
+    ) -> (Vector3<T>, Vector3<T>) {
         let rel = foot_world - self.position;
         let p = self.rt * rel - mount;
-        let v = -(self.rt * (self.omega.cross(&rel) + self.velocity));
+        let v = self.rt * (foot_velocity - self.omega.cross(&rel) - self.velocity);
         (p, v)
     }
 }
@@ -303,6 +337,53 @@ impl<T: Real, const N: usize> Robot<T, N> {
         leg_motion(leg, &frame, foot_world).map_err(|e| e.with_leg(i + 1))
     }
 
+    /// The joint angles and rates of leg `i` (0-based) whose foot moves through `foot_world`
+    /// at `foot_velocity` (both in W), for a body moving at `rates` through `pose`. This is the
+    /// follower-leg (swing) mapping; with a zero foot velocity it is [`Robot::leg_motion_at`].
+    ///
+    /// # Errors
+    /// Those of [`Robot::leg_motion_at`].
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use hexapose::{BodyPose, BodyRates};
+    /// use nalgebra::Vector3;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let q = Vector3::new(0.0, 0.2, -1.6);
+    /// let foot = robot.feet_in_world(&[q; 6], &BodyPose::default())[0];
+    /// let v = Vector3::new(0.0, 0.05, 0.02);
+    /// let at = |t: f64| robot.leg_joints_at(0, &(foot + v * t), &BodyPose::default());
+    /// let m = robot.swing_motion_at(0, &foot, &v, &BodyPose::default(), &BodyRates::default())?;
+    /// let h = 1e-6;
+    /// assert_relative_eq!(m.rates, (at(h)? - at(-h)?) / (2.0 * h), epsilon = 1e-7);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn swing_motion_at(
+        &self,
+        i: usize,
+        foot_world: &Vector3<T>,
+        foot_velocity: &Vector3<T>,
+        pose: &BodyPose<T>,
+        rates: &BodyRates<T>,
+    ) -> Result<LegMotion<T>, Error> {
+        let leg = self.leg(i).ok_or(Error::InvalidParameter {
+            name: "leg index",
+            reason: "is past the last leg",
+            value: i as f64,
+        })?;
+        pose.check_finite()?;
+        rates.check_finite()?;
+        if !all_finite(foot_world) || !all_finite(foot_velocity) {
+            return Err(Error::NonFinite {
+                what: "foot position or velocity",
+                leg: Some(i + 1),
+            });
+        }
+        let frame = PoseFrame::new(pose, rates);
+        swing_motion(leg, &frame, foot_world, foot_velocity).map_err(|e| e.with_leg(i + 1))
+    }
+
     /// The whole robot at once: the joint angles and rates of every grounded leg with its foot
     /// fixed, and the held angles (zero rates) of every leg in the air. The rotation and ω are
     /// computed once; nothing is allocated.
@@ -402,12 +483,22 @@ impl<T: Real> Default for LegMotion<T> {
 }
 
 #[inline(always)]
-fn leg_motion<T: Real>(
+pub(crate) fn leg_motion<T: Real>(
     leg: &crate::Leg<T>,
     frame: &PoseFrame<T>,
     foot_world: &Vector3<T>,
 ) -> Result<LegMotion<T>, Error> {
-    let (p, v) = frame.foot_in_heel(leg.mount(), foot_world);
+    swing_motion(leg, frame, foot_world, &Vector3::zeros())
+}
+
+#[inline(always)]
+pub(crate) fn swing_motion<T: Real>(
+    leg: &crate::Leg<T>,
+    frame: &PoseFrame<T>,
+    foot_world: &Vector3<T>,
+    foot_velocity: &Vector3<T>,
+) -> Result<LegMotion<T>, Error> {
+    let (p, v) = frame.moving_foot_in_heel(leg.mount(), foot_world, foot_velocity);
     let sol = leg.solve(&p)?;
     let rates = leg.rates_at(&sol, &v)?;
     Ok(LegMotion {

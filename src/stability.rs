@@ -339,50 +339,124 @@ pub fn support_margin<T: Real, const N: usize>(
     used: &[bool; N],
     point: &Vector3<T>,
 ) -> Result<T, Error> {
-    let (u, v) = plane.basis();
-    let to2 = |x: &Vector3<T>| {
-        let d = x - plane.point;
-        Vector2::new(d.dot(&u), d.dot(&v))
-    };
-    let mut pts = [Vector2::zeros(); N];
-    let mut n = 0;
-    for (f, &on) in feet.iter().zip(used) {
-        if on {
-            pts[n] = to2(f);
-            n += 1;
+    Ok(SupportPolygon::new(plane, feet, used)?.margin(point))
+}
+
+/// The support polygon: the convex hull of the support feet projected on the support plane,
+/// built once so that each margin evaluation is a few multiplications per edge.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned")
+)]
+pub struct SupportPolygon<T: Real, const N: usize> {
+    plane: Plane<T>,
+    u: Vector3<T>,
+    v: Vector3<T>,
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    hull: [Vector2<T>; N],
+    len: usize,
+}
+
+impl<T: Real, const N: usize> SupportPolygon<T, N> {
+    /// The polygon of the feet with `used[i]`, projected on `plane`.
+    ///
+    /// # Errors
+    /// [`Error::TooFewSupportLegs`] for fewer than three used feet, [`Error::Degenerate`] when
+    /// their projections are collinear, [`Error::NonFinite`] for NaN feet.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Plane, SupportPolygon};
+    /// use nalgebra::Vector3;
+    /// let feet = [Vector3::new(-1.0, -1.0, 0.0), Vector3::new(1.0, -1.0, 0.0), Vector3::new(0.0, 1.0, 0.0)];
+    /// let poly = SupportPolygon::new(&Plane::horizontal(0.0), &feet, &[true; 3])?;
+    /// assert_eq!(poly.vertices().len(), 3);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn new(plane: &Plane<T>, feet: &[Vector3<T>; N], used: &[bool; N]) -> Result<Self, Error> {
+        let (u, v) = plane.basis();
+        let mut pts = [Vector2::zeros(); N];
+        let mut n = 0;
+        for (f, &on) in feet.iter().zip(used) {
+            if on {
+                if !all_finite(f) {
+                    return Err(Error::NonFinite {
+                        what: "support foot",
+                        leg: None,
+                    });
+                }
+                let d = f - plane.point;
+                pts[n] = Vector2::new(d.dot(&u), d.dot(&v));
+                n += 1;
+            }
+        }
+        if n < 3 {
+            return Err(Error::TooFewSupportLegs {
+                count: n,
+                required: 3,
+            });
+        }
+        let (hull, len) = convex_hull::<T, N>(&pts[..n]);
+        if len < 3 {
+            return Err(Error::Degenerate {
+                what: "support feet are collinear",
+            });
+        }
+        Ok(SupportPolygon {
+            plane: *plane,
+            u,
+            v,
+            hull,
+            len,
+        })
+    }
+
+    /// The plane the polygon lies in.
+    pub fn plane(&self) -> &Plane<T> {
+        &self.plane
+    }
+
+    /// The hull's vertices in plane coordinates, counter-clockwise.
+    pub fn vertices(&self) -> &[Vector2<T>] {
+        &self.hull[..self.len]
+    }
+
+    /// A world point in the plane's 2-D coordinates (after projecting it on the plane).
+    pub fn to_plane(&self, x: &Vector3<T>) -> Vector2<T> {
+        let d = x - self.plane.point;
+        Vector2::new(d.dot(&self.u), d.dot(&self.v))
+    }
+
+    /// The signed distance from `point` (projected on the plane) to the polygon's boundary:
+    /// positive inside, negative outside (m).
+    pub fn margin(&self, point: &Vector3<T>) -> T {
+        let p = self.to_plane(point);
+        let h = self.len;
+        let mut inside = true;
+        let mut min_line = T::max_value().unwrap_or(T::one() / T::default_epsilon());
+        let mut min_seg = min_line;
+        for i in 0..h {
+            let a = self.hull[i];
+            let b = self.hull[(i + 1) % h];
+            let e = b - a;
+            let len = e.norm();
+            // Counter-clockwise hull: the inside is to the left of every edge.
+            let d = (e.x * (p.y - a.y) - e.y * (p.x - a.x)) / len;
+            if d < T::zero() {
+                inside = false;
+            }
+            min_line = min_line.min(d);
+            let t = ((p - a).dot(&e) / (len * len)).clamp(T::zero(), T::one());
+            min_seg = min_seg.min((p - (a + e * t)).norm());
+        }
+        if inside {
+            min_line
+        } else {
+            -min_seg
         }
     }
-    if n < 3 {
-        return Err(Error::TooFewSupportLegs {
-            count: n,
-            required: 3,
-        });
-    }
-    let (hull, h) = convex_hull::<T, N>(&pts[..n]);
-    if h < 3 {
-        return Err(Error::Degenerate {
-            what: "support feet are collinear",
-        });
-    }
-    let p = to2(point);
-    let mut inside = true;
-    let mut min_line = T::max_value().unwrap_or(T::one() / T::default_epsilon());
-    let mut min_seg = min_line;
-    for i in 0..h {
-        let a = hull[i];
-        let b = hull[(i + 1) % h];
-        let e = b - a;
-        let len = e.norm();
-        // Counter-clockwise hull: the inside is to the left of every edge.
-        let d = (e.x * (p.y - a.y) - e.y * (p.x - a.x)) / len;
-        if d < T::zero() {
-            inside = false;
-        }
-        min_line = min_line.min(d);
-        let t = ((p - a).dot(&e) / (len * len)).clamp(T::zero(), T::one());
-        min_seg = min_seg.min((p - (a + e * t)).norm());
-    }
-    Ok(if inside { min_line } else { -min_seg })
 }
 
 /// The convex hull (counter-clockwise, no collinear points) of up to `N` points, by gift

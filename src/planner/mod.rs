@@ -1,0 +1,324 @@
+//! The posture planner: the paper's whole method (Sections 3-5, Algorithm 1), joining the
+//! kinematics, the profiles and the stability margin.
+//!
+//! 1. **Support-leg judgement** ([`roles`], Algorithm 1, MODEL §7) along the whole path, not only
+//!    at E_a. The path `E(s) = E_f + (E_a − E_f)·s` is the same for every profile, so this
+//!    depends on `s ∈ [0, 1]` alone.
+//! 2. **Follower footholds** ([`foothold`], MODEL §9) on the ground plane, reachable at E_a, and a
+//!    quintic or septic swing with lift.
+//! 3. **Period** ([`timing`], MODEL §6): a given one, the profile's own, or the shortest that keeps
+//!    every joint within its rate (and acceleration) limits, from the exact time-scaling rule.
+//! 4. **Validation** ([`PosturePlan`]) at dense instants: joint limits, rate limits and the
+//!    centre-of-pressure margin (MODEL §8) with its inertial term.
+
+use nalgebra::Vector3;
+
+use crate::attitude::Attitude;
+use crate::error::{f64_of, Error};
+use crate::profile::Profile;
+use crate::robot::{paper_prototype, Robot};
+use crate::scalar::{all_finite, c, is_finite, Real};
+use crate::stability::{MassProperties, Plane};
+
+pub mod foothold;
+mod plan;
+pub mod roles;
+pub mod timing;
+
+pub use plan::{FootState, PlanSample, PosturePlan, Samples, ValidationReport, LIMIT_SLACK};
+
+/// What a grounded or airborne leg does during the adjustment.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum LegRole {
+    /// Grounded and able to keep its foot fixed along the whole path (flag "1" of Algorithm 1).
+    Support,
+    /// Grounded, but it cannot keep its foot fixed: it steps to a new foothold during the
+    /// adjustment (flag "0").
+    Follower,
+    /// Not touching the ground: it holds its joints.
+    Air,
+}
+
+impl LegRole {
+    /// `support`, `follower` or `air`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            LegRole::Support => "support",
+            LegRole::Follower => "follower",
+            LegRole::Air => "air",
+        }
+    }
+}
+
+/// How the period of the adjustment is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum PeriodChoice<T> {
+    /// The profile's own duration (the paper's S-curve with A and T_a gives T = 1.98889 s). The
+    /// plan is refused if it breaks a limit.
+    Natural,
+    /// Exactly this period (s), by shape-preserving time scaling. Refused if it breaks a limit.
+    Fixed(T),
+    /// The shortest period that keeps every support and follower joint within its rate and
+    /// acceleration limits (MODEL §6), lengthened further if the dynamic stability margin needs
+    /// it.
+    Shortest,
+}
+
+/// Where the ground is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Ground<T: Real> {
+    /// The plane through the support feet (least squares for more than three).
+    Fitted,
+    /// A plane the caller knows (from a map or a terrain sensor).
+    Given(Plane<T>),
+}
+
+/// The shape of a follower foot's path between footholds (MODEL §9).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum SwingShape {
+    /// 10τ³ − 15τ⁴ + 6τ⁵ (Eq. 26 with its powers restored) with a 64τ³(1−τ)³ lift: zero velocity
+    /// and acceleration at both ends.
+    Quintic,
+    /// 35τ⁴ − 84τ⁵ + 70τ⁶ − 20τ⁷ with a 256τ⁴(1−τ)⁴ lift: zero jerk at both ends too.
+    Septic,
+}
+
+/// The planner's configuration, with named fields and a [`Default`] for the paper's robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlannerConfig<T: Real, const N: usize> {
+    /// The robot: the single source of geometry and limits.
+    pub robot: Robot<T, N>,
+    /// How the period is chosen.
+    pub period: PeriodChoice<T>,
+    /// The smallest stability margin allowed at any instant (m). Default 0.01 m.
+    pub stability_threshold: T,
+    /// Body and load mass, inertia and CoM offset.
+    pub mass: MassProperties<T>,
+    /// Gravity's magnitude (m/s²). Default 9.81.
+    pub gravity: T,
+    /// The ground plane.
+    pub ground: Ground<T>,
+    /// How high a follower foot lifts at mid-swing, along the ground normal (m). Default 0.03 m;
+    /// zero drags the foot as the paper does.
+    pub swing_height: T,
+    /// The follower foot's path shape.
+    pub swing_shape: SwingShape,
+    /// Samples of the path `s ∈ [0, 1]` and of normalised time for the judgement and the period
+    /// (refined between samples by golden-section search). Default 256.
+    pub path_samples: usize,
+    /// Instants at which the finished plan is validated (plus every profile knot). Default 2000.
+    pub validation_samples: usize,
+}
+
+impl<T: Real, const N: usize> PlannerConfig<T, N> {
+    /// The default configuration for a robot: the paper's S-curve (A = 8 s⁻³, T_a = 0.3 s) at
+    /// its natural period, a 1 cm stability threshold, the ground fitted through the support
+    /// feet, a 3 cm quintic swing and [`MassProperties::paper_default`].
+    ///
+    /// # Example
+    /// ```
+    /// let config = hexapose::PlannerConfig::new(hexapose::quadruped::<f64>());
+    /// assert_eq!(config.stability_threshold, 0.01);
+    /// ```
+    pub fn new(robot: Robot<T, N>) -> Self {
+        PlannerConfig {
+            robot,
+            period: PeriodChoice::Natural,
+            stability_threshold: c(0.01),
+            mass: MassProperties::paper_default(),
+            gravity: c(9.81),
+            ground: Ground::Fitted,
+            swing_height: c(0.03),
+            swing_shape: SwingShape::Quintic,
+            path_samples: 256,
+            validation_samples: 2000,
+        }
+    }
+
+    fn validate(&self) -> Result<(), Error> {
+        let bad = |name: &'static str, reason: &'static str, value: T| Error::InvalidParameter {
+            name,
+            reason,
+            value: f64_of(value),
+        };
+        if !is_finite(self.stability_threshold) {
+            return Err(bad(
+                "stability threshold",
+                "must be finite",
+                self.stability_threshold,
+            ));
+        }
+        if !is_finite(self.gravity) || self.gravity <= T::zero() {
+            return Err(bad("gravity", "must be positive and finite", self.gravity));
+        }
+        if !is_finite(self.swing_height) || self.swing_height < T::zero() {
+            return Err(bad(
+                "swing height",
+                "must be finite and not negative",
+                self.swing_height,
+            ));
+        }
+        if !(8..=1_000_000).contains(&self.path_samples) {
+            return Err(Error::InvalidParameter {
+                name: "path samples",
+                reason: "must be between 8 and 1e6",
+                value: self.path_samples as f64,
+            });
+        }
+        if !(8..=10_000_000).contains(&self.validation_samples) {
+            return Err(Error::InvalidParameter {
+                name: "validation samples",
+                reason: "must be between 8 and 1e7",
+                value: self.validation_samples as f64,
+            });
+        }
+        if let PeriodChoice::Fixed(p) = self.period {
+            if !is_finite(p) || p <= T::zero() {
+                return Err(bad("period", "must be positive and finite", p));
+            }
+        }
+        self.mass.validate()
+    }
+}
+
+impl<T: Real> Default for PlannerConfig<T, 6> {
+    /// [`PlannerConfig::new`] for [`paper_prototype`].
+    fn default() -> Self {
+        PlannerConfig::new(paper_prototype())
+    }
+}
+
+/// What to plan: the measured state and the target attitude.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlanRequest<T: Real, const N: usize> {
+    /// The measured joint angles of every leg (rad).
+    pub joints: [Vector3<T>; N],
+    /// Which legs touch the ground.
+    pub grounded: [bool; N],
+    /// The measured attitude E_f.
+    pub from: Attitude<T>,
+    /// The target attitude E_a.
+    pub to: Attitude<T>,
+}
+
+impl<T: Real, const N: usize> PlanRequest<T, N> {
+    fn validate(&self) -> Result<(), Error> {
+        self.from.check_finite("start attitude")?;
+        self.to.check_finite("target attitude")?;
+        for (i, q) in self.joints.iter().enumerate() {
+            if !all_finite(q) {
+                return Err(Error::NonFinite {
+                    what: "measured joint angles",
+                    leg: Some(i + 1),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real> PlanRequest<T, 6> {
+    /// The paper's Section 5 case: Table 3's angles for legs 1, 2, 3 and 6 on the ground, legs 4
+    /// and 5 in the air at (0°, 30°, −90°), from E_f = [0, 5, 0]° to E_a = [5, 18, 10]°.
+    ///
+    /// # Example
+    /// ```
+    /// let req = hexapose::PlanRequest::<f64, 6>::paper_section5();
+    /// assert_eq!(req.grounded, [true, true, true, false, false, true]);
+    /// ```
+    pub fn paper_section5() -> Self {
+        let deg = |v: [f64; 3]| Vector3::new(c(v[0].to_radians()), c(v[1].to_radians()), c(v[2].to_radians()));
+        PlanRequest {
+            joints: [
+                deg([19.4, -5.0, -54.2]),
+                deg([10.0, 20.0, -108.0]),
+                deg([0.0, 10.0, -100.0]),
+                deg(PAPER_AIR_POSE_DEG),
+                deg(PAPER_AIR_POSE_DEG),
+                deg([-10.0, 2.0, -92.0]),
+            ],
+            grounded: [true, true, true, false, false, true],
+            from: Attitude::from_degrees([0.0, 5.0, 0.0]),
+            to: Attitude::from_degrees([5.0, 18.0, 10.0]),
+        }
+    }
+}
+
+/// The pose (degrees) that [`PlanRequest::paper_section5`] gives legs 4 and 5, which the paper
+/// leaves in the air without saying how: femur raised 30°, knee at −90°.
+pub const PAPER_AIR_POSE_DEG: [f64; 3] = [0.0, 30.0, -90.0];
+
+/// The posture planner.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PosturePlanner<T: Real, const N: usize> {
+    config: PlannerConfig<T, N>,
+}
+
+/// The paper's hexapod planner.
+pub type HexapodPlanner<T> = PosturePlanner<T, 6>;
+
+impl<T: Real, const N: usize> PosturePlanner<T, N> {
+    /// A planner with a configuration; the configuration is checked when planning.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{PlanRequest, PlannerConfig, PosturePlanner, LegRole};
+    /// let planner = PosturePlanner::new(PlannerConfig::default());
+    /// let plan = planner.plan(&PlanRequest::<f64, 6>::paper_section5())?;
+    /// assert_eq!(plan.roles()[0], LegRole::Follower);
+    /// approx::assert_relative_eq!(plan.period(), 1.98889, epsilon = 1e-5);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn new(config: PlannerConfig<T, N>) -> Self {
+        PosturePlanner { config }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &PlannerConfig<T, N> {
+        &self.config
+    }
+
+    /// Plans with any profile: `profile` gives the shape of `s(t)`, and its own duration is the
+    /// natural period.
+    ///
+    /// # Errors
+    /// - [`Error::TooFewSupportLegs`] when fewer than three grounded legs can support the body
+    ///   along the whole path (this includes a target that no leg can reach);
+    /// - [`Error::NoFoothold`] when a follower has no reachable in-limit foothold or swing;
+    /// - [`Error::JointLimit`] (rate or acceleration) when a natural or fixed period is too
+    ///   short, naming the leg, the joint, the time and the value;
+    /// - [`Error::Unstable`] when the margin falls below the threshold at some instant;
+    /// - [`Error::JointLimit`] (angle) when a leg in the air holds an out-of-limit pose.
+    pub fn plan_with_profile<P: Profile<T> + Clone>(
+        &self,
+        request: &PlanRequest<T, N>,
+        profile: P,
+    ) -> Result<PosturePlan<T, N, P>, Error> {
+        self.config.validate()?;
+        request.validate()?;
+        let natural = profile.duration();
+        if !is_finite(natural) || natural <= T::zero() {
+            return Err(Error::InvalidParameter {
+                name: "profile duration",
+                reason: "must be positive and finite",
+                value: f64_of(natural),
+            });
+        }
+        plan::build(&self.config, request, profile)
+    }
+}
+
+impl<T: Real> HexapodPlanner<T> {
+    /// A planner for the paper's prototype with the default configuration.
+    pub fn paper() -> Self {
+        PosturePlanner::new(PlannerConfig::default())
+    }
+}

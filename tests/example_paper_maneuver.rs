@@ -1,0 +1,134 @@
+//! The `paper_maneuver` example's output contract (issue 4): the CSV format that other tools
+//! read, the table's key figures, and clean failures on bad arguments.
+//!
+//! `cargo test` builds the examples before it runs the tests, so the binary sits next to this
+//! test's own executable, in `target/<profile>/examples/`.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn example(name: &str) -> PathBuf {
+    let mut dir = std::env::current_exe().expect("test binary path");
+    dir.pop(); // the test binary
+    if dir.ends_with("deps") {
+        dir.pop();
+    }
+    let path = dir.join("examples").join(name);
+    assert!(path.exists(), "{} is not built; run through cargo test", path.display());
+    path
+}
+
+fn run(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(example("paper_maneuver"))
+        .args(args)
+        .output()
+        .expect("the example runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn csv_contract() {
+    let (ok, out, err) = run(&["--format", "csv"]);
+    assert!(ok, "{err}");
+    let mut comments = std::collections::HashMap::new();
+    let mut lines = out.lines().peekable();
+    while let Some(l) = lines.peek() {
+        let Some(rest) = l.strip_prefix("# ") else { break };
+        let (k, v) = rest.split_once(": ").expect("# key: value");
+        comments.insert(k.to_string(), v.to_string());
+        lines.next();
+    }
+    let period: f64 = comments["period_s"].parse().expect("number");
+    assert!((period - 1.988_888_889).abs() < 1e-6);
+    assert_eq!(comments["leg1"], "follower");
+    for l in ["leg2", "leg3", "leg6"] {
+        assert_eq!(comments[l], "support");
+    }
+    for l in ["leg4", "leg5"] {
+        assert_eq!(comments[l], "air");
+    }
+    let margin: f64 = comments["min_margin_m"].parse().expect("number");
+    assert!((0.0453..0.0464).contains(&margin), "{margin}");
+
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let mut want = vec!["t", "yaw", "pitch", "roll", "yaw_rate", "pitch_rate", "roll_rate"]
+        .into_iter()
+        .map(String::from)
+        .collect::<Vec<_>>();
+    for p in ["q", "dq"] {
+        for i in 1..=6 {
+            for j in 1..=3 {
+                want.push(format!("leg{i}_{p}{j}"));
+            }
+        }
+    }
+    assert_eq!(header, want);
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
+        .collect();
+    assert_eq!(rows.len(), 200); // t = 0, 0.01, ..., 1.98 and T
+    assert!(rows.iter().all(|r| r.len() == want.len()));
+    assert_eq!(rows[0][0], 0.0);
+    assert!((rows.last().expect("rows")[0] - period).abs() < 1e-6);
+    // At least 6 decimals, in degrees: leg 2's final angles are MODEL §7's.
+    let last = rows.last().expect("rows");
+    let col = |name: &str| want.iter().position(|w| w == name).expect("column");
+    assert!((last[col("leg2_q1")] - -6.155).abs() < 1e-3);
+    assert!((last[col("leg6_q3")] - -123.519).abs() < 1e-3);
+    assert!((last[col("pitch")] - 18.0).abs() < 1e-6);
+    assert!(out.lines().any(|l| l.contains('.') && l.split(',').nth(1).map_or(false, |x| x.split('.').nth(1).map_or(false, |d| d.len() >= 6))));
+}
+
+#[test]
+fn table_reports_the_key_figures() {
+    let (ok, out, err) = run(&[]);
+    assert!(ok, "{err}");
+    for needle in [
+        "leg 1: follower",
+        "leg 2: support",
+        "period T = 1.98889 s",
+        "foothold",
+        "V_e",
+        "stability margin: static 4.63 cm",
+    ] {
+        assert!(out.contains(needle), "missing {needle:?} in\n{out}");
+    }
+}
+
+#[test]
+fn other_methods_and_json_run() {
+    for m in ["jerk-limited", "trapezoidal", "linear"] {
+        let (ok, out, err) = run(&["--method", m, "--format", "csv", "--rate", "20"]);
+        assert!(ok, "{m}: {err}");
+        assert!(out.contains("# period_s: 1.98888"), "{m}: same period as the paper's");
+    }
+    let (ok, out, err) = run(&["--format", "json", "--rate", "5"]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("valid JSON");
+    assert_eq!(v["roles"][0], "follower");
+}
+
+#[test]
+fn bad_arguments_fail_cleanly() {
+    for args in [
+        &["--to", "1,2"][..],
+        &["--to", "nan,0,0"],
+        &["--period", "-1"],
+        &["--method", "teleport"],
+        &["--leg", "9=0,0,0"],
+        &["--grounded", "1,2,x"],
+        &["--to", "0,85,0"],
+        &["--frobnicate"],
+    ] {
+        let (ok, out, err) = run(args);
+        assert!(!ok, "{args:?} should fail");
+        assert!(out.is_empty(), "{args:?} printed {out}");
+        assert_eq!(err.lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("error: "), "{err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

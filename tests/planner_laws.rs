@@ -1,0 +1,109 @@
+//! Dense checks of planned maneuvers (issue 4): on random reachable maneuvers, every sample at
+//! 10× the output rate keeps every joint inside its limits and under its rate limit, and the
+//! stability margin above the threshold.
+
+use hexapose::{
+    corner_hexapod, paper_prototype, Attitude, Error, Hexapod, LegRole, PeriodChoice,
+    PlanRequest, PlannerConfig, PosturePlanner,
+};
+use nalgebra::Vector3;
+use proptest::prelude::*;
+
+const OUTPUT_RATE_HZ: f64 = 100.0;
+
+fn check_dense(robot: Hexapod<f64>, req: PlanRequest<f64, 6>, period: PeriodChoice<f64>) -> Result<(), TestCaseError> {
+    let config = PlannerConfig { period, ..PlannerConfig::new(robot) };
+    let plan = match PosturePlanner::new(config).plan(&req) {
+        Ok(p) => p,
+        // A refusal is a legitimate answer for a random maneuver; it must be a typed one.
+        Err(Error::TooFewSupportLegs { .. } | Error::Unstable { .. } | Error::NoFoothold { .. }) => return Ok(()),
+        Err(e) => return Err(TestCaseError::fail(format!("unexpected refusal {e}"))),
+    };
+    let n = (plan.period() * OUTPUT_RATE_HZ * 10.0).ceil() as usize;
+    for k in 0..=n {
+        let t = plan.period() * k as f64 / n as f64;
+        let s = plan.sample(t).map_err(|e| TestCaseError::fail(format!("t = {t}: {e}")))?;
+        prop_assert!(s.margin >= config.stability_threshold, "margin {} at {t}", s.margin);
+        for (i, leg) in robot.legs().iter().enumerate() {
+            let m = s.legs[i];
+            prop_assert!(leg.limit_clearance(&m.joints) >= 0.0, "leg {} out of limits at {t}", i + 1);
+            if plan.roles()[i] == LegRole::Air {
+                continue;
+            }
+            let lim = leg.limits();
+            for (j, v) in [lim.coxa.max_rate, lim.femur.max_rate, lim.tibia.max_rate].iter().enumerate() {
+                prop_assert!(
+                    m.rates[j].abs() <= v * (1.0 + 1e-6),
+                    "leg {} joint {j}: rate {} over {v} at {t}", i + 1, m.rates[j]
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+fn stance_request(q: Vector3<f64>, from: [f64; 3], to: [f64; 3], grounded: [bool; 6]) -> PlanRequest<f64, 6> {
+    PlanRequest {
+        joints: [q; 6],
+        grounded,
+        from: Attitude::from_degrees(from),
+        to: Attitude::from_degrees(to),
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(
+        std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).map(|n: u32| n / 20).unwrap_or(24).max(8)
+    ))]
+
+    #[test]
+    fn paper_robot_random_maneuvers_stay_within_limits(
+        from in proptest::array::uniform3(-6.0f64..6.0),
+        to in proptest::array::uniform3(-15.0f64..15.0),
+        femur in 0.2f64..0.5,
+        knee in -1.9f64..-1.4,
+        drop_leg in 0usize..7,
+    ) {
+        let mut grounded = [true; 6];
+        if drop_leg < 6 { grounded[drop_leg] = false; }
+        let req = stance_request(Vector3::new(0.0, femur, knee), from, to, grounded);
+        check_dense(paper_prototype(), req, PeriodChoice::Shortest)?;
+    }
+
+    #[test]
+    fn corner_robot_random_maneuvers_stay_within_limits(
+        to in proptest::array::uniform3(-12.0f64..12.0),
+        period in 0.8f64..3.0,
+    ) {
+        let req = stance_request(Vector3::new(0.0, 0.3, -1.6), [0.0; 3], to, [true; 6]);
+        check_dense(corner_hexapod(), req, PeriodChoice::Shortest)?;
+        check_dense(corner_hexapod(), req, PeriodChoice::Fixed(period))?;
+    }
+}
+
+#[test]
+fn acceleration_limits_set_the_period_when_they_bind() {
+    let mut specs = paper_prototype::<f64>().specs();
+    for s in &mut specs {
+        for l in [&mut s.limits.coxa, &mut s.limits.femur, &mut s.limits.tibia] {
+            l.max_acceleration = Some(0.5);
+        }
+    }
+    let robot = hexapose::Robot::new(specs).expect("valid");
+    let config = PlannerConfig { period: PeriodChoice::Shortest, ..PlannerConfig::new(robot) };
+    let plan = PosturePlanner::new(config).plan(&PlanRequest::paper_section5()).expect("plans");
+    // Measure the joint accelerations by differencing the sampled rates at 10 kHz.
+    let h = 1e-4;
+    let mut worst: f64 = 0.0;
+    let mut t = h;
+    while t < plan.period() - h {
+        let (a, b) = (plan.sample(t - h).expect("s"), plan.sample(t + h).expect("s"));
+        for i in [0usize, 1, 2, 5] {
+            let acc = (b.legs[i].rates - a.legs[i].rates) / (2.0 * h);
+            worst = worst.max(acc.amax() / 0.5);
+        }
+        t += h;
+    }
+    assert!(worst <= 1.0 + 1e-3, "acceleration ratio {worst}");
+    assert!(worst > 0.95, "the acceleration limit should bind: {worst}");
+}

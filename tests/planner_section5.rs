@@ -1,0 +1,266 @@
+//! The paper's Section 5 case through the whole planner (MODEL §6-§9), as a regression test.
+
+use approx::assert_relative_eq;
+use hexapose::{
+    Attitude, Error, Ground, HexapodPlanner, Joint, LegRole, LimitKind, PeriodChoice, Plane,
+    PlanRequest, PlannerConfig, PosturePlanner, PAPER_TABLE2_RATE_LIMITS_DEG_S,
+};
+use nalgebra::Vector3;
+
+fn paper_plan() -> hexapose::PosturePlan<f64, 6, hexapose::profile::AnyProfile<f64>> {
+    HexapodPlanner::paper()
+        .plan(&PlanRequest::paper_section5())
+        .expect("the paper's case plans")
+}
+
+#[test]
+fn roles_period_and_final_angles() {
+    let plan = paper_plan();
+    assert_eq!(
+        *plan.roles(),
+        [
+            LegRole::Follower,
+            LegRole::Support,
+            LegRole::Support,
+            LegRole::Air,
+            LegRole::Air,
+            LegRole::Support
+        ]
+    );
+    assert_relative_eq!(plan.period(), 1.988_888_888_888_889, epsilon = 1e-9);
+    let end = plan.sample(plan.period()).expect("end sample");
+    let want = [
+        (1, [-6.155, 23.510, -97.645]),
+        (2, [-7.945, -11.258, -88.897]),
+        (5, [-24.474, 52.410, -123.519]),
+    ];
+    for (i, w) in want {
+        assert_relative_eq!(
+            end.legs[i].joints.map(f64::to_degrees),
+            Vector3::from(w),
+            epsilon = 1e-3
+        );
+        // At rest at both ends.
+        assert!(end.legs[i].rates.norm() < 1e-9);
+    }
+    let e = end.attitude.to_degrees();
+    assert_relative_eq!(e[0], 5.0, epsilon = 1e-9);
+    assert_relative_eq!(e[1], 18.0, epsilon = 1e-9);
+    assert_relative_eq!(e[2], 10.0, epsilon = 1e-9);
+}
+
+#[test]
+fn peak_joint_rates_are_the_model_table() {
+    // MODEL §6: at T = 1.98889 s the model's peaks (°/s); they exceed Table 2's V_e.
+    let plan = paper_plan();
+    let table = [
+        (1, [12.6, 4.4, 7.7]),
+        (2, [6.5, 15.6, 8.3]),
+        (5, [11.4, 38.9, 24.3]),
+    ];
+    for (i, row) in table {
+        for j in 0..3 {
+            let got = plan.report().peak_rates[i][j].to_degrees();
+            assert!((got - row[j]).abs() < 0.06, "leg {} joint {j}: {got}", i + 1);
+        }
+    }
+    let leg6_hip = plan.report().peak_rates[5][1].to_degrees();
+    assert!(leg6_hip > PAPER_TABLE2_RATE_LIMITS_DEG_S[1]);
+    // The second figure: what V_e would allow is several times longer than 1.98 s.
+    let ve = PAPER_TABLE2_RATE_LIMITS_DEG_S.map(f64::to_radians);
+    assert!(plan.shortest_period_with_rate_limits(ve) > 3.0 * plan.period());
+}
+
+#[test]
+fn stability_margin_is_4_63_cm_and_holds_within_1_mm() {
+    let plan = paper_plan();
+    let r = plan.report();
+    assert_relative_eq!(r.static_margin * 100.0, 4.63, epsilon = 0.005);
+    assert!(r.min_margin <= r.static_margin + 1e-12);
+    assert!(r.static_margin - r.min_margin < 1e-3, "{r:?}");
+}
+
+#[test]
+fn follower_foothold_is_on_the_ground_reachable_and_in_limits() {
+    let plan = paper_plan();
+    let foothold = plan.footholds()[0].expect("leg 1 is a follower");
+    assert!(plan.ground().height_of(&foothold).abs() < 1e-12);
+    let robot = plan.robot();
+    let (_, to) = plan.attitudes();
+    let q = robot.legs()[0]
+        .inverse(&(to.matrix().transpose() * foothold - robot.legs()[0].mount()))
+        .expect("reachable at E_a");
+    assert!(robot.legs()[0].limit_clearance(&q) > 0.0);
+    // The whole swing stays inside the limits, checked at 10 kHz.
+    let n = (plan.period() * 10_000.0) as usize;
+    for k in 0..=n {
+        let t = plan.period() * k as f64 / n as f64;
+        let s = plan.sample(t).expect("every instant maps");
+        assert!(robot.legs()[0].limit_clearance(&s.legs[0].joints) >= 0.0);
+    }
+    // It starts on the measured foot and lands on the foothold, at rest at both ends.
+    let f0 = plan.follower_foot(0, 0.0).expect("follower");
+    let f1 = plan.follower_foot(0, plan.period()).expect("follower");
+    assert_relative_eq!(f0.position, plan.stance().feet[0], epsilon = 1e-15);
+    assert_relative_eq!(f1.position, foothold, epsilon = 1e-15);
+    assert_eq!(f0.velocity, Vector3::zeros());
+    assert_eq!(f1.acceleration, Vector3::zeros());
+}
+
+#[test]
+fn the_shortest_period_is_tight() {
+    let config = PlannerConfig {
+        period: PeriodChoice::Shortest,
+        ..PlannerConfig::default()
+    };
+    let req = PlanRequest::paper_section5();
+    let plan = PosturePlanner::new(config).plan(&req).expect("plans");
+    let t_min = plan.period();
+    assert_relative_eq!(t_min, plan.report().shortest_period, epsilon = 1e-12);
+    // Some joint runs at its limit (within the 1 ppm rounding).
+    let r = plan.report();
+    let worst = (0..6)
+        .flat_map(|i| (0..3).map(move |j| (i, j)))
+        .map(|(i, j)| r.peak_rates[i][j] / r.rate_limits[i][j])
+        .fold(0.0, f64::max);
+    assert!(worst > 0.9999 && worst <= 1.0 + 1e-6, "{worst}");
+    // 1% shorter breaks a rate limit, and the refusal says where and when.
+    let tight = PlannerConfig {
+        period: PeriodChoice::Fixed(0.99 * t_min),
+        ..PlannerConfig::default()
+    };
+    match PosturePlanner::new(tight).plan(&req) {
+        Err(Error::JointLimit {
+            leg: Some(_),
+            kind: LimitKind::Rate,
+            value,
+            bound,
+            time: Some(t),
+            ..
+        }) => {
+            assert!(value > bound);
+            assert!((0.0..=0.99 * t_min).contains(&t));
+        }
+        other => panic!("expected a rate refusal, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_fixed_profile_faster_than_the_servos_is_refused() {
+    let mut robot = hexapose::paper_prototype::<f64>();
+    let mut specs = robot.specs();
+    for s in &mut specs {
+        s.limits.femur.max_rate = 10f64.to_radians();
+    }
+    robot = hexapose::Robot::new(specs).expect("valid");
+    let config = PlannerConfig::new(robot);
+    match PosturePlanner::new(config).plan(&PlanRequest::paper_section5()) {
+        Err(Error::JointLimit {
+            joint: Joint::Femur,
+            kind: LimitKind::Rate,
+            ..
+        }) => {}
+        other => panic!("expected a femur rate refusal, got {other:?}"),
+    }
+}
+
+#[test]
+fn refusals_are_typed() {
+    let req = PlanRequest::<f64, 6>::paper_section5();
+    let planner = HexapodPlanner::paper();
+    // Fewer than three support legs.
+    let mut r = req;
+    r.grounded = [true, true, true, false, false, false];
+    assert!(matches!(
+        planner.plan(&r),
+        Err(Error::TooFewSupportLegs { count: 2, required: 3 })
+    ));
+    // A target no leg can follow.
+    let mut r = req;
+    r.to = Attitude::from_degrees([0.0, 80.0, 0.0]);
+    assert!(matches!(planner.plan(&r), Err(Error::TooFewSupportLegs { .. })));
+    // The margin below the threshold.
+    let strict = PlannerConfig {
+        stability_threshold: 0.05,
+        ..PlannerConfig::default()
+    };
+    assert!(matches!(
+        PosturePlanner::new(strict).plan(&req),
+        Err(Error::Unstable { threshold, .. }) if threshold == 0.05
+    ));
+    // No reachable foothold: the given ground is far below the robot.
+    let deep = PlannerConfig {
+        ground: Ground::Given(Plane::horizontal(-0.5)),
+        ..PlannerConfig::default()
+    };
+    assert!(matches!(
+        PosturePlanner::new(deep).plan(&req),
+        Err(Error::NoFoothold { leg: 1 })
+    ));
+    // Non-finite input.
+    let mut r = req;
+    r.joints[2].y = f64::NAN;
+    assert!(matches!(
+        planner.plan(&r),
+        Err(Error::NonFinite { leg: Some(3), .. })
+    ));
+    let mut r = req;
+    r.to.roll = f64::INFINITY;
+    assert!(matches!(planner.plan(&r), Err(Error::NonFinite { .. })));
+    // A leg in the air holding an out-of-limit pose.
+    let mut r = req;
+    r.joints[3].z = 0.5;
+    assert!(matches!(
+        planner.plan(&r),
+        Err(Error::JointLimit { leg: Some(4), joint: Joint::Tibia, .. })
+    ));
+    // Invalid configuration values.
+    for bad in [
+        PlannerConfig {
+            gravity: 0.0,
+            ..PlannerConfig::default()
+        },
+        PlannerConfig {
+            swing_height: f64::NAN,
+            ..PlannerConfig::default()
+        },
+        PlannerConfig {
+            period: PeriodChoice::Fixed(-1.0),
+            ..PlannerConfig::default()
+        },
+        PlannerConfig {
+            path_samples: 2,
+            ..PlannerConfig::default()
+        },
+    ] {
+        assert!(matches!(
+            PosturePlanner::new(bad).plan(&req),
+            Err(Error::InvalidParameter { .. })
+        ));
+    }
+}
+
+#[test]
+fn sampling_is_clamped_and_nan_is_refused() {
+    let plan = paper_plan();
+    let before = plan.sample(-1.0).expect("clamped");
+    let start = plan.sample(0.0).expect("start");
+    assert_eq!(before, start);
+    assert!(plan.sample(f64::NAN).is_err());
+    // The iterator runs from 0 to T inclusive.
+    let times: Vec<f64> = plan.samples(10.0).map(|s| s.expect("valid").time).collect();
+    assert_eq!(times.first(), Some(&0.0));
+    assert_eq!(times.last(), Some(&plan.period()));
+    assert_eq!(times.len(), 21);
+}
+
+#[cfg(feature = "serde")]
+#[test]
+fn the_plan_serialises() {
+    let plan = paper_plan();
+    let json = serde_json::to_string(&plan).expect("serialise");
+    let back: hexapose::PosturePlan<f64, 6, hexapose::profile::AnyProfile<f64>> =
+        serde_json::from_str(&json).expect("deserialise");
+    assert_eq!(back.period(), plan.period());
+    assert_eq!(back.sample(1.0).expect("s"), plan.sample(1.0).expect("s"));
+}
