@@ -76,19 +76,23 @@ mod attitude;
 mod error;
 pub mod kinematics;
 mod mapping;
-mod robot;
 pub mod profile;
+mod robot;
 mod scalar;
 
 pub use attitude::Attitude;
 pub use error::{DriverFault, Error, Joint, LimitKind};
 pub use kinematics::LegSolution;
 pub use mapping::{BodyPose, BodyRates, LegMotion, Stance};
+pub use profile::{
+    shortest_period, AnyProfile, AttitudeSample, AttitudeTrajectory, JerkLimited, JerkLimits,
+    Knots, Linear, PaperSCurve, PeakAtReference, Profile, ProfileSample, Quintic, Scaled, Septic,
+    Trapezoidal,
+};
 pub use robot::{
     corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
     LinkLengths, Robot, Side, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
 };
-pub use profile::{Knots, Profile, ProfileSample};
 pub use scalar::Real;
 
 #[cfg(doctest)]

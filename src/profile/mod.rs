@@ -4,7 +4,27 @@
 //! space (MODEL §7); a profile only decides the time law `s(t)`. Profiles know nothing of
 //! robots.
 
+use crate::error::Error;
 use crate::scalar::Real;
+
+mod any;
+mod baselines;
+mod common;
+mod jerk_limited;
+mod paper_scurve;
+mod period;
+mod polynomial;
+mod scaled;
+mod trajectory;
+
+pub use any::AnyProfile;
+pub use baselines::{Linear, Trapezoidal};
+pub use jerk_limited::{JerkLimited, JerkLimits};
+pub use paper_scurve::PaperSCurve;
+pub use period::{shortest_period, PeakAtReference};
+pub use polynomial::{Quintic, Septic};
+pub use scaled::Scaled;
+pub use trajectory::{AttitudeSample, AttitudeTrajectory};
 
 /// One sample of a normalised profile: position and its first three time derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,4 +84,15 @@ pub trait Profile<T: Real> {
 
     /// The segment boundaries, including 0 and T.
     fn knots(&self) -> Knots<T>;
+
+    /// This profile stretched to last `period` (s), keeping its shape: see [`Scaled`].
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when `period` is not finite and positive.
+    fn scaled_to(self, period: T) -> Result<Scaled<T, Self>, Error>
+    where
+        Self: Sized,
+    {
+        Scaled::new(self, period)
+    }
 }

@@ -1,0 +1,67 @@
+//! Small helpers shared by the profile files: parameter checks and rest states.
+
+use crate::error::{f64_of, Error};
+use crate::scalar::{c, Real};
+
+use super::ProfileSample;
+
+/// The rest state at `position`: every derivative zero.
+#[inline]
+pub(crate) fn rest<T: Real>(position: T) -> ProfileSample<T> {
+    ProfileSample {
+        position,
+        velocity: T::zero(),
+        acceleration: T::zero(),
+        jerk: T::zero(),
+    }
+}
+
+/// +∞ in `T` (the peak jerk of a profile whose acceleration jumps).
+#[inline]
+pub(crate) fn infinity<T: Real>() -> T {
+    c(f64::INFINITY)
+}
+
+/// `Ok(x)` when `x` is finite and `> 0`, a typed [`Error::InvalidParameter`] otherwise.
+pub(crate) fn positive<T: Real>(name: &'static str, x: T) -> Result<T, Error> {
+    if !x.is_finite() {
+        Err(Error::InvalidParameter {
+            name,
+            reason: "must be finite",
+            value: f64_of(x),
+        })
+    } else if x <= T::zero() {
+        Err(Error::InvalidParameter {
+            name,
+            reason: "must be positive",
+            value: f64_of(x),
+        })
+    } else {
+        Ok(x)
+    }
+}
+
+/// Where a time `t` falls relative to a profile of duration `period`.
+pub(crate) enum Phase<T> {
+    /// Before the start, or NaN: the start rest state applies.
+    Before,
+    /// Inside `[0, period)`.
+    Inside(T),
+    /// At or after the end: the end rest state applies.
+    After,
+}
+
+/// Classifies `t` against `[0, period)`. NaN counts as [`Phase::Before`], so sampling at NaN
+/// returns the start rest state.
+#[inline]
+pub(crate) fn phase<T: Real>(t: T, period: T) -> Phase<T> {
+    // `!(t >= 0)` is true for NaN as well as for negative times.
+    #[allow(clippy::neg_cmp_op_on_partial_ord)]
+    if !(t >= T::zero()) {
+        Phase::Before
+    } else if t >= period {
+        Phase::After
+    } else {
+        Phase::Inside(t)
+    }
+}
