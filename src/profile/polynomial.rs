@@ -32,6 +32,18 @@ macro_rules! period_serde {
     };
 }
 
+/// `poly(x)` for x ≤ 1/2 and `1 − poly(1 − x)` above: both polynomials satisfy
+/// s(τ) + s(1 − τ) = 1, and the mirrored form avoids the cancellation of large coefficients
+/// near τ = 1 (which costs several ulps in `f32`).
+#[inline]
+fn odd_about_half<T: Real>(x: T, poly: impl Fn(T) -> T) -> T {
+    if x <= c(0.5) {
+        poly(x)
+    } else {
+        T::one() - poly(T::one() - x)
+    }
+}
+
 /// The quintic s = 10τ³ − 15τ⁴ + 6τ⁵ with τ = t/T (Eq. 25-26, MODEL §9).
 ///
 /// It is the fifth-order polynomial of Eq. 25 with s, s' and s'' zero at t = 0 and 1, 0, 0 at
@@ -103,8 +115,10 @@ impl<T: Real> Profile<T> for Quintic<T> {
         let y = T::one() - x;
         let k = |v: f64| c::<T>(v);
         ProfileSample {
-            // 10τ³ − 15τ⁴ + 6τ⁵ = τ³·(10 − 15τ + 6τ²)
-            position: x * x * x * (k(10.0) + x * (k(-15.0) + k(6.0) * x)),
+            position: odd_about_half(x, |x| {
+                // 10τ³ − 15τ⁴ + 6τ⁵ = τ³·(10 − 15τ + 6τ²)
+                x * x * x * (k(10.0) + x * (k(-15.0) + k(6.0) * x))
+            }),
             velocity: k(30.0) * x * x * y * y / tt,
             acceleration: k(60.0) * x * y * (y - x) / (tt * tt),
             jerk: k(60.0) * (T::one() - k(6.0) * x * y) / (tt * tt * tt),
@@ -200,8 +214,10 @@ impl<T: Real> Profile<T> for Septic<T> {
         let k = |v: f64| c::<T>(v);
         let u = x * y;
         ProfileSample {
-            // τ⁴·(35 − 84τ + 70τ² − 20τ³)
-            position: x * x * x * x * (k(35.0) + x * (k(-84.0) + x * (k(70.0) + k(-20.0) * x))),
+            position: odd_about_half(x, |x| {
+                // τ⁴·(35 − 84τ + 70τ² − 20τ³)
+                x * x * x * x * (k(35.0) + x * (k(-84.0) + x * (k(70.0) + k(-20.0) * x)))
+            }),
             velocity: k(140.0) * u * u * u / tt,
             acceleration: k(420.0) * u * u * (y - x) / (tt * tt),
             jerk: k(840.0) * u * (T::one() - k(5.0) * u) / (tt * tt * tt),

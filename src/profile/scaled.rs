@@ -153,18 +153,26 @@ impl<T: Real, P: Profile<T>> Profile<T> for Scaled<T, P> {
         self.inner.peak_jerk() * self.rate * self.rate * self.rate
     }
 
-    /// The inner knots times T′/T0 (the last one exactly T′).
+    /// The inner knots times T′/T0 (the last one exactly T′; knots that rounding merges count
+    /// once).
     fn knots(&self) -> Knots<T> {
         let inner = self.inner.knots();
         let src = inner.as_slice();
         let mut out = [T::zero(); 8];
-        for (o, &t) in out.iter_mut().zip(src) {
-            *o = t / self.rate;
+        let mut n = 0;
+        for (i, &t) in src.iter().enumerate() {
+            // The last knot is exactly T′; none passes it.
+            let t = if i + 1 == src.len() {
+                self.period
+            } else {
+                (t / self.rate).min(self.period)
+            };
+            if n == 0 || t > out[n - 1] {
+                out[n] = t;
+                n += 1;
+            }
         }
-        if let Some(last) = out[..src.len()].last_mut() {
-            *last = self.period;
-        }
-        Knots::from_slice(&out[..src.len()])
+        Knots::from_slice(&out[..n])
     }
 }
 
