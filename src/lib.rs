@@ -92,7 +92,11 @@ pub use planner::{
     FootState, Ground, HexapodPlanner, LegRole, PeriodChoice, PlanRequest, PlanSample,
     PlannerConfig, PosturePlan, PosturePlanner, Samples, SwingShape, ValidationReport,
 };
-pub use profile::{Knots, Profile, ProfileSample};
+pub use profile::{
+    shortest_period, AnyProfile, AttitudeSample, AttitudeTrajectory, JerkLimited, JerkLimits,
+    Knots, Linear, PaperSCurve, PeakAtReference, Profile, ProfileSample, Quintic, Scaled, Septic,
+    Trapezoidal,
+};
 pub use robot::{
     corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
     LinkLengths, Robot, Side, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
