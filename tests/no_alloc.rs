@@ -1,0 +1,175 @@
+//! The sampling paths allocate nothing: [`Robot::map_pose`], [`Robot::joints_at`],
+//! [`Leg::inverse`], [`Leg::jacobian`] and [`Leg::joint_rates`] are called many times under a
+//! counting global allocator, in `f64` and `f32`, and the count must not move.
+//!
+//! The allocator counts only on a thread that has armed it (a thread-local flag), so the test
+//! harness's own allocations on other threads (output capture, result reporting) are not counted.
+//! A lock keeps the tests of this file from measuring at the same time, and a sanity test checks
+//! that an allocation made while armed is seen.
+
+// `GlobalAlloc` needs an `unsafe impl`; the library itself keeps `#![forbid(unsafe_code)]`.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use hexapose::{paper_prototype, Attitude, BodyPose, BodyRates, LegMotion, Real, Stance};
+use nalgebra::Vector3;
+
+/// `System`, counting every allocation (alloc, alloc_zeroed, realloc) made on an armed thread.
+struct Counting;
+
+/// Allocations made on armed threads since the start of the process.
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// Whether allocations on this thread are counted. `const`-initialised with no destructor,
+    /// so reading it never allocates and works during thread teardown.
+    static ARMED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Serialises the measured sections of the tests in this file.
+static MEASURING: Mutex<()> = Mutex::new(());
+
+fn note_allocation() {
+    if ARMED.try_with(Cell::get).unwrap_or(false) {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+    }
+}
+
+// SAFETY: every method forwards to `System` with the caller's arguments unchanged; counting
+// touches only an atomic and a const thread-local, neither of which allocates.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note_allocation();
+        // SAFETY: the caller upholds `GlobalAlloc::alloc`'s contract, which `System` shares.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note_allocation();
+        // SAFETY: as for `alloc`.
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note_allocation();
+        // SAFETY: `ptr` and `layout` come from this allocator, that is from `System`.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` and `layout` come from this allocator, that is from `System`.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Runs `f` on the current thread with counting armed; returns its result and the number of
+/// allocations it made.
+fn allocations_in<R>(f: impl FnOnce() -> R) -> (R, usize) {
+    let _guard = MEASURING.lock().unwrap_or_else(|e| e.into_inner());
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    ARMED.with(|a| a.set(true));
+    let out = f();
+    ARMED.with(|a| a.set(false));
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    (out, after - before)
+}
+
+const CALLS: usize = 20_000;
+
+/// A small attitude and its rates that vary with `k`, inside the legs' reach.
+fn pose_at<T: Real>(k: usize) -> (BodyPose<T>, BodyRates<T>) {
+    let t = (k % 1000) as f64 / 1000.0;
+    let c = |x: f64| nalgebra::convert::<f64, T>(x);
+    let pose = BodyPose {
+        position: Vector3::new(c(0.0), c(0.005 * t), c(-0.004 * t)),
+        attitude: Attitude::new(c(0.08 * t), c(0.10 * t - 0.03), c(-0.06 * t)),
+    };
+    let rates = BodyRates {
+        velocity: Vector3::new(c(0.0), c(0.01), c(-0.008)),
+        attitude_rates: Attitude::new(c(0.16), c(0.2), c(-0.12)),
+    };
+    (pose, rates)
+}
+
+/// Joint angles inside the paper's limits, away from the straight knee, varying with `k`.
+fn joints_at_k<T: Real>(k: usize) -> Vector3<T> {
+    let t = (k % 997) as f64 / 997.0;
+    Vector3::new(-0.4 + 0.8 * t, -0.3 + 0.9 * t, -2.2 + 1.4 * t).map(nalgebra::convert::<f64, T>)
+}
+
+/// Whole-robot calls; returns how many succeeded.
+fn robot_calls<T: Real>() -> usize {
+    let robot = paper_prototype::<T>();
+    let q = Vector3::new(0.0, 0.2, -1.6).map(nalgebra::convert::<f64, T>);
+    let stance = Stance::measure(&robot, &[q; 6], [true; 6], &BodyPose::default())
+        .expect("finite standing pose");
+    let mut out = [LegMotion::<T>::default(); 6];
+    let (ok, allocations) = allocations_in(|| {
+        let mut ok = 0;
+        for k in 0..CALLS {
+            let (pose, rates) = pose_at::<T>(k);
+            let (pose, rates) = (black_box(pose), black_box(rates));
+            ok += usize::from(robot.map_pose(&stance, &pose, &rates, &mut out).is_ok());
+            black_box(&out);
+            ok += usize::from(black_box(robot.joints_at(&stance, &pose)).is_ok());
+        }
+        ok
+    });
+    assert_eq!(allocations, 0, "the whole-robot mapping allocated");
+    ok
+}
+
+/// One-leg calls on every leg; returns how many succeeded.
+fn leg_calls<T: Real>() -> usize {
+    let robot = paper_prototype::<T>();
+    let v = Vector3::new(0.01, -0.02, 0.015).map(nalgebra::convert::<f64, T>);
+    let (ok, allocations) = allocations_in(|| {
+        let mut ok = 0;
+        for k in 0..CALLS {
+            for leg in robot.legs() {
+                let q = black_box(joints_at_k::<T>(k));
+                let p = black_box(leg.forward(&q));
+                ok += usize::from(black_box(leg.inverse(&p)).is_ok());
+                black_box(leg.jacobian(&q));
+                ok += usize::from(black_box(leg.joint_rates(&q, &v)).is_ok());
+            }
+        }
+        ok
+    });
+    assert_eq!(allocations, 0, "the one-leg kinematics allocated");
+    ok
+}
+
+#[test]
+fn the_counter_sees_an_allocation() {
+    let (_, allocations) = allocations_in(|| black_box(Vec::<u8>::with_capacity(16)));
+    assert_eq!(allocations, 1);
+}
+
+#[test]
+fn whole_robot_mapping_allocates_nothing_f64() {
+    assert_eq!(robot_calls::<f64>(), 2 * CALLS);
+}
+
+#[test]
+fn whole_robot_mapping_allocates_nothing_f32() {
+    assert_eq!(robot_calls::<f32>(), 2 * CALLS);
+}
+
+#[test]
+fn leg_kinematics_allocates_nothing_f64() {
+    assert_eq!(leg_calls::<f64>(), 6 * 2 * CALLS);
+}
+
+#[test]
+fn leg_kinematics_allocates_nothing_f32() {
+    assert_eq!(leg_calls::<f32>(), 6 * 2 * CALLS);
+}
