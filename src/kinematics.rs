@@ -192,6 +192,7 @@ impl<T: Real> Leg<T> {
         }
     }
 
+    #[inline]
     fn solve_family(
         &self,
         family: Family,
@@ -270,6 +271,7 @@ impl<T: Real> Leg<T> {
     ///     other => panic!("{other:?}"),
     /// }
     /// ```
+    #[inline]
     pub fn check_limits(&self, q: &Vector3<T>) -> Result<Vector3<T>, Error> {
         let mut out = *q;
         for joint in Joint::ALL {
