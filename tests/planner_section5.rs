@@ -109,7 +109,7 @@ fn follower_foothold_is_on_the_ground_reachable_and_in_limits() {
 
 #[test]
 fn the_shortest_period_is_tight() {
-    let config = PlannerConfig {
+    let config = PlannerConfig::<f64, 6> {
         period: PeriodChoice::Shortest,
         ..PlannerConfig::default()
     };

@@ -15,16 +15,18 @@ use nalgebra::Vector3;
 
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error};
-use crate::profile::Profile;
+use crate::profile::{AnyProfile, Profile};
 use crate::robot::{paper_prototype, Robot};
 use crate::scalar::{all_finite, c, is_finite, Real};
 use crate::stability::{MassProperties, Plane};
 
 pub mod foothold;
+mod method;
 mod plan;
 pub mod roles;
 pub mod timing;
 
+pub use method::Method;
 pub use plan::{FootState, PlanSample, PosturePlan, Samples, ValidationReport, LIMIT_SLACK};
 
 /// What a grounded or airborne leg does during the adjustment.
@@ -96,6 +98,8 @@ pub enum SwingShape {
 pub struct PlannerConfig<T: Real, const N: usize> {
     /// The robot: the single source of geometry and limits.
     pub robot: Robot<T, N>,
+    /// The attitude time law.
+    pub method: Method<T>,
     /// How the period is chosen.
     pub period: PeriodChoice<T>,
     /// The smallest stability margin allowed at any instant (m). Default 0.01 m.
@@ -131,6 +135,7 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
     pub fn new(robot: Robot<T, N>) -> Self {
         PlannerConfig {
             robot,
+            method: Method::paper(),
             period: PeriodChoice::Natural,
             stability_threshold: c(0.01),
             mass: MassProperties::paper_default(),
@@ -284,6 +289,19 @@ impl<T: Real, const N: usize> PosturePlanner<T, N> {
     /// The configuration.
     pub fn config(&self) -> &PlannerConfig<T, N> {
         &self.config
+    }
+
+    /// Plans with the configured [`Method`].
+    ///
+    /// # Errors
+    /// Invalid configuration or input ([`Error::InvalidParameter`], [`Error::NonFinite`]), and
+    /// every refusal of [`PosturePlanner::plan_with_profile`].
+    pub fn plan(
+        &self,
+        request: &PlanRequest<T, N>,
+    ) -> Result<PosturePlan<T, N, AnyProfile<T>>, Error> {
+        let profile = self.config.method.profile()?;
+        self.plan_with_profile(request, profile)
     }
 
     /// Plans with any profile: `profile` gives the shape of `s(t)`, and its own duration is the
