@@ -65,7 +65,8 @@ impl<T: Real> Knots<T> {
 /// A normalised rest-to-rest profile: s(0) = 0, s(T) = 1, at rest at both ends.
 ///
 /// Sampling is O(1), allocation-free and `no_std`. Outside `[0, T]` a sample clamps to the end
-/// states (s = 0 or 1, all derivatives zero).
+/// states (s = 0 or 1, all derivatives zero). Every profile in this crate returns the start
+/// state (s = 0 at rest) for a NaN time, never a NaN sample.
 pub trait Profile<T: Real> {
     /// The duration T (s).
     fn duration(&self) -> T;
