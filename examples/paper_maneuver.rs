@@ -30,8 +30,8 @@ use std::process::ExitCode;
 use hexapose::planner::Method;
 use hexapose::profile::AnyProfile;
 use hexapose::{
-    Attitude, PeriodChoice, PlanRequest, PlannerConfig, PosturePlan,
-    PosturePlanner, Profile, PAPER_TABLE2_RATE_LIMITS_DEG_S,
+    Attitude, PeriodChoice, PlanRequest, PlannerConfig, PosturePlan, PosturePlanner, Profile,
+    PAPER_TABLE2_RATE_LIMITS_DEG_S,
 };
 use nalgebra::Vector3;
 
@@ -54,7 +54,9 @@ struct Args {
 fn parse_triple(s: &str, what: &str) -> Result<[f64; 3], String> {
     let parts: Vec<&str> = s.split(',').collect();
     if parts.len() != 3 {
-        return Err(format!("{what}: expected three comma-separated numbers, got {s:?}"));
+        return Err(format!(
+            "{what}: expected three comma-separated numbers, got {s:?}"
+        ));
     }
     let mut out = [0.0; 3];
     for (o, p) in out.iter_mut().zip(parts) {

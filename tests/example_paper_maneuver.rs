@@ -14,7 +14,11 @@ fn example(name: &str) -> PathBuf {
         dir.pop();
     }
     let path = dir.join("examples").join(name);
-    assert!(path.exists(), "{} is not built; run through cargo test", path.display());
+    assert!(
+        path.exists(),
+        "{} is not built; run through cargo test",
+        path.display()
+    );
     path
 }
 
@@ -37,7 +41,9 @@ fn csv_contract() {
     let mut comments = std::collections::HashMap::new();
     let mut lines = out.lines().peekable();
     while let Some(l) = lines.peek() {
-        let Some(rest) = l.strip_prefix("# ") else { break };
+        let Some(rest) = l.strip_prefix("# ") else {
+            break;
+        };
         let (k, v) = rest.split_once(": ").expect("# key: value");
         comments.insert(k.to_string(), v.to_string());
         lines.next();
@@ -55,10 +61,18 @@ fn csv_contract() {
     assert!((0.0453..0.0464).contains(&margin), "{margin}");
 
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    let mut want = vec!["t", "yaw", "pitch", "roll", "yaw_rate", "pitch_rate", "roll_rate"]
-        .into_iter()
-        .map(String::from)
-        .collect::<Vec<_>>();
+    let mut want = vec![
+        "t",
+        "yaw",
+        "pitch",
+        "roll",
+        "yaw_rate",
+        "pitch_rate",
+        "roll_rate",
+    ]
+    .into_iter()
+    .map(String::from)
+    .collect::<Vec<_>>();
     for p in ["q", "dq"] {
         for i in 1..=6 {
             for j in 1..=3 {
@@ -80,7 +94,15 @@ fn csv_contract() {
     assert!((last[col("leg2_q1")] - -6.155).abs() < 1e-3);
     assert!((last[col("leg6_q3")] - -123.519).abs() < 1e-3);
     assert!((last[col("pitch")] - 18.0).abs() < 1e-6);
-    assert!(out.lines().any(|l| l.contains('.') && l.split(',').nth(1).map_or(false, |x| x.split('.').nth(1).map_or(false, |d| d.len() >= 6))));
+    // Every number in a data row has at least 6 decimal places.
+    let data_row = out
+        .lines()
+        .find(|l| !l.starts_with('#') && !l.starts_with("t,"))
+        .expect("row");
+    for x in data_row.split(',') {
+        let decimals = x.split('.').nth(1).map_or(0, str::len);
+        assert!(decimals >= 6, "{x} in {data_row}");
+    }
 }
 
 #[test]
@@ -104,7 +126,10 @@ fn other_methods_and_json_run() {
     for m in ["jerk-limited", "trapezoidal", "linear"] {
         let (ok, out, err) = run(&["--method", m, "--format", "csv", "--rate", "20"]);
         assert!(ok, "{m}: {err}");
-        assert!(out.contains("# period_s: 1.98888"), "{m}: same period as the paper's");
+        assert!(
+            out.contains("# period_s: 1.98888"),
+            "{m}: same period as the paper's"
+        );
     }
     let (ok, out, err) = run(&["--format", "json", "--rate", "5"]);
     assert!(ok, "{err}");

@@ -3,46 +3,93 @@
 //! stability margin above the threshold.
 
 use hexapose::{
-    corner_hexapod, paper_prototype, Attitude, Error, Hexapod, LegRole, PeriodChoice,
-    PlanRequest, PlannerConfig, PosturePlanner,
+    corner_hexapod, paper_prototype, Attitude, Error, Hexapod, LegRole, PeriodChoice, PlanRequest,
+    PlannerConfig, PosturePlanner, SwingShape,
 };
 use nalgebra::Vector3;
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
 
 const OUTPUT_RATE_HZ: f64 = 100.0;
 
-fn check_dense(robot: Hexapod<f64>, req: PlanRequest<f64, 6>, period: PeriodChoice<f64>) -> Result<(), TestCaseError> {
-    let config = PlannerConfig { period, ..PlannerConfig::new(robot) };
+fn check_dense(
+    robot: Hexapod<f64>,
+    req: PlanRequest<f64, 6>,
+    period: PeriodChoice<f64>,
+) -> Result<(), TestCaseError> {
+    check_dense_with(
+        PlannerConfig {
+            period,
+            ..PlannerConfig::new(robot)
+        },
+        req,
+    )
+    .map(|_| ())
+}
+
+/// Plans and checks densely; returns how many followers the plan had (None when refused).
+fn check_dense_with(
+    config: PlannerConfig<f64, 6>,
+    req: PlanRequest<f64, 6>,
+) -> Result<Option<usize>, TestCaseError> {
+    let robot = config.robot;
     let plan = match PosturePlanner::new(config).plan(&req) {
         Ok(p) => p,
         // A refusal is a legitimate answer for a random maneuver; it must be a typed one.
-        Err(Error::TooFewSupportLegs { .. } | Error::Unstable { .. } | Error::NoFoothold { .. }) => return Ok(()),
+        Err(
+            Error::TooFewSupportLegs { .. } | Error::Unstable { .. } | Error::NoFoothold { .. },
+        ) => return Ok(None),
         Err(e) => return Err(TestCaseError::fail(format!("unexpected refusal {e}"))),
     };
     let n = (plan.period() * OUTPUT_RATE_HZ * 10.0).ceil() as usize;
     for k in 0..=n {
         let t = plan.period() * k as f64 / n as f64;
-        let s = plan.sample(t).map_err(|e| TestCaseError::fail(format!("t = {t}: {e}")))?;
-        prop_assert!(s.margin >= config.stability_threshold, "margin {} at {t}", s.margin);
+        let s = plan
+            .sample(t)
+            .map_err(|e| TestCaseError::fail(format!("t = {t}: {e}")))?;
+        prop_assert!(
+            s.margin >= config.stability_threshold,
+            "margin {} at {t}",
+            s.margin
+        );
         for (i, leg) in robot.legs().iter().enumerate() {
             let m = s.legs[i];
-            prop_assert!(leg.limit_clearance(&m.joints) >= 0.0, "leg {} out of limits at {t}", i + 1);
+            prop_assert!(
+                leg.limit_clearance(&m.joints) >= 0.0,
+                "leg {} out of limits at {t}",
+                i + 1
+            );
             if plan.roles()[i] == LegRole::Air {
                 continue;
             }
             let lim = leg.limits();
-            for (j, v) in [lim.coxa.max_rate, lim.femur.max_rate, lim.tibia.max_rate].iter().enumerate() {
+            for (j, v) in [lim.coxa.max_rate, lim.femur.max_rate, lim.tibia.max_rate]
+                .iter()
+                .enumerate()
+            {
                 prop_assert!(
                     m.rates[j].abs() <= v * (1.0 + 1e-6),
-                    "leg {} joint {j}: rate {} over {v} at {t}", i + 1, m.rates[j]
+                    "leg {} joint {j}: rate {} over {v} at {t}",
+                    i + 1,
+                    m.rates[j]
                 );
             }
         }
     }
-    Ok(())
+    Ok(Some(
+        plan.roles()
+            .iter()
+            .filter(|r| **r == LegRole::Follower)
+            .count(),
+    ))
 }
 
-fn stance_request(q: Vector3<f64>, from: [f64; 3], to: [f64; 3], grounded: [bool; 6]) -> PlanRequest<f64, 6> {
+fn stance_request(
+    q: Vector3<f64>,
+    from: [f64; 3],
+    to: [f64; 3],
+    grounded: [bool; 6],
+) -> PlanRequest<f64, 6> {
     PlanRequest {
         joints: [q; 6],
         grounded,
@@ -81,6 +128,53 @@ proptest! {
     }
 }
 
+/// Random maneuvers around the paper's Section 5 case, where leg 1 must step: the follower's
+/// swing is checked as densely as the support legs.
+#[test]
+fn maneuvers_with_a_follower_stay_within_limits() {
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let strategy = (
+        proptest::array::uniform3(-3.0f64..3.0),
+        0.0f64..0.05,
+        proptest::bool::ANY,
+        proptest::bool::ANY,
+    );
+    let mut followers = 0;
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .map(|n: usize| n / 20)
+        .unwrap_or(24)
+        .max(8);
+    for _ in 0..cases {
+        let (dto, lift, septic, shortest) =
+            strategy.new_tree(&mut runner).expect("strategy").current();
+        let mut req = PlanRequest::paper_section5();
+        req.to = req.to + Attitude::from_degrees(dto);
+        let config = PlannerConfig {
+            swing_height: lift,
+            swing_shape: if septic {
+                SwingShape::Septic
+            } else {
+                SwingShape::Quintic
+            },
+            period: if shortest {
+                PeriodChoice::Shortest
+            } else {
+                PeriodChoice::Natural
+            },
+            ..PlannerConfig::default()
+        };
+        if let Some(n) = check_dense_with(config, req).expect("dense check") {
+            followers += n;
+        }
+    }
+    assert!(
+        followers >= cases / 2,
+        "followers were barely exercised: {followers} in {cases} plans"
+    );
+}
+
 #[test]
 fn acceleration_limits_set_the_period_when_they_bind() {
     let mut specs = paper_prototype::<f64>().specs();
@@ -90,14 +184,22 @@ fn acceleration_limits_set_the_period_when_they_bind() {
         }
     }
     let robot = hexapose::Robot::new(specs).expect("valid");
-    let config = PlannerConfig { period: PeriodChoice::Shortest, ..PlannerConfig::new(robot) };
-    let plan = PosturePlanner::new(config).plan(&PlanRequest::paper_section5()).expect("plans");
+    let config = PlannerConfig {
+        period: PeriodChoice::Shortest,
+        ..PlannerConfig::new(robot)
+    };
+    let plan = PosturePlanner::new(config)
+        .plan(&PlanRequest::paper_section5())
+        .expect("plans");
     // Measure the joint accelerations by differencing the sampled rates at 10 kHz.
     let h = 1e-4;
     let mut worst: f64 = 0.0;
     let mut t = h;
     while t < plan.period() - h {
-        let (a, b) = (plan.sample(t - h).expect("s"), plan.sample(t + h).expect("s"));
+        let (a, b) = (
+            plan.sample(t - h).expect("s"),
+            plan.sample(t + h).expect("s"),
+        );
         for i in [0usize, 1, 2, 5] {
             let acc = (b.legs[i].rates - a.legs[i].rates) / (2.0 * h);
             worst = worst.max(acc.amax() / 0.5);

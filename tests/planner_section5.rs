@@ -2,8 +2,8 @@
 
 use approx::assert_relative_eq;
 use hexapose::{
-    Attitude, Error, Ground, HexapodPlanner, Joint, LegRole, LimitKind, PeriodChoice, Plane,
-    PlanRequest, PlannerConfig, PosturePlanner, PAPER_TABLE2_RATE_LIMITS_DEG_S,
+    Attitude, Error, Ground, HexapodPlanner, Joint, LegRole, LimitKind, PeriodChoice, PlanRequest,
+    Plane, PlannerConfig, PosturePlanner, PAPER_TABLE2_RATE_LIMITS_DEG_S,
 };
 use nalgebra::Vector3;
 
@@ -61,7 +61,11 @@ fn peak_joint_rates_are_the_model_table() {
     for (i, row) in table {
         for j in 0..3 {
             let got = plan.report().peak_rates[i][j].to_degrees();
-            assert!((got - row[j]).abs() < 0.06, "leg {} joint {j}: {got}", i + 1);
+            assert!(
+                (got - row[j]).abs() < 0.06,
+                "leg {} joint {j}: {got}",
+                i + 1
+            );
         }
     }
     let leg6_hip = plan.report().peak_rates[5][1].to_degrees();
@@ -173,12 +177,18 @@ fn refusals_are_typed() {
     r.grounded = [true, true, true, false, false, false];
     assert!(matches!(
         planner.plan(&r),
-        Err(Error::TooFewSupportLegs { count: 2, required: 3 })
+        Err(Error::TooFewSupportLegs {
+            count: 2,
+            required: 3
+        })
     ));
     // A target no leg can follow.
     let mut r = req;
     r.to = Attitude::from_degrees([0.0, 80.0, 0.0]);
-    assert!(matches!(planner.plan(&r), Err(Error::TooFewSupportLegs { .. })));
+    assert!(matches!(
+        planner.plan(&r),
+        Err(Error::TooFewSupportLegs { .. })
+    ));
     // The margin below the threshold.
     let strict = PlannerConfig {
         stability_threshold: 0.05,
@@ -212,7 +222,11 @@ fn refusals_are_typed() {
     r.joints[3].z = 0.5;
     assert!(matches!(
         planner.plan(&r),
-        Err(Error::JointLimit { leg: Some(4), joint: Joint::Tibia, .. })
+        Err(Error::JointLimit {
+            leg: Some(4),
+            joint: Joint::Tibia,
+            ..
+        })
     ));
     // Invalid configuration values.
     for bad in [

@@ -28,6 +28,9 @@ use crate::stability::Plane;
 /// How many foothold candidates are kept per follower.
 pub const CANDIDATES: usize = 6;
 
+/// Foothold candidates, best first: `(point, score)`.
+pub type Candidates<T> = [(Vector3<T>, T); CANDIDATES];
+
 /// A follower's foot path between two footholds, in the world frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -112,7 +115,11 @@ fn score<T: Real>(leg: &Leg<T>, at_rt: &nalgebra::Matrix3<T>, x: &Vector3<T>) ->
     for (j, l) in [lim.coxa, lim.femur, lim.tibia].iter().enumerate() {
         let half = (l.max - l.min) / two;
         let cl = l.clearance(q[j]);
-        let sj = if half > T::zero() { cl / half } else { T::zero() };
+        let sj = if half > T::zero() {
+            cl / half
+        } else {
+            T::zero()
+        };
         s = s.min(sj);
     }
     Some(s)
@@ -166,7 +173,7 @@ pub fn footholds<T: Real>(
     leg_number: usize,
     plane: &Plane<T>,
     at: &Attitude<T>,
-) -> Result<([(Vector3<T>, T); CANDIDATES], usize), Error> {
+) -> Result<(Candidates<T>, usize), Error> {
     let r = at.matrix();
     let rt = r.transpose();
     let lim = leg.limits();
@@ -240,7 +247,11 @@ mod tests {
                 assert_relative_eq!(a, fd_a, epsilon = 1e-5);
             }
             assert_relative_eq!(s.at(1.0).0, s.to, epsilon = 1e-15);
-            assert_relative_eq!(s.at(0.5).0, (s.from + s.to) / 2.0 + s.up * 0.03, epsilon = 1e-15);
+            assert_relative_eq!(
+                s.at(0.5).0,
+                (s.from + s.to) / 2.0 + s.up * 0.03,
+                epsilon = 1e-15
+            );
         }
     }
 }

@@ -2,7 +2,9 @@
 //! profile, or the paper's "uniform speed" baselines (MODEL §6).
 
 use crate::error::Error;
-use crate::profile::{AnyProfile, JerkLimited, JerkLimits, Linear, PaperSCurve, Quintic, Septic, Trapezoidal};
+use crate::profile::{
+    AnyProfile, JerkLimited, JerkLimits, Linear, PaperSCurve, Quintic, Septic, Trapezoidal,
+};
 use crate::scalar::{c, Real};
 
 /// Which profile shapes s(t). Each variant states its parameters; the planner's

@@ -240,7 +240,13 @@ impl<T: Real> PlanRequest<T, 6> {
     /// assert_eq!(req.grounded, [true, true, true, false, false, true]);
     /// ```
     pub fn paper_section5() -> Self {
-        let deg = |v: [f64; 3]| Vector3::new(c(v[0].to_radians()), c(v[1].to_radians()), c(v[2].to_radians()));
+        let deg = |v: [f64; 3]| {
+            Vector3::new(
+                c(v[0].to_radians()),
+                c(v[1].to_radians()),
+                c(v[2].to_radians()),
+            )
+        };
         PlanRequest {
             joints: [
                 deg([19.4, -5.0, -54.2]),

@@ -305,7 +305,8 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         let accelerations = delta * sdd;
         let rotation = attitude.matrix();
         let omega = attitude.angular_velocity(&rates);
-        let frame = PoseFrame::from_rotation(&rotation, &Vector3::zeros(), &omega, &Vector3::zeros());
+        let frame =
+            PoseFrame::from_rotation(&rotation, &Vector3::zeros(), &omega, &Vector3::zeros());
         let tau = t / period;
         let mut legs = [LegMotion::default(); N];
         let mut feet = self.stance.feet;
@@ -436,7 +437,13 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     }
 
     // Step 1: Algorithm 1 along the whole path.
-    let judgement = judge(robot, &stance, &request.from, &request.to, config.path_samples);
+    let judgement = judge(
+        robot,
+        &stance,
+        &request.from,
+        &request.to,
+        config.path_samples,
+    );
     let roles = judgement.map(|j| j.role);
     let support = roles.map(|r| r == LegRole::Support);
     let count = support.iter().filter(|&&s| s).count();
@@ -571,7 +578,13 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     };
     if let (Some(b), false) = (bottleneck, matches!(config.period, PeriodChoice::Shortest)) {
         if period * slack < b.period {
-            return Err(limit_refusal(&plan, b.leg - 1, b.joint, b.acceleration, period));
+            return Err(limit_refusal(
+                &plan,
+                b.leg - 1,
+                b.joint,
+                b.acceleration,
+                period,
+            ));
         }
     }
 
@@ -581,15 +594,23 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         plan.period = period;
         match validate(&mut plan, config.validation_samples) {
             Ok(()) => break,
-            Err(Error::Unstable { time, margin, threshold }) => {
+            Err(Error::Unstable {
+                time,
+                margin,
+                threshold,
+            }) => {
                 let e = plan.from + (plan.to - plan.from) * plan.profile_at(c(time), period).0;
-                let static_ok = plan.static_margin(&e).map_or(false, |m| m >= plan.threshold);
+                let static_ok = plan.static_margin(&e).is_ok_and(|m| m >= plan.threshold);
                 if matches!(config.period, PeriodChoice::Shortest) && static_ok && attempts < 16 {
                     period *= c(1.25);
                     attempts += 1;
                     continue;
                 }
-                return Err(Error::Unstable { time, margin, threshold });
+                return Err(Error::Unstable {
+                    time,
+                    margin,
+                    threshold,
+                });
             }
             Err(e) => return Err(e),
         }
@@ -724,7 +745,11 @@ fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
             LimitKind::Acceleration,
         )
     } else {
-        (plan.rate_peaks[i][j] / period, lim.max_rate, LimitKind::Rate)
+        (
+            plan.rate_peaks[i][j] / period,
+            lim.max_rate,
+            LimitKind::Rate,
+        )
     };
     // When does the peak happen? Search the normalised grid once more for this joint.
     let mut when = T::zero();

@@ -55,10 +55,10 @@ pub fn shortest_period<T: Real, const N: usize>(
 ) -> Option<Bottleneck<T>> {
     let mut best: Option<Bottleneck<T>> = None;
     let mut consider = |period: T, leg: usize, j: usize, acceleration: bool| {
-        if !(period > T::zero()) {
+        if period.partial_cmp(&T::zero()) != Some(core::cmp::Ordering::Greater) {
             return;
         }
-        if best.map_or(true, |b| period > b.period) {
+        if best.is_none_or(|b| period > b.period) {
             best = Some(Bottleneck {
                 period,
                 leg: leg + 1,
