@@ -100,20 +100,7 @@ impl<T: Real> Attitude<T> {
     /// assert_relative_eq!(e.matrix(), *r.matrix(), epsilon = 1e-15);
     /// ```
     pub fn matrix(&self) -> Matrix3<T> {
-        let (sa, ca) = self.yaw.sin_cos();
-        let (sb, cb) = self.pitch.sin_cos();
-        let (sg, cg) = self.roll.sin_cos();
-        Matrix3::new(
-            ca * cg - sa * sb * sg,
-            -sa * cb,
-            ca * sg + sa * sb * cg,
-            sa * cg + ca * sb * sg,
-            ca * cb,
-            sa * sg - ca * sb * cg,
-            -cb * sg,
-            sb,
-            cb * cg,
-        )
+        Trig::of(self).matrix()
     }
 
     /// The rotation as an nalgebra [`Rotation3`].
@@ -194,19 +181,7 @@ impl<T: Real> Attitude<T> {
 
     /// The matrix `E(α, β)` with `ω = E·(α̇, β̇, γ̇)`.
     pub fn euler_rate_matrix(&self) -> Matrix3<T> {
-        let (sa, ca) = self.yaw.sin_cos();
-        let (sb, cb) = self.pitch.sin_cos();
-        Matrix3::new(
-            T::zero(),
-            ca,
-            -sa * cb,
-            T::zero(),
-            sa,
-            ca * cb,
-            T::one(),
-            T::zero(),
-            sb,
-        )
+        Trig::of(self).euler_rate_matrix()
     }
 
     /// The world-frame angular acceleration ω̇ for Euler rates and accelerations at this attitude:
@@ -231,8 +206,105 @@ impl<T: Real> Attitude<T> {
         rates: &Attitude<T>,
         accelerations: &Attitude<T>,
     ) -> Vector3<T> {
-        let (sa, ca) = self.yaw.sin_cos();
-        let (sb, cb) = self.pitch.sin_cos();
+        Trig::of(self).angular_acceleration(rates, accelerations)
+    }
+
+    /// The rotation matrix, the angular velocity and the angular acceleration together, with
+    /// each sine and cosine evaluated once: what a sampler needs at every instant.
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use hexapose::Attitude;
+    /// let (e, r, a) = (Attitude::new(0.3, -0.2, 0.5), Attitude::new(0.1, 0.2, -0.3), Attitude::new(1.0, -2.0, 0.5));
+    /// let (m, w, wd) = e.motion(&r, &a);
+    /// assert_relative_eq!(m, e.matrix());
+    /// assert_relative_eq!(w, e.angular_velocity(&r));
+    /// assert_relative_eq!(wd, e.angular_acceleration(&r, &a));
+    /// ```
+    pub fn motion(
+        &self,
+        rates: &Attitude<T>,
+        accelerations: &Attitude<T>,
+    ) -> (Matrix3<T>, Vector3<T>, Vector3<T>) {
+        let t = Trig::of(self);
+        (
+            t.matrix(),
+            t.euler_rate_matrix() * rates.to_vector(),
+            t.angular_acceleration(rates, accelerations),
+        )
+    }
+}
+
+/// The sines and cosines of an attitude, computed once and shared by every matrix built from it.
+#[derive(Clone, Copy, Debug)]
+struct Trig<T> {
+    sa: T,
+    ca: T,
+    sb: T,
+    cb: T,
+    sg: T,
+    cg: T,
+}
+
+impl<T: Real> Trig<T> {
+    #[inline(always)]
+    fn of(e: &Attitude<T>) -> Self {
+        let (sa, ca) = e.yaw.sin_cos();
+        let (sb, cb) = e.pitch.sin_cos();
+        let (sg, cg) = e.roll.sin_cos();
+        Trig {
+            sa,
+            ca,
+            sb,
+            cb,
+            sg,
+            cg,
+        }
+    }
+
+    #[inline(always)]
+    fn matrix(&self) -> Matrix3<T> {
+        let Trig {
+            sa,
+            ca,
+            sb,
+            cb,
+            sg,
+            cg,
+        } = *self;
+        Matrix3::new(
+            ca * cg - sa * sb * sg,
+            -sa * cb,
+            ca * sg + sa * sb * cg,
+            sa * cg + ca * sb * sg,
+            ca * cb,
+            sa * sg - ca * sb * cg,
+            -cb * sg,
+            sb,
+            cb * cg,
+        )
+    }
+
+    #[inline(always)]
+    fn euler_rate_matrix(&self) -> Matrix3<T> {
+        let Trig { sa, ca, sb, cb, .. } = *self;
+        Matrix3::new(
+            T::zero(),
+            ca,
+            -sa * cb,
+            T::zero(),
+            sa,
+            ca * cb,
+            T::one(),
+            T::zero(),
+            sb,
+        )
+    }
+
+    #[inline(always)]
+    fn angular_acceleration(&self, rates: &Attitude<T>, accelerations: &Attitude<T>) -> Vector3<T> {
+        let Trig { sa, ca, sb, cb, .. } = *self;
         let (ad, bd, gd) = (rates.yaw, rates.pitch, rates.roll);
         // d/dt of E(α, β): columns 2 and 3 change with α and β.
         let col2_dot = Vector3::new(-sa, ca, T::zero()) * ad;

@@ -16,7 +16,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::robot::Leg;
-use crate::scalar::{all_finite, c, Real};
+use crate::scalar::{all_finite, atan2, c, Real};
 
 /// An inverse-kinematics solution with the intermediate values that the Jacobian and the joint
 /// rates reuse, so that no trigonometric function is evaluated twice.
@@ -164,7 +164,8 @@ impl<T: Real> Leg<T> {
         let rho = (p.x * p.x + p.y * p.y).sqrt();
         let tiny = T::default_epsilon() * self.spec.links.coxa.max(T::one());
         let (cu, su) = if rho > tiny {
-            (p.x / rho, p.y / rho)
+            let inv = T::one() / rho;
+            (p.x * inv, p.y * inv)
         } else {
             // The foot is on the coxa axis: θ1 is free; take θ1 = 0.
             (self.cos_yaw, self.sin_yaw)
@@ -208,8 +209,7 @@ impl<T: Real> Leg<T> {
         };
         let xp = r - l.coxa;
         let d2 = xp * xp + z * z;
-        let two = c::<T>(2.0);
-        let d = (d2 - l.femur * l.femur - l.tibia * l.tibia) / (two * l.femur * l.tibia);
+        let d = (d2 - self.ik_sum_sq) * self.ik_inv_2l2l3;
         let slack = c::<T>(64.0) * T::default_epsilon();
         if d > T::one() + slack || d < -T::one() - slack {
             return Err(Error::OutOfReach {
@@ -224,25 +224,21 @@ impl<T: Real> Leg<T> {
         let s3 = -(T::one() - c3 * c3).max(T::zero()).sqrt();
         let k1 = l.femur + l.tibia * c3;
         let k2 = l.tibia * s3;
+        // (x', z) = [[k1, -k2], [k2, k1]]·(c2, s2), and |(x', z)|² = k1² + k2² = n, so this
+        // inverse is already a unit vector (to rounding): no normalising square root needed.
         let n = k1 * k1 + k2 * k2;
         let (c2, s2) = if n > T::zero() {
-            ((k1 * xp + k2 * z) / n, (k1 * z - k2 * xp) / n)
+            let inv = T::one() / n;
+            ((k1 * xp + k2 * z) * inv, (k1 * z - k2 * xp) * inv)
         } else {
             (T::one(), T::zero())
         };
-        // Normalise so the reused intermediates are exact unit values.
-        let norm = (c2 * c2 + s2 * s2).sqrt();
-        let (c2, s2) = if norm > T::zero() {
-            (c2 / norm, s2 / norm)
-        } else {
-            (T::one(), T::zero())
-        };
-        let theta2 = s2.atan2(c2);
-        let theta3 = s3.atan2(c3);
+        let theta2 = atan2(s2, c2);
+        let theta3 = atan2(s3, c3);
         // θ1 = σ·(φ - ψ), wrapped to (-π, π] by atan2 of the relative direction.
         let rel_s = sphi * self.cos_yaw - cphi * self.sin_yaw;
         let rel_c = cphi * self.cos_yaw + sphi * self.sin_yaw;
-        let theta1 = self.sigma * rel_s.atan2(rel_c);
+        let theta1 = self.sigma * atan2(rel_s, rel_c);
         let c23 = c2 * c3 - s2 * s3;
         let s23 = s2 * c3 + c2 * s3;
         Ok(LegSolution {

@@ -176,10 +176,13 @@ pub(crate) struct PoseFrame<T: Real> {
 
 impl<T: Real> PoseFrame<T> {
     pub(crate) fn new(pose: &BodyPose<T>, rates: &BodyRates<T>) -> Self {
+        let (r, omega, _) = pose
+            .attitude
+            .motion(&rates.attitude_rates, &Attitude::zero());
         PoseFrame {
-            rt: pose.attitude.matrix().transpose(),
+            rt: r.transpose(),
             position: pose.position,
-            omega: pose.attitude.angular_velocity(&rates.attitude_rates),
+            omega,
             velocity: rates.velocity,
         }
     }

@@ -165,6 +165,10 @@ pub struct Leg<T: Real> {
     pub(crate) sigma: T,
     pub(crate) cos_yaw: T,
     pub(crate) sin_yaw: T,
+    /// l2² + l3², for the knee cosine D.
+    pub(crate) ik_sum_sq: T,
+    /// 1 / (2·l2·l3), for the knee cosine D.
+    pub(crate) ik_inv_2l2l3: T,
 }
 
 impl<T: Real> From<Leg<T>> for LegSpec<T> {
@@ -221,6 +225,8 @@ impl<T: Real> Leg<T> {
             sigma: spec.side.sign(),
             cos_yaw: spec.mount_yaw.cos(),
             sin_yaw: spec.mount_yaw.sin(),
+            ik_sum_sq: spec.links.femur * spec.links.femur + spec.links.tibia * spec.links.tibia,
+            ik_inv_2l2l3: T::one() / (c::<T>(2.0) * spec.links.femur * spec.links.tibia),
         }
     }
 

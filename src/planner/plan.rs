@@ -303,8 +303,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         let attitude = self.from + delta * s;
         let rates = delta * sd;
         let accelerations = delta * sdd;
-        let rotation = attitude.matrix();
-        let omega = attitude.angular_velocity(&rates);
+        let (rotation, omega, omega_dot) = attitude.motion(&rates, &accelerations);
         let frame =
             PoseFrame::from_rotation(&rotation, &Vector3::zeros(), &omega, &Vector3::zeros());
         let tau = t / period;
@@ -340,7 +339,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
             rotation,
             position: Vector3::zeros(),
             omega,
-            omega_dot: attitude.angular_acceleration(&rates, &accelerations),
+            omega_dot,
             acceleration: Vector3::zeros(),
         };
         let p = pressure_centre(self.polygon.plane(), &self.mass, &motion, self.gravity)?;
