@@ -1,0 +1,70 @@
+//! The whole method on the paper's Section 5 case (issue 6): planning (judgement along the path,
+//! follower footholds, the exact shortest-period analysis and validation at 2000 instants), and
+//! sampling the plan at 1 kHz with all 18 joint angles and rates, the attitude and the margin.
+//!
+//! Run with `cargo bench --bench planner`. Sampling throughput is reported in samples per second.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use hexapose::{HexapodPlanner, PlanRequest};
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("planner");
+    let req64 = PlanRequest::<f64, 6>::paper_section5();
+    let req32 = PlanRequest::<f32, 6>::paper_section5();
+    let p64 = HexapodPlanner::<f64>::paper();
+    let p32 = HexapodPlanner::<f32>::paper();
+    g.bench_function("plan_section5/f64", |b| {
+        b.iter(|| p64.plan(black_box(&req64)).unwrap().period())
+    });
+    g.bench_function("plan_section5/f32", |b| {
+        b.iter(|| p32.plan(black_box(&req32)).unwrap().period())
+    });
+
+    let plan64 = p64.plan(&req64).unwrap();
+    let plan32 = p32.plan(&req32).unwrap();
+    let n64 = plan64.samples(1000.0).count();
+    let n32 = plan32.samples(1000.0f32).count();
+    g.throughput(Throughput::Elements(n64 as u64));
+    g.bench_function("sample_1khz/f64", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for s in black_box(&plan64).samples(1000.0) {
+                let s = s.unwrap();
+                acc += s.margin + s.legs[5].rates.z;
+            }
+            acc
+        })
+    });
+    g.throughput(Throughput::Elements(n32 as u64));
+    g.bench_function("sample_1khz/f32", |b| {
+        b.iter(|| {
+            let mut acc = 0.0f32;
+            for s in black_box(&plan32).samples(1000.0) {
+                let s = s.unwrap();
+                acc += s.margin + s.legs[5].rates.z;
+            }
+            acc
+        })
+    });
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("sample_one/f64", |b| {
+        b.iter(|| plan64.sample(black_box(1.234)).unwrap().margin)
+    });
+    g.bench_function("sample_one/f32", |b| {
+        b.iter(|| plan32.sample(black_box(1.234f32)).unwrap().margin)
+    });
+    g.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(500));
+    targets = bench
+}
+criterion_main!(benches);
