@@ -15,7 +15,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::Criterion;
-use hexapose::{paper_prototype, HexapodPlanner, JerkLimited, PlanRequest, Profile};
+use hexapose::{paper_prototype, HexapodPlanner, JerkLimited, PlanRequest};
 use nalgebra::Vector3;
 use rsruckig::prelude::*;
 use s_curve::{s_curve_generator, Derivative};

@@ -22,6 +22,8 @@ use s_curve::{s_curve_generator, Derivative};
 mod profile_peers;
 use profile_peers::*;
 
+const SAMPLES: usize = 1000;
+
 fn bench(c: &mut Criterion) {
     assert_durations_agree();
 

@@ -13,7 +13,6 @@ pub(crate) const D3: [f64; 3] = [3.0, -1.5, 0.8];
 pub(crate) const V: f64 = 1.0;
 pub(crate) const A: f64 = 2.0;
 pub(crate) const J: f64 = 5.0;
-pub(crate) const SAMPLES: usize = 1000;
 
 pub(crate) fn limits() -> JerkLimits<f64> {
     JerkLimits {
