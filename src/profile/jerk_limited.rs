@@ -369,6 +369,9 @@ struct SevenSegment<T> {
     times: [T; 8],
     /// Position, velocity and acceleration at each knot.
     states: [[T; 3]; 8],
+    /// The signed jerk on each segment (JERK_SIGN times the jerk), so sampling does not branch
+    /// on the sign.
+    jerks: [T; 7],
 }
 
 impl<T: Real> SevenSegment<T> {
@@ -428,6 +431,7 @@ impl<T: Real> SevenSegment<T> {
         let t2 = tj + tc;
         let t3 = two * tj + tc;
         Ok(SevenSegment {
+            jerks: JERK_SIGN.map(|k| j * c::<T>(f64::from(k))),
             tj,
             tc,
             tv,
@@ -461,6 +465,7 @@ impl<T: Real> SevenSegment<T> {
         self.times[7]
     }
 
+    #[inline]
     fn sample(&self, t: T) -> ProfileSample<T> {
         let t = match phase(t, self.duration()) {
             Phase::Before => return rest(T::zero()),
@@ -474,11 +479,7 @@ impl<T: Real> SevenSegment<T> {
                 k = i;
             }
         }
-        let jerk = match JERK_SIGN[k] {
-            1 => self.jerk,
-            -1 => -self.jerk,
-            _ => T::zero(),
-        };
+        let jerk = self.jerks[k];
         let [p, v, a] = self.states[k];
         let u = t - self.times[k];
         let half = c::<T>(0.5);
