@@ -117,6 +117,9 @@ pub struct PosturePlan<T: Real, const N: usize, P> {
     roles: [LegRole; N],
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     swings: [Option<Swing<T>>; N],
+    /// The body-frame feet of the legs in the air (their joints are held), computed once.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    held_feet: [Vector3<T>; N],
     profile: P,
     natural: T,
     period: T,
@@ -327,7 +330,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
                         .map_err(|e| e.with_leg(i + 1).at_time(time))?
                 }
                 LegRole::Air => {
-                    feet[i] = rotation * leg.foot_in_body(&self.stance.held[i]);
+                    feet[i] = rotation * self.held_feet[i];
                     LegMotion {
                         joints: self.stance.held[i],
                         rates: Vector3::zeros(),
@@ -473,6 +476,13 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         stance,
         roles,
         swings: [None; N],
+        held_feet: {
+            let mut f = [Vector3::zeros(); N];
+            for (i, leg) in robot.legs().iter().enumerate() {
+                f[i] = leg.foot_in_body(&stance.held[i]);
+            }
+            f
+        },
         profile,
         natural,
         period: natural,
