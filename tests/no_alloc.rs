@@ -173,3 +173,28 @@ fn leg_kinematics_allocates_nothing_f64() {
 fn leg_kinematics_allocates_nothing_f32() {
     assert_eq!(leg_calls::<f32>(), 6 * 2 * CALLS);
 }
+
+/// Planning (judgement, footholds, the period analysis, validation) and sampling the plan at
+/// 1 kHz: no allocation either.
+fn planning_and_sampling<T: Real>() -> (usize, usize) {
+    let planner = hexapose::HexapodPlanner::<T>::paper();
+    let req = hexapose::PlanRequest::<T, 6>::paper_section5();
+    let (plan, plan_allocs) = allocations_in(|| planner.plan(&req).expect("plans"));
+    let ((), sample_allocs) = allocations_in(|| {
+        let rate: T = nalgebra::convert(1000.0);
+        for s in plan.samples(rate) {
+            black_box(s.expect("valid"));
+        }
+    });
+    (plan_allocs, sample_allocs)
+}
+
+#[test]
+fn planning_and_sampling_allocate_nothing_f64() {
+    assert_eq!(planning_and_sampling::<f64>(), (0, 0));
+}
+
+#[test]
+fn planning_and_sampling_allocate_nothing_f32() {
+    assert_eq!(planning_and_sampling::<f32>(), (0, 0));
+}

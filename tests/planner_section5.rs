@@ -278,3 +278,22 @@ fn the_plan_serialises() {
     assert_eq!(back.period(), plan.period());
     assert_eq!(back.sample(1.0).expect("s"), plan.sample(1.0).expect("s"));
 }
+
+#[test]
+fn f32_plans_the_same_maneuver() {
+    let plan = HexapodPlanner::<f32>::paper()
+        .plan(&PlanRequest::paper_section5())
+        .expect("plans in f32");
+    let plan64 = paper_plan();
+    assert_eq!(plan.roles(), plan64.roles());
+    assert!((plan.period() as f64 - plan64.period()).abs() < 1e-5);
+    assert!((plan.report().static_margin as f64 - plan64.report().static_margin).abs() < 1e-5);
+    let (a, b) = (
+        plan.sample(plan.period()).expect("s"),
+        plan64.sample(plan64.period()).expect("s"),
+    );
+    for i in [1, 2, 5] {
+        let d = (a.legs[i].joints.map(f64::from) - b.legs[i].joints).amax();
+        assert!(d < 1e-4, "leg {}: {d}", i + 1);
+    }
+}
