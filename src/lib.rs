@@ -31,6 +31,21 @@
 //! - **Angular velocity:** ω is world-frame, ω = α̇·ẑ + β̇·Rz(α)·x̂ + γ̇·Rz(α)·Rx(β)·ŷ
 //!   ([`Attitude::angular_velocity`]); Euler rates are never used as an angular velocity.
 //!
+//! ## Map of the crate
+//!
+//! | module | holds | paper |
+//! |---|---|---|
+//! | [`Robot`], [`Leg`], [`LegSpec`], presets | robot description, validation | Table 2, Eq. 7 |
+//! | [`kinematics`] (methods on [`Leg`]) | FK, exact IK (both families), Jacobian, joint rates | Eq. 1-4 |
+//! | [`Attitude`] | R = Rz·Rx·Ry, ω and ω̇ from Euler rates | Eq. 5, 18-19 |
+//! | [`Stance`], [`Robot::map_pose`] | whole-body pose → joints and rates, feet fixed | Eq. 6-9, 17-22 |
+//! | [`profile`] | s(t): paper S-curve, jerk-limited, baselines, polynomials, time scaling | Eq. 10, 12-16, 25-26 |
+//! | [`Plane`], [`SupportPolygon`], [`pressure_centre`] | centre-of-pressure stability margin | §3.2, §4.1 (Eq. 11 replaced) |
+//! | [`planner`] | Algorithm 1 along the path, footholds, exact period, [`PosturePlan`] | §4-5, Eq. 23-26 |
+//!
+//! Data flows one way: the robot and one-leg kinematics feed the mapping; profiles know no
+//! robot; the planner joins them; nothing points back up.
+//!
 //! ## Where the paper's printed equations are not used
 //!
 //! `MODEL.md` (shipped beside the repository's specification) lists them; in short:

@@ -212,7 +212,9 @@ impl<T: Real> PoseFrame<T> {
         self.moving_foot_in_heel(mount, foot_world, &Vector3::zeros())
     }
 
-    /// A foot moving at `foot_velocity` in W: `G_Ṗ = Rᵀ·(Ṗ_W − ω × (W_P − c) − ċ)`.
+    /// A foot moving at `foot_velocity` in W: `G_Ṗ = Rᵀ·(Ṗ_W − ω × (W_P − c) − ċ)`. With a
+    /// fixed foot (`Ṗ_W = 0`) this is Eq. 17-21: differentiating Eq. 8 with `Ṙ = [ω]×·R`
+    /// (Eq. 18, with ω the true angular velocity instead of Eq. 19's Euler rates).
     #[inline(always)]
     pub(crate) fn moving_foot_in_heel(
         &self,

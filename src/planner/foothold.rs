@@ -14,7 +14,7 @@
 //! 10τ³ − 15τ⁴ + 6τ⁵ (Eq. 26 with the powers of t the print drops) or the septic
 //! 35τ⁴ − 84τ⁵ + 70τ⁶ − 20τ⁷, and a lift `λ` = 64τ³(1−τ)³ or 256τ⁴(1−τ)⁴ along the plane normal
 //! `n`, peaking at `h` at mid-swing. Velocity and acceleration (and, for the septic, jerk) are
-//! zero at both ends. The paper drags the foot along the ground; `h = 0` does the same.
+//! zero at both ends: the boundary conditions of Eq. 24. The paper drags the foot along the ground; `h = 0` does the same.
 
 use nalgebra::Vector3;
 
