@@ -297,3 +297,36 @@ fn f32_plans_the_same_maneuver() {
         assert!(d < 1e-4, "leg {}: {d}", i + 1);
     }
 }
+
+#[test]
+fn an_offset_load_moves_the_margin_with_the_attitude() {
+    // MODEL §8: with the CoM off the rotation centre, c moves with the attitude and the static
+    // margin changes along the path.
+    let mut mass = hexapose::MassProperties::paper_default();
+    mass.com_offset = Vector3::new(0.0, 0.0, 0.04); // a load 4 cm above the rotation centre
+    let config = PlannerConfig::<f64, 6> {
+        mass,
+        ..PlannerConfig::default()
+    };
+    let plan = PosturePlanner::new(config)
+        .plan(&PlanRequest::paper_section5())
+        .expect("plans");
+    let centred = paper_plan();
+    let (start, end) = (
+        plan.sample(0.0).expect("s"),
+        plan.sample(plan.period()).expect("s"),
+    );
+    let (c0, c1) = (
+        centred.sample(0.0).expect("s"),
+        centred.sample(centred.period()).expect("s"),
+    );
+    // Centred: the same static margin at both ends. Offset: it differs between the attitudes.
+    assert!((c0.margin - c1.margin).abs() < 1e-9);
+    assert!(
+        (start.margin - end.margin).abs() > 1e-3,
+        "{} {}",
+        start.margin,
+        end.margin
+    );
+    assert!((start.margin - c0.margin).abs() > 1e-4);
+}
