@@ -130,15 +130,8 @@ fn peer_k(c: &mut Criterion) {
 /// them at E_f = [0, 5, 0]°; the body at E = [2, 10, 4]° moving at [3, 8, 6]°/s.
 fn whole_robot<T: Real>(c: &mut Criterion, ty: &str) {
     let robot = paper_prototype::<T>();
-    let deg = |v: [f64; 3]| Vector3::from(rad(v)).map(nalgebra::convert::<f64, T>);
-    let measured = [
-        deg([19.4, -5.0, -54.2]),
-        deg([10.0, 20.0, -108.0]),
-        deg([0.0, 10.0, -100.0]),
-        deg([0.0, 30.0, -90.0]),
-        deg([0.0, 30.0, -90.0]),
-        deg([-10.0, 2.0, -92.0]),
-    ];
+    // Table 3's measured angles (legs 4 and 5 in their documented air pose).
+    let measured = hexapose::PlanRequest::<T, 6>::paper_section5().joints;
     let start = BodyPose::from_attitude(Attitude::from_degrees([0.0, 5.0, 0.0]));
     let stance = Stance::measure(&robot, &measured, [true; 6], &start).expect("finite");
     let pose = BodyPose::from_attitude(Attitude::from_degrees([2.0, 10.0, 4.0]));

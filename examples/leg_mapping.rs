@@ -3,21 +3,13 @@
 //!
 //! Run: `cargo run --example leg_mapping`
 
-use hexapose::{paper_prototype, Attitude, BodyPose, Stance};
-use nalgebra::Vector3;
+use hexapose::{paper_prototype, Attitude, BodyPose, PlanRequest, Stance};
 
 fn main() {
     let robot = paper_prototype::<f64>();
-    let deg = |v: [f64; 3]| Vector3::new(v[0], v[1], v[2]).map(f64::to_radians);
-    let measured = [
-        deg([19.4, -5.0, -54.2]),
-        deg([10.0, 20.0, -108.0]),
-        deg([0.0, 10.0, -100.0]),
-        deg([0.0, 30.0, -90.0]),
-        deg([0.0, 30.0, -90.0]),
-        deg([-10.0, 2.0, -92.0]),
-    ];
-    let grounded = [true, true, true, false, false, true];
+    // Table 3's measured angles, legs 4 and 5 in the air.
+    let req = PlanRequest::<f64, 6>::paper_section5();
+    let (measured, grounded) = (req.joints, req.grounded);
     let start = BodyPose::from_attitude(Attitude::from_degrees([0.0, 5.0, 0.0]));
     let target = BodyPose::from_attitude(Attitude::from_degrees([5.0, 18.0, 10.0]));
     let stance = match Stance::measure(&robot, &measured, grounded, &start) {

@@ -59,14 +59,29 @@ impl<T: Real> Leg<T> {
     /// assert_relative_eq!(p, Vector3::new(0.06 + 0.07 + 0.13, 0.0, 0.0), epsilon = 1e-15);
     /// ```
     pub fn forward(&self, q: &Vector3<T>) -> Vector3<T> {
+        let g = self.geometry(q);
+        Vector3::new(g.r * g.cos_phi, g.r * g.sin_phi, g.z)
+    }
+
+    /// The solution intermediates at joint angles `q`, with `s3` left at zero (only the joint
+    /// rates need it).
+    #[inline(always)]
+    fn geometry(&self, q: &Vector3<T>) -> LegSolution<T> {
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
         let (s23, c23) = (q.y + q.z).sin_cos();
         let l = &self.spec.links;
-        let r = l.coxa + l.femur * c2 + l.tibia * c23;
-        let z = l.femur * s2 + l.tibia * s23;
-        let (cphi, sphi) = self.foot_direction(c1, s1);
-        Vector3::new(r * cphi, r * sphi, z)
+        let (cos_phi, sin_phi) = self.foot_direction(c1, s1);
+        LegSolution {
+            joints: *q,
+            cos_phi,
+            sin_phi,
+            r: l.coxa + l.femur * c2 + l.tibia * c23,
+            z: l.femur * s2 + l.tibia * s23,
+            s23,
+            c23,
+            s3: T::zero(),
+        }
     }
 
     /// [`Leg::forward`], refusing non-finite joint angles with [`Error::NonFinite`].
@@ -335,14 +350,7 @@ impl<T: Real> Leg<T> {
     /// assert_relative_eq!(leg.jacobian(&q).column(0).into_owned(), fd, epsilon = 1e-8);
     /// ```
     pub fn jacobian(&self, q: &Vector3<T>) -> Matrix3<T> {
-        let (s1, c1) = q.x.sin_cos();
-        let (s2, c2) = q.y.sin_cos();
-        let (s23, c23) = (q.y + q.z).sin_cos();
-        let l = &self.spec.links;
-        let r = l.coxa + l.femur * c2 + l.tibia * c23;
-        let z = l.femur * s2 + l.tibia * s23;
-        let (cphi, sphi) = self.foot_direction(c1, s1);
-        jacobian_from(self.sigma, l.coxa, l.tibia, cphi, sphi, r, z, s23, c23)
+        self.geometry(q).jacobian(self)
     }
 
     /// Joint rates from a foot velocity in the heel frame (Eq. 3, `θ̇ = J⁻¹·Ṗ`), solved in closed
@@ -377,23 +385,9 @@ impl<T: Real> Leg<T> {
                 leg: None,
             });
         }
-        let (s1, c1) = q.x.sin_cos();
-        let (s2, c2) = q.y.sin_cos();
-        let (s3, _) = q.z.sin_cos();
-        let (s23, c23) = (q.y + q.z).sin_cos();
-        let l = &self.spec.links;
-        let r = l.coxa + l.femur * c2 + l.tibia * c23;
-        let z = l.femur * s2 + l.tibia * s23;
-        let (cphi, sphi) = self.foot_direction(c1, s1);
         let sol = LegSolution {
-            joints: *q,
-            cos_phi: cphi,
-            sin_phi: sphi,
-            r,
-            z,
-            s23,
-            c23,
-            s3,
+            s3: q.z.sin(),
+            ..self.geometry(q)
         };
         self.rates_at(&sol, foot_velocity)
     }

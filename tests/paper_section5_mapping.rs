@@ -2,23 +2,12 @@
 //! angles at E_f = [0, 5, 0]°, mapped with the feet fixed to E_a = [5, 18, 10]°.
 
 use approx::assert_relative_eq;
-use hexapose::{paper_prototype, Attitude, BodyPose, Error, Stance};
+use hexapose::{paper_prototype, Attitude, BodyPose, Error, PlanRequest, Stance};
 use nalgebra::Vector3;
 
-fn deg(v: [f64; 3]) -> Vector3<f64> {
-    Vector3::new(v[0], v[1], v[2]).map(f64::to_radians)
-}
-
-/// Table 3's measured angles; legs 4 and 5 (in the air) hold a neutral pose.
+/// Table 3's measured angles; legs 4 and 5 (in the air) hold the documented air pose.
 fn table3() -> [Vector3<f64>; 6] {
-    [
-        deg([19.4, -5.0, -54.2]),
-        deg([10.0, 20.0, -108.0]),
-        deg([0.0, 10.0, -100.0]),
-        deg([0.0, 30.0, -90.0]),
-        deg([0.0, 30.0, -90.0]),
-        deg([-10.0, 2.0, -92.0]),
-    ]
+    PlanRequest::paper_section5().joints
 }
 
 const GROUNDED: [bool; 6] = [true, true, true, false, false, true];

@@ -4,31 +4,14 @@
 use approx::assert_relative_eq;
 use hexapose::{
     paper_prototype, pressure_centre, support_margin, Attitude, BodyMotion, BodyPose,
-    MassProperties, Plane, Stance,
+    MassProperties, PlanRequest, Plane, Stance,
 };
 use nalgebra::Vector3;
 
-fn deg(v: [f64; 3]) -> Vector3<f64> {
-    Vector3::new(v[0], v[1], v[2]).map(f64::to_radians)
-}
-
 fn stance() -> Stance<f64, 6> {
-    let q = [
-        deg([19.4, -5.0, -54.2]),
-        deg([10.0, 20.0, -108.0]),
-        deg([0.0, 10.0, -100.0]),
-        deg([0.0, 30.0, -90.0]),
-        deg([0.0, 30.0, -90.0]),
-        deg([-10.0, 2.0, -92.0]),
-    ];
-    let start = BodyPose::from_attitude(Attitude::from_degrees([0.0, 5.0, 0.0]));
-    Stance::measure(
-        &paper_prototype(),
-        &q,
-        [true, true, true, false, false, true],
-        &start,
-    )
-    .expect("finite")
+    let req = PlanRequest::<f64, 6>::paper_section5();
+    let start = BodyPose::from_attitude(req.from);
+    Stance::measure(&paper_prototype(), &req.joints, req.grounded, &start).expect("finite")
 }
 
 #[test]
