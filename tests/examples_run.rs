@@ -106,3 +106,67 @@ fn plot_paper_rejects_bad_arguments() {
     std::fs::write(&file, "x").expect("write");
     assert_fails_cleanly("plot_paper", &["--out", file.to_str().expect("utf-8 path")]);
 }
+
+/// Checks a pitch-and-roll demo's output: every leg's role, the period, and a joint table whose
+/// first and last rows are t = 0 and t = T.
+fn check_demo(name: &str, legs: usize) {
+    let (ok, out, err) = run(name, &["--rate", "5"]);
+    assert!(ok, "{name}: {err}");
+    assert!(out.contains(&format!("{legs} legs")), "{out}");
+    for i in 1..=legs {
+        assert!(
+            out.contains(&format!("  leg {i}: support"))
+                || out.contains(&format!("  leg {i}: follower")),
+            "{name}: no role for leg {i} in\n{out}"
+        );
+    }
+    assert!(out.contains("mount yaw ψ =   45.0°"), "{out}");
+    assert!(out.contains("period T = 1.98889 s"), "{out}");
+    let rows: Vec<Vec<f64>> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("joint trajectories"))
+        .skip(2)
+        .map(|l| {
+            l.split_whitespace()
+                .map(|x| x.parse().expect("number"))
+                .collect()
+        })
+        .collect();
+    // t = 0, 0.2, ..., 1.8 and T; each row: t, yaw, pitch, roll and three angles per leg.
+    assert_eq!(rows.len(), 11, "{out}");
+    assert!(rows.iter().all(|r| r.len() == 4 + 3 * legs), "{out}");
+    assert_eq!(rows[0][0], 0.0);
+    let last = rows.last().expect("rows");
+    assert!((last[0] - 1.989).abs() < 1e-9, "{out}");
+
+    let (ok, out, err) = run(name, &["--shortest", "--to", "0,-5,4", "--rate", "50"]);
+    assert!(ok, "{name} --shortest: {err}");
+    assert!(out.contains("the shortest that the joint limits"), "{out}");
+    let period: f64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("period T = "))
+        .and_then(|l| l.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+        .expect("a period line");
+    assert!(period > 0.0 && period < 1.0, "{period}");
+
+    for args in [
+        &["--to", "1,2"][..],
+        &["--to", "0,inf,0"],
+        &["--rate", "0"],
+        &["--to", "0,80,0"],
+        &["--frobnicate"],
+    ] {
+        assert_fails_cleanly(name, args);
+    }
+}
+
+#[test]
+fn quadruped_plans_and_prints() {
+    check_demo("quadruped", 4);
+}
+
+#[test]
+fn phantomx_plans_and_prints() {
+    check_demo("phantomx", 6);
+}

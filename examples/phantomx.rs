@@ -1,0 +1,23 @@
+//! A PhantomX-style hexapod pitches and rolls: corner legs mounted at ±45°, middle legs
+//! straight out, unlike the paper's parallel legs.
+//!
+//! ```text
+//! cargo run --example phantomx                         # pitch 10°, roll -8° on the S-curve
+//! cargo run --example phantomx -- --to 5,12,6 --shortest
+//! ```
+//!
+//! The robot is [`hexapose::corner_hexapod`]: legs 1 front-left, 2 front-right, 3 middle-left,
+//! 4 middle-right, 5 rear-left, 6 rear-right. Options: `--to a,b,g` (deg), `--shortest`,
+//! `--rate HZ`.
+
+mod common;
+
+fn main() -> std::process::ExitCode {
+    common::main(&common::Demo {
+        name: "PhantomX-style hexapod (corner legs at ±45°)",
+        robot: hexapose::corner_hexapod(),
+        // Coxa straight out, femur 15° up, knee at -105°: feet 11.4 cm below the heels.
+        stance_deg: [0.0, 15.0, -105.0],
+        to_deg: [0.0, 10.0, -8.0],
+    })
+}
