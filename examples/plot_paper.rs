@@ -23,6 +23,9 @@
 //! - `fig7_follower_foot.svg`: follower leg 1's foot position, velocity and acceleration;
 //! - `stability_margin.svg`: the centre-of-pressure margin over time against the threshold;
 //! - `support_polygon.svg`: the support polygon and the pressure-centre track, from above.
+//!
+//! `docs/figures/frames.svg` (the conventions diagram) is drawn by hand; this example leaves it
+//! alone.
 
 use std::error::Error;
 use std::iter::once;
