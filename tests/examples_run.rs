@@ -1,0 +1,172 @@
+//! Every example runs (issue 7): `plot_paper` writes each figure, `quadruped` and `phantomx`
+//! plan and print, and bad arguments fail with one clean line.
+//!
+//! `cargo test` builds the examples before it runs the tests, so the binaries sit next to this
+//! test's own executable, in `target/<profile>/examples/`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn example(name: &str) -> PathBuf {
+    let mut dir = std::env::current_exe().expect("test binary path");
+    dir.pop(); // the test binary
+    if dir.ends_with("deps") {
+        dir.pop();
+    }
+    let path = dir.join("examples").join(name);
+    assert!(
+        path.exists(),
+        "{} is not built; run through cargo test",
+        path.display()
+    );
+    path
+}
+
+fn run(name: &str, args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(example(name))
+        .args(args)
+        .output()
+        .expect("the example runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn assert_fails_cleanly(name: &str, args: &[&str]) {
+    let (ok, out, err) = run(name, args);
+    assert!(!ok, "{name} {args:?} should fail");
+    assert!(out.is_empty(), "{name} {args:?} printed {out}");
+    assert_eq!(err.lines().count(), 1, "{name} {args:?}: {err}");
+    assert!(err.starts_with("error: "), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+/// The figures `plot_paper` promises, with a word each must contain.
+const FIGURES: [(&str, &str); 7] = [
+    ("fig3_attitude_rate.svg", "attitude rate"),
+    ("fig4_attitude_acceleration.svg", "impulse"),
+    ("fig5_joint_angles.svg", "leg 6"),
+    ("fig6_joint_rates.svg", "V_e"),
+    ("fig7_follower_foot.svg", "velocity (cm/s)"),
+    ("stability_margin.svg", "threshold"),
+    ("support_polygon.svg", "support polygon"),
+];
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+#[test]
+fn plot_paper_writes_every_figure() {
+    // A folder that does not exist yet, two levels deep: the example creates it.
+    let dir = scratch("plot_paper").join("figures");
+    let (ok, out, err) = run(
+        "plot_paper",
+        &["--out", dir.to_str().expect("utf-8 path"), "--points", "40"],
+    );
+    assert!(ok, "{err}");
+    for (file, word) in FIGURES {
+        let path = dir.join(file);
+        let svg = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(svg.starts_with("<svg"), "{file} is not an SVG");
+        assert!(svg.trim_end().ends_with("</svg>"), "{file} is cut short");
+        assert!(svg.contains("<text"), "{file} has no text");
+        assert!(
+            svg.contains("t (s)") || file == "support_polygon.svg",
+            "{file}: no time axis"
+        );
+        assert!(svg.contains(word), "{file} does not mention {word:?}");
+        assert!(
+            out.contains(file),
+            "the output does not name {file}:\n{out}"
+        );
+    }
+    let written = std::fs::read_dir(&dir).expect("folder").count();
+    assert_eq!(written, FIGURES.len(), "exactly the promised files");
+}
+
+#[test]
+fn plot_paper_rejects_bad_arguments() {
+    for args in [
+        &["--points", "3"][..],
+        &["--points", "many"],
+        &["--out"],
+        &["--frobnicate"],
+    ] {
+        assert_fails_cleanly("plot_paper", args);
+    }
+    // A file where the folder should be.
+    let blocker = scratch("plot_paper_blocked");
+    std::fs::create_dir_all(&blocker).expect("scratch dir");
+    let file = blocker.join("not_a_folder");
+    std::fs::write(&file, "x").expect("write");
+    assert_fails_cleanly("plot_paper", &["--out", file.to_str().expect("utf-8 path")]);
+}
+
+/// Checks a pitch-and-roll demo's output: every leg's role, the period, and a joint table whose
+/// first and last rows are t = 0 and t = T.
+fn check_demo(name: &str, legs: usize) {
+    let (ok, out, err) = run(name, &["--rate", "5"]);
+    assert!(ok, "{name}: {err}");
+    assert!(out.contains(&format!("{legs} legs")), "{out}");
+    for i in 1..=legs {
+        assert!(
+            out.contains(&format!("  leg {i}: support"))
+                || out.contains(&format!("  leg {i}: follower")),
+            "{name}: no role for leg {i} in\n{out}"
+        );
+    }
+    assert!(out.contains("mount yaw ψ =   45.0°"), "{out}");
+    assert!(out.contains("period T = 1.98889 s"), "{out}");
+    let rows: Vec<Vec<f64>> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("joint trajectories"))
+        .skip(2)
+        .map(|l| {
+            l.split_whitespace()
+                .map(|x| x.parse().expect("number"))
+                .collect()
+        })
+        .collect();
+    // t = 0, 0.2, ..., 1.8 and T; each row: t, yaw, pitch, roll and three angles per leg.
+    assert_eq!(rows.len(), 11, "{out}");
+    assert!(rows.iter().all(|r| r.len() == 4 + 3 * legs), "{out}");
+    assert_eq!(rows[0][0], 0.0);
+    let last = rows.last().expect("rows");
+    assert!((last[0] - 1.989).abs() < 1e-9, "{out}");
+
+    let (ok, out, err) = run(name, &["--shortest", "--to", "0,-5,4", "--rate", "50"]);
+    assert!(ok, "{name} --shortest: {err}");
+    assert!(out.contains("the shortest that the joint limits"), "{out}");
+    let period: f64 = out
+        .lines()
+        .find_map(|l| l.strip_prefix("period T = "))
+        .and_then(|l| l.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+        .expect("a period line");
+    assert!(period > 0.0 && period < 1.0, "{period}");
+
+    for args in [
+        &["--to", "1,2"][..],
+        &["--to", "0,inf,0"],
+        &["--rate", "0"],
+        &["--to", "0,80,0"],
+        &["--frobnicate"],
+    ] {
+        assert_fails_cleanly(name, args);
+    }
+}
+
+#[test]
+fn quadruped_plans_and_prints() {
+    check_demo("quadruped", 4);
+}
+
+#[test]
+fn phantomx_plans_and_prints() {
+    check_demo("phantomx", 6);
+}
