@@ -82,7 +82,7 @@ impl<T: Real> Method<T> {
     }
 
     /// A jerk-limited profile whose limits on s are ṡ ≤ 1 s⁻¹, s̈ ≤ 4 s⁻², s⃛ ≤ 20 s⁻³ (about
-    /// 1.6 s natural duration); with a period choice other than natural only its shape matters.
+    /// 1.45 s natural duration); with a period choice other than natural only its shape matters.
     pub fn jerk_limited() -> Self {
         Method::JerkLimited {
             max_velocity: c(1.0),
