@@ -74,7 +74,9 @@ compile_error!("hexapose needs float math: enable the `std` feature (default) or
 extern crate std;
 
 mod attitude;
+pub mod control;
 mod error;
+pub mod hal;
 pub mod kinematics;
 mod mapping;
 pub mod planner;
@@ -86,13 +88,16 @@ mod serde_array;
 mod stability;
 
 pub use attitude::Attitude;
+pub use control::{ControllerConfig, Phase, PostureController, StepReport};
 pub use error::{DriverFault, Error, Joint, LimitKind};
+pub use hal::{AttitudeSensor, ImuReading, JointActuators, JointSensors};
 pub use kinematics::LegSolution;
 pub use mapping::{BodyPose, BodyRates, LegMotion, Stance};
 pub use planner::{
     FootState, Ground, HexapodPlanner, LegRole, PeriodChoice, PlanRequest, PlanSample,
     PlannerConfig, PosturePlan, PosturePlanner, Samples, SwingShape, ValidationReport,
 };
+pub use profile::JerkLimitedStop;
 pub use profile::{
     shortest_period, AnyProfile, AttitudeSample, AttitudeTrajectory, JerkLimited, JerkLimits,
     Knots, Linear, PaperSCurve, PeakAtReference, Profile, ProfileSample, Quintic, Scaled, Septic,

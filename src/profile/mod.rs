@@ -15,6 +15,7 @@ mod paper_scurve;
 mod period;
 mod polynomial;
 mod scaled;
+mod stop;
 mod trajectory;
 
 pub use any::AnyProfile;
@@ -24,6 +25,7 @@ pub use paper_scurve::PaperSCurve;
 pub use period::{shortest_period, PeakAtReference};
 pub use polynomial::{Quintic, Septic};
 pub use scaled::Scaled;
+pub use stop::JerkLimitedStop;
 pub use trajectory::{AttitudeSample, AttitudeTrajectory};
 
 /// One sample of a normalised profile: position and its first three time derivatives.

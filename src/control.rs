@@ -1,0 +1,830 @@
+//! Closed-loop execution of a [`PosturePlan`]: the paper's Fig. 9.
+//!
+//! The [`PostureController`] owns no timer and no thread. The caller's loop calls
+//! [`PostureController::step`] at the control rate with the time on its own clock and the
+//! drivers (anything implementing the [`hal`] traits). Each step:
+//!
+//! 1. reads the IMU and rejects a NaN, stale, future or backwards reading;
+//! 2. computes the attitude error `e = E(t_m) − E_m` between the plan's attitude at the
+//!    instant `t_m` the reading describes and the measured attitude `E_m`;
+//! 3. updates a bounded PI correction `u = clamp(K_p·e + clamp(K_i·∫e dt))`, each axis bounded;
+//! 4. maps the corrected attitude `E(t) + u` to joint targets with the fixed-feet mapping
+//!    (support feet fixed, followers on their planned swing, legs in the air holding), falling
+//!    back to the plan's own validated sample when the corrected attitude is out of reach or
+//!    out of the joint limits;
+//! 5. clamps every joint into its angle limits and to what its rate limit allows since the last
+//!    command, and the feed-forward rates to the rate limits;
+//! 6. writes all targets in one synchronised command.
+//!
+//! Whatever the sensors say, no command leaves the joint limits or moves a joint faster than
+//! its rate limit. On any error the step writes nothing, so the servos hold the last safe
+//! command, and the error is returned: [`Error::Driver`] (naming `"imu"` or `"actuators"`, with
+//! the driver's [`kind`](crate::hal::Error::kind)) for a driver failure, [`Error::NonFinite`] or
+//! [`Error::StaleSensor`] for a reading that was rejected.
+//!
+//! A caller that wants to stop after an error calls [`PostureController::abort`] and keeps
+//! stepping: the body comes to rest along the path with a jerk-limited stop from its current
+//! path velocity and acceleration. The stop does not need the IMU: while stopping, a failed or
+//! rejected reading only freezes the correction (reported in [`StepReport::imu_error`]), so an
+//! abort completes even when the IMU is what failed.
+//!
+//! Nothing here allocates.
+
+use nalgebra::Vector3;
+
+use crate::attitude::Attitude;
+use crate::error::{f64_of, Error, Joint};
+use crate::hal::{self, AttitudeSensor, ImuReading, JointActuators, JointSensors};
+use crate::mapping::{BodyPose, BodyRates, LegMotion};
+use crate::planner::{LegRole, PlanRequest, PosturePlan};
+use crate::profile::{JerkLimitedStop, Profile, ProfileSample};
+use crate::scalar::{c, Real};
+
+/// The controller's configuration, with named fields and a [`Default`].
+///
+/// Angles are per Euler axis (yaw, pitch, roll), in radians.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ControllerConfig<T> {
+    /// K_p, the proportional gain on the attitude error (dimensionless). Default 0.05: the
+    /// plan's feed-forward does the work, and a larger gain feeds the IMU's noise to the joints.
+    pub proportional_gain: T,
+    /// K_i, the integral gain (1/s). Default 1.0: slow offsets (a sagging leg, a biased
+    /// stance) are removed in about a second.
+    pub integral_gain: T,
+    /// The largest correction added to the planned attitude on any axis (rad). Default 3°.
+    pub max_correction: T,
+    /// The largest value of the integral term on any axis (rad), against wind-up. Default 2°.
+    pub max_integral: T,
+    /// The oldest IMU reading accepted (s): `t − reading.time` above this is stale.
+    /// Default 0.05 s.
+    pub max_imu_age: T,
+    /// The jerk bound of an [`abort`](PostureController::abort) stop, on the path parameter s
+    /// (1/s³). Default 8, the paper's A.
+    pub stop_jerk: T,
+}
+
+impl<T: Real> Default for ControllerConfig<T> {
+    fn default() -> Self {
+        ControllerConfig {
+            proportional_gain: c(0.05),
+            integral_gain: c(1.0),
+            max_correction: c(3f64.to_radians()),
+            max_integral: c(2f64.to_radians()),
+            max_imu_age: c(0.05),
+            stop_jerk: c(8.0),
+        }
+    }
+}
+
+impl<T: Real> ControllerConfig<T> {
+    /// The default configuration with both gains zero: the plan is executed open loop, and the
+    /// IMU is still read and checked.
+    ///
+    /// # Example
+    /// ```
+    /// let cfg = hexapose::control::ControllerConfig::<f64>::open_loop();
+    /// assert_eq!((cfg.proportional_gain, cfg.integral_gain), (0.0, 0.0));
+    /// ```
+    pub fn open_loop() -> Self {
+        ControllerConfig {
+            proportional_gain: T::zero(),
+            integral_gain: T::zero(),
+            ..Default::default()
+        }
+    }
+
+    fn validate(&self) -> Result<(), Error> {
+        let fields = [
+            ("proportional gain", self.proportional_gain, false),
+            ("integral gain", self.integral_gain, false),
+            ("max correction", self.max_correction, false),
+            ("max integral", self.max_integral, false),
+            ("max IMU age", self.max_imu_age, true),
+            ("stop jerk", self.stop_jerk, true),
+        ];
+        for (name, value, positive) in fields {
+            let ok = value.is_finite()
+                && if positive {
+                    value > T::zero()
+                } else {
+                    value >= T::zero()
+                };
+            if !ok {
+                return Err(Error::InvalidParameter {
+                    name,
+                    reason: if positive {
+                        "must be positive and finite"
+                    } else {
+                        "must be finite and not negative"
+                    },
+                    value: f64_of(value),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Where the controller is in its plan.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Phase {
+    /// No step yet: the plan starts at the first step.
+    Ready,
+    /// Following the plan.
+    Running,
+    /// The plan's period is over: holding E_a (the correction still runs).
+    Finished,
+    /// Aborted: stopping along the path.
+    Stopping,
+    /// Aborted and at rest.
+    Stopped,
+}
+
+/// What one [`PostureController::step`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepReport<T: Real, const N: usize> {
+    /// The step's time on the controller's clock (s).
+    pub time: T,
+    /// The time since the plan started (s).
+    pub plan_time: T,
+    /// The phase at this step.
+    pub phase: Phase,
+    /// The path parameter with its rate, acceleration and jerk (s, ṡ, s̈, s⃛).
+    pub path: ProfileSample<T>,
+    /// The planned attitude E(s) on the path.
+    pub target: Attitude<T>,
+    /// The planned Euler rates Ė = (E_a − E_f)·ṡ (rad/s).
+    pub target_rates: Attitude<T>,
+    /// The IMU reading the correction used, if one was accepted.
+    pub measured: Option<ImuReading<T>>,
+    /// While stopping: why the IMU reading was not used (the stop went on without it).
+    pub imu_error: Option<Error>,
+    /// The correction added to the planned attitude (rad).
+    pub correction: Attitude<T>,
+    /// The command written.
+    pub command: [LegMotion<T>; N],
+    /// `true` when the corrected attitude could not be mapped and the plan's own sample was
+    /// used.
+    pub fallback: bool,
+    /// `true` when some joint target or rate was clamped to a limit.
+    pub limited: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct StopState<T> {
+    stop: JerkLimitedStop<T>,
+    /// When the stop starts on the controller's clock; `None` until the first step.
+    start: Option<T>,
+    s0: T,
+}
+
+/// Executes a [`PosturePlan`] in closed loop (Fig. 9); see the [module docs](self).
+///
+/// Generic over the plan's profile `P`, so it runs any plan the planner makes.
+///
+/// # Example
+/// ```
+/// use hexapose::control::{ControllerConfig, Phase, PostureController};
+/// use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators};
+/// use hexapose::{DriverFault, HexapodPlanner, LegMotion, PlanRequest};
+///
+/// /// A perfect robot: the body goes exactly where the plan says (IMU at the plan's attitude).
+/// struct Perfect<'a, P: hexapose::Profile<f64>> {
+///     plan: &'a hexapose::PosturePlan<f64, 6, P>,
+///     now: f64,
+///     written: usize,
+/// }
+/// impl<P: hexapose::Profile<f64>> ErrorType for Perfect<'_, P> { type Error = DriverFault; }
+/// impl<P: hexapose::Profile<f64>> JointActuators<f64, 6> for Perfect<'_, P> {
+///     fn write_joints(&mut self, _: &[LegMotion<f64>; 6]) -> Result<(), DriverFault> {
+///         self.written += 1;
+///         Ok(())
+///     }
+/// }
+/// impl<P: hexapose::Profile<f64>> AttitudeSensor<f64> for Perfect<'_, P> {
+///     fn read_attitude(&mut self) -> Result<ImuReading<f64>, DriverFault> {
+///         let s = self.plan.sample(self.now).map_err(|_| DriverFault::Other)?;
+///         Ok(ImuReading { attitude: s.attitude, angular_velocity: Default::default(), time: self.now })
+///     }
+/// }
+///
+/// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
+/// let mut ctl = PostureController::new(plan, ControllerConfig::default())?;
+/// let mut hw = Perfect { plan: &plan, now: 0.0, written: 0 };
+/// for k in 0..=1000 {
+///     hw.now = k as f64 * 0.002;
+///     ctl.step(hw.now, &mut hw)?;
+/// }
+/// assert_eq!(ctl.phase(), Phase::Finished);
+/// assert_eq!(hw.written, 1001);
+/// // At the end the command is the plan's final pose.
+/// let end = plan.sample(plan.period())?;
+/// approx::assert_relative_eq!(ctl.last_command()[2].joints, end.legs[2].joints, epsilon = 1e-9);
+/// # Ok::<(), hexapose::Error>(())
+/// ```
+#[derive(Clone, Debug)]
+pub struct PostureController<T: Real, const N: usize, P> {
+    plan: PosturePlan<T, N, P>,
+    config: ControllerConfig<T>,
+    start: Option<T>,
+    last_step: Option<T>,
+    phase: Phase,
+    path: ProfileSample<T>,
+    last_command: [LegMotion<T>; N],
+    last_command_time: Option<T>,
+    integral: Vector3<T>,
+    correction: Vector3<T>,
+    last_pi_time: Option<T>,
+    last_imu_time: Option<T>,
+    stop: Option<StopState<T>>,
+}
+
+impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
+    /// A controller for `plan`. The plan starts at the first [`step`](Self::step); until then
+    /// the last command is taken to be the plan's start pose, which is where the robot must be.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a gain or bound that is NaN, infinite or negative, or a
+    /// maximum IMU age or stop jerk that is not positive.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::control::{ControllerConfig, Phase, PostureController};
+    /// use hexapose::{HexapodPlanner, PlanRequest};
+    /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
+    /// let ctl = PostureController::new(plan, ControllerConfig::default())?;
+    /// assert_eq!(ctl.phase(), Phase::Ready);
+    /// let start = plan.sample(0.0)?;
+    /// approx::assert_relative_eq!(ctl.last_command()[1].joints, start.legs[1].joints);
+    /// let bad = ControllerConfig { integral_gain: f64::NAN, ..Default::default() };
+    /// assert!(PostureController::new(plan, bad).is_err());
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn new(plan: PosturePlan<T, N, P>, config: ControllerConfig<T>) -> Result<Self, Error> {
+        config.validate()?;
+        let start = plan.sample(T::zero())?;
+        let mut last_command = start.legs;
+        for (i, m) in last_command.iter_mut().enumerate() {
+            let lim = plan.robot().legs()[i].limits();
+            for joint in Joint::ALL {
+                let l = lim.get(joint);
+                let j = joint.index();
+                m.joints[j] = m.joints[j].clamp(l.min, l.max);
+                m.rates[j] = T::zero();
+            }
+        }
+        Ok(PostureController {
+            plan,
+            config,
+            start: None,
+            last_step: None,
+            phase: Phase::Ready,
+            path: rest(T::zero()),
+            last_command,
+            last_command_time: None,
+            integral: Vector3::zeros(),
+            correction: Vector3::zeros(),
+            last_pi_time: None,
+            last_imu_time: None,
+            stop: None,
+        })
+    }
+
+    /// The plan being executed.
+    pub fn plan(&self) -> &PosturePlan<T, N, P> {
+        &self.plan
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ControllerConfig<T> {
+        &self.config
+    }
+
+    /// The phase at the last step ([`Phase::Ready`] before the first).
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The path state (s, ṡ, s̈, s⃛) at the last step.
+    pub fn path(&self) -> ProfileSample<T> {
+        self.path
+    }
+
+    /// The last command written successfully (before the first step: the plan's start pose,
+    /// at rest). This is what the servos hold after an error.
+    pub fn last_command(&self) -> &[LegMotion<T>; N] {
+        &self.last_command
+    }
+
+    /// When the last command was written (controller clock, s); `None` before the first.
+    pub fn last_command_time(&self) -> Option<T> {
+        self.last_command_time
+    }
+
+    /// The current attitude correction (rad).
+    pub fn correction(&self) -> Attitude<T> {
+        Attitude::from_vector(&self.correction)
+    }
+
+    /// The stop of an [`abort`](Self::abort), once there is one.
+    pub fn stop(&self) -> Option<&JerkLimitedStop<T>> {
+        self.stop.as_ref().map(|s| &s.stop)
+    }
+
+    /// When the plan started on the controller's clock (the first step's time).
+    pub fn start_time(&self) -> Option<T> {
+        self.start
+    }
+
+    /// One control step at time `t` (s) on the controller's clock; see the
+    /// [module docs](self) for what it does. The first step starts the plan.
+    ///
+    /// `hw` provides the actuators and the IMU; separate drivers can be joined with
+    /// [`hal::Rig`].
+    ///
+    /// # Errors
+    /// Nothing is written on an error, so the last safe command holds:
+    /// - [`Error::NonFinite`] or [`Error::InvalidParameter`] for a `t` that is NaN or does not
+    ///   increase from step to step;
+    /// - [`Error::Driver`] with device `"imu"` when the IMU read fails (not while stopping);
+    /// - [`Error::NonFinite`] for a reading with a NaN or infinite field, and
+    ///   [`Error::StaleSensor`] for a reading older than [`ControllerConfig::max_imu_age`], from
+    ///   the future, or older than the last accepted one (not while stopping);
+    /// - [`Error::Driver`] with device `"actuators"` when the write fails.
+    pub fn step<H>(&mut self, t: T, hw: &mut H) -> Result<StepReport<T, N>, Error>
+    where
+        H: JointActuators<T, N> + AttitudeSensor<T> + ?Sized,
+    {
+        if !t.is_finite() {
+            return Err(Error::NonFinite {
+                what: "step time",
+                leg: None,
+            });
+        }
+        if let Some(last) = self.last_step {
+            if t <= last {
+                return Err(Error::InvalidParameter {
+                    name: "step time",
+                    reason: "must increase from step to step",
+                    value: f64_of(t),
+                });
+            }
+        }
+        let start = *self.start.get_or_insert(t);
+        if let Some(stop) = &mut self.stop {
+            stop.start.get_or_insert(t);
+        }
+        self.last_step = Some(t);
+        let path = self.path_at(t);
+        let phase = self.phase_at(t);
+        let stopping = matches!(phase, Phase::Stopping | Phase::Stopped);
+
+        // 1. Read and check the IMU.
+        let reading = match hw.read_attitude() {
+            Ok(r) => self.check_reading(&r, t).map(|()| r),
+            Err(e) => Err(Error::Driver {
+                device: "imu",
+                fault: hal::Error::kind(&e),
+            }),
+        };
+        let (measured, imu_error) = match reading {
+            Ok(r) => (Some(r), None),
+            Err(e) if stopping => (None, Some(e)),
+            Err(e) => {
+                self.phase = phase;
+                self.path = path;
+                return Err(e);
+            }
+        };
+
+        // 2-3. The bounded PI correction.
+        if let Some(r) = &measured {
+            self.update_correction(r, t);
+            self.last_imu_time = Some(r.time);
+        }
+
+        // 4. Map the corrected attitude with the feet fixed.
+        let (from, to) = self.plan.attitudes();
+        let delta = to - from;
+        let target = from + delta * path.position;
+        let target_rates = delta * path.velocity;
+        let corrected = target + Attitude::from_vector(&self.correction);
+        let (follower_time, follower_scale) = self.follower_timing(t, &path, start);
+        let mut fallback = false;
+        let mut command = match self.map(&corrected, &target_rates, follower_time, follower_scale) {
+            Ok(cmd) => cmd,
+            Err(_) => {
+                fallback = true;
+                let sample = self.plan.sample(follower_time)?;
+                let mut legs = sample.legs;
+                for m in legs.iter_mut() {
+                    m.rates *= follower_scale;
+                }
+                legs
+            }
+        };
+
+        // 5. Angle and rate limits.
+        let limited = self.limit(&mut command, t);
+
+        // 6. Write.
+        self.phase = phase;
+        self.path = path;
+        hw.write_joints(&command).map_err(|e| Error::Driver {
+            device: "actuators",
+            fault: hal::Error::kind(&e),
+        })?;
+        self.last_command = command;
+        self.last_command_time = Some(t);
+        Ok(StepReport {
+            time: t,
+            plan_time: t - start,
+            phase,
+            path,
+            target,
+            target_rates,
+            measured,
+            imu_error,
+            correction: Attitude::from_vector(&self.correction),
+            command,
+            fallback,
+            limited,
+        })
+    }
+
+    /// Aborts the plan: from the path velocity ṡ and acceleration s̈ of the last step, the
+    /// body is brought to rest **along the path** (s stays on the line E(s)) by a
+    /// [`JerkLimitedStop`] with jerk [`ControllerConfig::stop_jerk`], run by the following
+    /// [`step`](Self::step)s. A stop that would pass the end of the path is shortened (with a
+    /// larger jerk) to end exactly at s = 1. Followers keep the pose their swing has at the same
+    /// point of the path, so a follower stopped mid-swing stays in the air.
+    ///
+    /// Aborting before the first step, after the end, or a second time changes nothing but the
+    /// phase; the stop is returned.
+    ///
+    /// # Errors
+    /// None in practice: the path state is always finite. The `Result` carries
+    /// [`JerkLimitedStop::new`]'s.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::control::{ControllerConfig, PostureController};
+    /// use hexapose::{HexapodPlanner, PlanRequest};
+    /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
+    /// let mut ctl = PostureController::new(plan, ControllerConfig::default())?;
+    /// // Before the first step the body is at rest: the stop is empty.
+    /// assert_eq!(ctl.abort()?.duration(), 0.0);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn abort(&mut self) -> Result<JerkLimitedStop<T>, Error> {
+        if let Some(s) = &self.stop {
+            return Ok(s.stop);
+        }
+        let p = self.path;
+        let room = (T::one() - p.position).max(T::zero());
+        let stop =
+            JerkLimitedStop::within(p.velocity, p.acceleration, self.config.stop_jerk, room)?;
+        self.stop = Some(StopState {
+            stop,
+            start: self.last_step,
+            s0: p.position,
+        });
+        if self.last_step.is_some() {
+            self.phase = if stop.duration() > T::zero() {
+                Phase::Stopping
+            } else {
+                Phase::Stopped
+            };
+        }
+        Ok(stop)
+    }
+
+    /// The plan's path state at plan time `tau` (s, clamped to `[0, T]`).
+    fn plan_path(&self, tau: T) -> ProfileSample<T> {
+        let period = self.plan.period();
+        let k = self.plan.profile().duration() / period;
+        let u = tau.clamp(T::zero(), period) * k;
+        let ps = self.plan.profile().sample(u);
+        ProfileSample {
+            position: ps.position,
+            velocity: ps.velocity * k,
+            acceleration: ps.acceleration * k * k,
+            jerk: ps.jerk * k * k * k,
+        }
+    }
+
+    /// The path state at controller time `t`.
+    fn path_at(&self, t: T) -> ProfileSample<T> {
+        let Some(start) = self.start else {
+            return rest(T::zero());
+        };
+        if let Some(StopState {
+            stop,
+            start: Some(t0),
+            s0,
+        }) = &self.stop
+        {
+            if t >= *t0 {
+                let mut p = stop.sample(t - *t0);
+                p.position = (*s0 + p.position).min(T::one());
+                return p;
+            }
+        }
+        self.plan_path(t - start)
+    }
+
+    fn phase_at(&self, t: T) -> Phase {
+        let Some(start) = self.start else {
+            return Phase::Ready;
+        };
+        if let Some(s) = &self.stop {
+            let t0 = s.start.unwrap_or(t);
+            return if t - t0 >= s.stop.duration() {
+                Phase::Stopped
+            } else {
+                Phase::Stopping
+            };
+        }
+        if t - start >= self.plan.period() {
+            Phase::Finished
+        } else {
+            Phase::Running
+        }
+    }
+
+    /// The plan time at which the plan's own s reaches `s` (bisection; s(t) never decreases).
+    fn plan_time_at(&self, s: T) -> T {
+        let (mut lo, mut hi) = (T::zero(), self.plan.period());
+        if s >= T::one() {
+            return hi;
+        }
+        let two = c::<T>(2.0);
+        for _ in 0..64 {
+            let mid = (lo + hi) / two;
+            if self.plan_path(mid).position < s {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        hi
+    }
+
+    /// The plan time whose follower swing pose goes with the current path point, and the factor
+    /// that turns the plan's rates there into the current ones.
+    fn follower_timing(&self, t: T, path: &ProfileSample<T>, start: T) -> (T, T) {
+        let stopping = self
+            .stop
+            .as_ref()
+            .is_some_and(|s| s.start.is_some_and(|t0| t >= t0));
+        if !stopping {
+            return ((t - start).clamp(T::zero(), self.plan.period()), T::one());
+        }
+        let tau = self.plan_time_at(path.position);
+        let planned = self.plan_path(tau).velocity;
+        let scale = if planned > c(1e-9) {
+            path.velocity / planned
+        } else {
+            T::zero()
+        };
+        (tau, scale)
+    }
+
+    fn check_reading(&self, r: &ImuReading<T>, t: T) -> Result<(), Error> {
+        if !r.is_finite() {
+            return Err(Error::NonFinite {
+                what: "IMU reading",
+                leg: None,
+            });
+        }
+        let max_age = self.config.max_imu_age;
+        let age = t - r.time;
+        if age > max_age || age < T::zero() {
+            return Err(Error::StaleSensor {
+                age: f64_of(age),
+                max_age: f64_of(max_age),
+            });
+        }
+        if let Some(last) = self.last_imu_time {
+            if r.time < last {
+                return Err(Error::StaleSensor {
+                    age: f64_of(r.time - last),
+                    max_age: f64_of(max_age),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn update_correction(&mut self, r: &ImuReading<T>, t: T) {
+        let (from, to) = self.plan.attitudes();
+        let expected = from + (to - from) * self.path_at(r.time).position;
+        let e = (expected - r.attitude).to_vector().map(wrap_angle);
+        // After an outage, integrate over at most one reading's worth of time.
+        let dt = self
+            .last_pi_time
+            .map_or(T::zero(), |t0| (t - t0).min(self.config.max_imu_age));
+        self.last_pi_time = Some(t);
+        let cfg = &self.config;
+        let ib = cfg.max_integral;
+        let cb = cfg.max_correction;
+        self.integral = (self.integral + e * (cfg.integral_gain * dt)).map(|x| x.clamp(-ib, ib));
+        self.correction = (e * cfg.proportional_gain + self.integral).map(|x| x.clamp(-cb, cb));
+    }
+
+    /// The fixed-feet mapping at the corrected attitude.
+    fn map(
+        &self,
+        attitude: &Attitude<T>,
+        rates: &Attitude<T>,
+        follower_time: T,
+        follower_scale: T,
+    ) -> Result<[LegMotion<T>; N], Error> {
+        let robot = self.plan.robot();
+        let stance = self.plan.stance();
+        let pose = BodyPose::from_attitude(*attitude);
+        let body_rates = BodyRates::from_attitude_rates(*rates);
+        let mut out = [LegMotion::default(); N];
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = match self.plan.roles()[i] {
+                LegRole::Support => robot.leg_motion_at(i, &stance.feet[i], &pose, &body_rates)?,
+                LegRole::Follower => match self.plan.follower_foot(i, follower_time) {
+                    Some(f) => robot.swing_motion_at(
+                        i,
+                        &f.position,
+                        &(f.velocity * follower_scale),
+                        &pose,
+                        &body_rates,
+                    )?,
+                    None => robot.leg_motion_at(i, &stance.feet[i], &pose, &body_rates)?,
+                },
+                LegRole::Air => LegMotion {
+                    joints: stance.held[i],
+                    rates: Vector3::zeros(),
+                },
+            };
+        }
+        Ok(out)
+    }
+
+    /// Clamps every joint into its angle limits and within its rate limit of the last command;
+    /// returns whether anything was clamped.
+    fn limit(&self, command: &mut [LegMotion<T>; N], t: T) -> bool {
+        let dt = self
+            .last_command_time
+            .map_or(T::zero(), |t0| (t - t0).max(T::zero()));
+        let mut limited = false;
+        for (i, (cmd, last)) in command.iter_mut().zip(&self.last_command).enumerate() {
+            let lim = self.plan.robot().legs()[i].limits();
+            for joint in Joint::ALL {
+                let l = lim.get(joint);
+                let j = joint.index();
+                let want = cmd.joints[j];
+                let q0 = last.joints[j];
+                let reach = l.max_rate * dt;
+                let mut q = if want.is_finite() { want } else { q0 };
+                q = q.clamp(l.min, l.max).clamp(q0 - reach, q0 + reach);
+                q = q.clamp(l.min, l.max);
+                let want_rate = cmd.rates[j];
+                let rate = if want_rate.is_finite() {
+                    want_rate.clamp(-l.max_rate, l.max_rate)
+                } else {
+                    T::zero()
+                };
+                if q != want || rate != want_rate {
+                    limited = true;
+                }
+                cmd.joints[j] = q;
+                cmd.rates[j] = rate;
+            }
+        }
+        limited
+    }
+}
+
+/// A plan request from the robot's sensors: the measured joint angles and the IMU's attitude
+/// as E_f, with the legs that touch the ground and the target attitude E_a.
+///
+/// # Errors
+/// [`Error::Driver`] (`"joint sensors"` or `"imu"`) for a failed read, [`Error::NonFinite`]
+/// for a non-finite joint angle (naming the leg) or attitude.
+///
+/// # Example
+/// ```
+/// use hexapose::control::measure_request;
+/// use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointSensors};
+/// use hexapose::{Attitude, DriverFault};
+/// use nalgebra::Vector3;
+///
+/// struct Standing;
+/// impl ErrorType for Standing { type Error = DriverFault; }
+/// impl JointSensors<f64, 6> for Standing {
+///     fn read_joints(&mut self) -> Result<[Vector3<f64>; 6], DriverFault> {
+///         Ok([Vector3::new(0.0, 0.2, -1.6); 6])
+///     }
+/// }
+/// impl AttitudeSensor<f64> for Standing {
+///     fn read_attitude(&mut self) -> Result<ImuReading<f64>, DriverFault> {
+///         Ok(ImuReading { attitude: Attitude::new(0.0, 0.05, 0.0), angular_velocity: Vector3::zeros(), time: 0.0 })
+///     }
+/// }
+/// let req = measure_request(&mut Standing, [true; 6], Attitude::new(0.0, 0.1, 0.0))?;
+/// assert_eq!(req.from.pitch, 0.05);
+/// # Ok::<(), hexapose::Error>(())
+/// ```
+pub fn measure_request<T: Real, const N: usize, H>(
+    hw: &mut H,
+    grounded: [bool; N],
+    to: Attitude<T>,
+) -> Result<PlanRequest<T, N>, Error>
+where
+    H: JointSensors<T, N> + AttitudeSensor<T> + ?Sized,
+{
+    let joints = hw.read_joints().map_err(|e| Error::Driver {
+        device: "joint sensors",
+        fault: hal::Error::kind(&e),
+    })?;
+    for (i, q) in joints.iter().enumerate() {
+        if !q.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "measured joint angles",
+                leg: Some(i + 1),
+            });
+        }
+    }
+    let reading = hw.read_attitude().map_err(|e| Error::Driver {
+        device: "imu",
+        fault: hal::Error::kind(&e),
+    })?;
+    let from = reading.attitude.check_finite("measured attitude")?;
+    Ok(PlanRequest {
+        joints,
+        grounded,
+        from,
+        to: to.check_finite("target attitude")?,
+    })
+}
+
+fn rest<T: Real>(s: T) -> ProfileSample<T> {
+    ProfileSample {
+        position: s,
+        velocity: T::zero(),
+        acceleration: T::zero(),
+        jerk: T::zero(),
+    }
+}
+
+/// Wraps an angle difference to (−π, π].
+fn wrap_angle<T: Real>(x: T) -> T {
+    let pi = T::pi();
+    let two_pi = T::two_pi();
+    if x > -pi && x <= pi {
+        return x;
+    }
+    let mut y = x % two_pi;
+    if y > pi {
+        y -= two_pi;
+    } else if y <= -pi {
+        y += two_pi;
+    }
+    y
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wraps_angles() {
+        use core::f64::consts::PI;
+        assert_eq!(wrap_angle(0.5), 0.5);
+        assert!((wrap_angle(2.0 * PI + 0.1) - 0.1).abs() < 1e-12);
+        assert!((wrap_angle(-PI - 0.1) - (PI - 0.1)).abs() < 1e-12);
+        assert_eq!(wrap_angle(PI), PI);
+    }
+
+    #[test]
+    fn config_is_checked() {
+        assert!(ControllerConfig::<f64>::default().validate().is_ok());
+        for cfg in [
+            ControllerConfig {
+                proportional_gain: -1.0,
+                ..Default::default()
+            },
+            ControllerConfig {
+                max_imu_age: 0.0,
+                ..Default::default()
+            },
+            ControllerConfig {
+                stop_jerk: f64::INFINITY,
+                ..Default::default()
+            },
+        ] {
+            assert!(matches!(
+                cfg.validate(),
+                Err(Error::InvalidParameter { .. })
+            ));
+        }
+    }
+}

@@ -1,0 +1,136 @@
+//! Shared by the controller and simulator tests: plans of the Section 5 maneuver with each
+//! method (built once), a scripted driver, and the check that a command keeps every limit.
+
+#![allow(dead_code)]
+
+use std::sync::OnceLock;
+
+use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators};
+use hexapose::planner::Method;
+use hexapose::profile::AnyProfile;
+use hexapose::{
+    DriverFault, LegMotion, PeriodChoice, PlanRequest, PlannerConfig, PosturePlan, PosturePlanner,
+    Robot,
+};
+
+pub(crate) type Plan = PosturePlan<f64, 6, AnyProfile<f64>>;
+
+/// The method names, in the order of [`plans`].
+pub(crate) const METHODS: [&str; 4] = ["linear", "trapezoidal", "smooth", "jerk-limited"];
+
+/// The Section 5 maneuver with each method on the paper's period (as the compare_methods
+/// example builds them), built once per test binary.
+pub(crate) fn plans() -> &'static [Plan; 4] {
+    static PLANS: OnceLock<[Plan; 4]> = OnceLock::new();
+    PLANS.get_or_init(|| {
+        let request = PlanRequest::<f64, 6>::paper_section5();
+        let plan = |method, period| {
+            PosturePlanner::new(PlannerConfig {
+                method,
+                period,
+                ..PlannerConfig::default()
+            })
+            .plan(&request)
+            .expect("the Section 5 maneuver plans")
+        };
+        let smooth = plan(Method::paper(), PeriodChoice::Natural);
+        let t = smooth.period();
+        [
+            plan(Method::Linear { period: t }, PeriodChoice::Natural),
+            plan(Method::trapezoidal(t), PeriodChoice::Natural),
+            smooth,
+            plan(Method::jerk_limited(), PeriodChoice::Fixed(t)),
+        ]
+    })
+}
+
+/// The paper's S-curve plan.
+pub(crate) fn smooth() -> &'static Plan {
+    &plans()[2]
+}
+
+/// A driver whose IMU returns whatever the test puts in `next`, and whose actuators record
+/// what they are sent (or fail with `fail_write`).
+#[derive(Debug)]
+pub(crate) struct Scripted {
+    pub(crate) next: Result<ImuReading<f64>, DriverFault>,
+    pub(crate) fail_write: Option<DriverFault>,
+    pub(crate) reads: usize,
+    pub(crate) writes: Vec<[LegMotion<f64>; 6]>,
+}
+
+impl Scripted {
+    pub(crate) fn new() -> Self {
+        Scripted {
+            next: Err(DriverFault::Other),
+            fail_write: None,
+            reads: 0,
+            writes: Vec::new(),
+        }
+    }
+}
+
+impl ErrorType for Scripted {
+    type Error = DriverFault;
+}
+
+impl JointActuators<f64, 6> for Scripted {
+    fn write_joints(&mut self, targets: &[LegMotion<f64>; 6]) -> Result<(), DriverFault> {
+        if let Some(f) = self.fail_write {
+            return Err(f);
+        }
+        self.writes.push(*targets);
+        Ok(())
+    }
+}
+
+impl AttitudeSensor<f64> for Scripted {
+    fn read_attitude(&mut self) -> Result<ImuReading<f64>, DriverFault> {
+        self.reads += 1;
+        self.next
+    }
+}
+
+/// `Err` with a description when `cmd` leaves a joint's angle limits, commands a rate above a
+/// rate limit, is not finite, or moves a joint farther from `prev` than its rate limit allows
+/// in `dt` seconds.
+pub(crate) fn check_command(
+    robot: &Robot<f64, 6>,
+    prev: &[LegMotion<f64>; 6],
+    dt: f64,
+    cmd: &[LegMotion<f64>; 6],
+) -> Result<(), String> {
+    for (i, leg) in robot.legs().iter().enumerate() {
+        for (j, joint) in hexapose::Joint::ALL.iter().enumerate() {
+            let l = leg.limits().get(*joint);
+            let (q, r, q0) = (cmd[i].joints[j], cmd[i].rates[j], prev[i].joints[j]);
+            if !q.is_finite() || !r.is_finite() {
+                return Err(format!("leg {} {joint}: not finite ({q}, {r})", i + 1));
+            }
+            if q < l.min || q > l.max {
+                return Err(format!(
+                    "leg {} {joint}: angle {q} outside [{}, {}]",
+                    i + 1,
+                    l.min,
+                    l.max
+                ));
+            }
+            if r.abs() > l.max_rate {
+                return Err(format!(
+                    "leg {} {joint}: rate {r} above {}",
+                    i + 1,
+                    l.max_rate
+                ));
+            }
+            let allowed = l.max_rate * dt * (1.0 + 1e-9) + 1e-12;
+            if (q - q0).abs() > allowed {
+                return Err(format!(
+                    "leg {} {joint}: moved {} in {dt} s, more than {allowed}",
+                    i + 1,
+                    (q - q0).abs()
+                ));
+            }
+        }
+    }
+    Ok(())
+}
