@@ -85,6 +85,8 @@ mod robot;
 mod scalar;
 #[cfg(feature = "serde")]
 mod serde_array;
+#[cfg(feature = "sim")]
+pub mod sim;
 mod stability;
 
 pub use attitude::Attitude;
