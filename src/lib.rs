@@ -90,7 +90,7 @@ pub mod sim;
 mod stability;
 
 pub use attitude::Attitude;
-pub use control::{ControllerConfig, Phase, PostureController, StepReport};
+pub use control::{ControllerConfig, PostureController};
 pub use error::{DriverFault, Error, Joint, LimitKind};
 pub use hal::{AttitudeSensor, ImuReading, JointActuators, JointSensors};
 pub use kinematics::LegSolution;

@@ -890,3 +890,240 @@ impl<const N: usize> AttitudeSensor<f64> for SimRobot<N> {
         Ok(self.imu.current)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::planner::PlanRequest;
+    use crate::robot::paper_prototype;
+    use crate::Stance;
+
+    /// The Section 5 stance (legs 1, 2, 3, 6 grounded; 4 and 5 in the air) at E_f.
+    fn section5(config: SimConfig) -> SimRobot<6> {
+        let req = PlanRequest::<f64, 6>::paper_section5();
+        SimRobot::new(
+            paper_prototype(),
+            config,
+            req.joints,
+            req.grounded,
+            req.from,
+        )
+        .unwrap()
+    }
+
+    fn quiet() -> SimConfig {
+        SimConfig {
+            imu: ImuConfig {
+                attitude_noise: 0.0,
+                rate_noise: 0.0,
+                attitude_bias: [0.0; 3],
+                rate_bias: [0.0; 3],
+                ..ImuConfig::default()
+            },
+            ..SimConfig::default()
+        }
+    }
+
+    /// Leg 4 (in the air) with its femur commanded `delta` rad away; returns its femur angle
+    /// every 10 ms for `secs` seconds.
+    fn femur_response(config: SimConfig, delta: f64, secs: f64) -> (f64, Vec<f64>) {
+        let mut sim = section5(config);
+        let mut cmd = sim.command().to_owned();
+        let start = cmd[3].joints.y;
+        cmd[3].joints.y += delta;
+        sim.write_joints(&cmd).unwrap();
+        let mut out = Vec::new();
+        let n = (secs / 0.01).round() as usize;
+        for k in 1..=n {
+            sim.advance_to(k as f64 * 0.01).unwrap();
+            out.push(sim.read_joints().unwrap()[3].y - start);
+        }
+        (start, out)
+    }
+
+    #[test]
+    fn servo_tracks_a_step_as_a_damped_second_order_system() {
+        let mut cfg = quiet();
+        cfg.servo.backlash = 0.0;
+        cfg.servo.quantisation = 0.0;
+        let step = 5f64.to_radians();
+        let (_, q) = femur_response(cfg, step, 1.0);
+        // ζ = 0.8: an overshoot of exp(−πζ/√(1−ζ²)) ≈ 1.5 %, settled well within a second.
+        let peak = q.iter().cloned().fold(f64::MIN, f64::max);
+        assert!(peak > step && peak < step * 1.03, "{peak}");
+        assert!((q[q.len() - 1] - step).abs() < 1e-4 * step);
+        // ω_n = 2π·8 Hz: about halfway after 40 ms, most of the way after 100 ms.
+        assert!(q[3] > 0.3 * step && q[3] < 0.75 * step, "{}", q[3] / step);
+        assert!(q[9] > 0.85 * step);
+    }
+
+    #[test]
+    fn servo_rate_limit_backlash_and_quantisation() {
+        let mut cfg = quiet();
+        cfg.servo.backlash = 0.0;
+        cfg.servo.quantisation = 0.0;
+        cfg.servo.max_rate = Some(10f64.to_radians());
+        let (_, q) = femur_response(cfg, 5f64.to_radians(), 1.0);
+        // 10°/s: no more than 2.5° after 0.25 s, and there after 0.6 s.
+        assert!(
+            q[24] <= 2.5f64.to_radians() + 1e-9,
+            "{}",
+            q[24].to_degrees()
+        );
+        assert!(q[24] > 2.0f64.to_radians());
+        assert!((q[99] - 5f64.to_radians()).abs() < 1e-3);
+
+        let mut cfg = quiet();
+        cfg.servo.backlash = 1f64.to_radians();
+        cfg.servo.quantisation = 0.0;
+        // Inside the dead band the output does not move; beyond it, it stops half a band short.
+        let (_, q) = femur_response(cfg, 0.4f64.to_radians(), 0.5);
+        assert!(q.iter().all(|x| x.abs() < 1e-12));
+        let (_, q) = femur_response(cfg, 2f64.to_radians(), 1.0);
+        // Beyond the dead band the output stops half a band short, plus the motor's small
+        // overshoot, which the output keeps when the motor comes back inside the band.
+        let end = q[99].to_degrees();
+        assert!((1.5..1.56).contains(&end), "{end}");
+
+        let mut sim = section5(quiet());
+        let mut cmd = *sim.command();
+        cmd[3].joints.y = 0.1234f64.to_radians();
+        sim.write_joints(&cmd).unwrap();
+        let got = sim.command()[3].joints.y.to_degrees();
+        assert!((got - 0.1).abs() < 1e-9, "{got}");
+    }
+
+    #[test]
+    fn compliance_rings_after_a_jump_of_the_fitted_attitude() {
+        let cfg = SimConfig {
+            servo: ServoConfig::ideal(),
+            imu: ImuConfig::ideal(),
+            contact: ContactConfig {
+                release_tolerance: 0.0,
+                ..ContactConfig::default()
+            },
+            compliance: Some(ComplianceConfig {
+                frequency_hz: 6.0,
+                damping: 0.1,
+            }),
+            ..SimConfig::default()
+        };
+        let req = PlanRequest::<f64, 6>::paper_section5();
+        let robot = paper_prototype::<f64>();
+        let mut sim = section5(cfg);
+        let start = BodyPose::from_attitude(req.from);
+        let stance = Stance::measure(&robot, &req.joints, req.grounded, &start).unwrap();
+        let step = 1f64.to_radians();
+        let target = BodyPose::from_attitude(req.from + Attitude::new(0.0, step, 0.0));
+        let joints = robot.joints_at(&stance, &target).unwrap();
+        sim.write_joints(&joints.map(|q| LegMotion {
+            joints: q,
+            rates: Vector3::zeros(),
+        }))
+        .unwrap();
+        assert!((sim.fitted_attitude().pitch - target.attitude.pitch).abs() < 1e-12);
+        let mut pitch = Vec::new();
+        for k in 1..=600 {
+            sim.advance_to(k as f64 * 0.001).unwrap();
+            pitch.push(sim.body_attitude().pitch - req.from.pitch);
+        }
+        // ζ = 0.1: the first peak overshoots by exp(−πζ/√(1−ζ²)) ≈ 73 %, half a period (83 ms)
+        // after the jump.
+        let (imax, peak) = pitch
+            .iter()
+            .enumerate()
+            .take(150)
+            .fold((0, f64::MIN), |b, (i, &x)| if x > b.1 { (i, x) } else { b });
+        let overshoot = peak / step - 1.0;
+        assert!((overshoot - 0.73).abs() < 0.05, "{overshoot}");
+        assert!((imax as f64 + 1.0 - 83.0).abs() < 5.0, "{imax}");
+        // It decays as exp(−ζ·ω_n·t): by 0.5-0.6 s to about 15 % of the first overshoot.
+        let tail = pitch[500..]
+            .iter()
+            .map(|x| (x - step).abs())
+            .fold(0.0, f64::max);
+        let ratio = tail / (peak - step);
+        assert!(ratio > 0.08 && ratio < 0.25, "{ratio}");
+    }
+
+    #[test]
+    fn imu_output_rate_latency_bias_and_noise() {
+        let mut cfg = quiet();
+        cfg.imu.attitude_bias = [0.001, -0.002, 0.003];
+        let mut sim = section5(cfg);
+        let truth = sim.body_attitude().to_vector();
+        let mut last = f64::NEG_INFINITY;
+        for k in 1..=100 {
+            let t = k as f64 * 0.002;
+            sim.advance_to(t).unwrap();
+            let r = sim.read_attitude().unwrap();
+            // Stamped on the 200 Hz grid, at least 5 ms old and at most 10 ms.
+            let grid = r.time * 200.0;
+            assert!((grid - grid.round()).abs() < 1e-9);
+            assert!(t - r.time >= 0.005 - 1e-9 && t - r.time <= 0.010 + 1e-9);
+            assert!(r.time >= last);
+            last = r.time;
+            let bias = r.attitude.to_vector() - truth;
+            assert!((bias - Vector3::new(0.001, -0.002, 0.003)).abs().max() < 1e-12);
+        }
+
+        let mut cfg = quiet();
+        cfg.imu.attitude_noise = 0.1f64.to_radians();
+        cfg.imu.rate_noise = 0.2f64.to_radians();
+        let mut sim = section5(cfg);
+        let (mut a, mut g) = (Vec::new(), Vec::new());
+        for k in 1..=4000 {
+            sim.advance_to(k as f64 * 0.005).unwrap();
+            let r = sim.read_attitude().unwrap();
+            a.push(r.attitude.pitch - truth.y);
+            g.push(r.angular_velocity.z);
+        }
+        let sd = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        assert!((sd(&a) / 0.1f64.to_radians() - 1.0).abs() < 0.1);
+        assert!((sd(&g) / 0.2f64.to_radians() - 1.0).abs() < 0.1);
+    }
+
+    #[test]
+    fn the_seed_reproduces_the_noise() {
+        let read = |seed| {
+            let mut cfg = SimConfig::default();
+            cfg.imu.seed = seed;
+            let mut sim = section5(cfg);
+            sim.advance_to(0.05).unwrap();
+            sim.read_attitude().unwrap()
+        };
+        assert_eq!(read(7), read(7));
+        assert_ne!(read(7), read(8));
+    }
+
+    #[test]
+    fn bad_input_is_a_typed_error() {
+        let req = PlanRequest::<f64, 6>::paper_section5();
+        let robot = paper_prototype::<f64>();
+        let mut bad = SimConfig::default();
+        bad.servo.damping = f64::NAN;
+        assert!(matches!(
+            SimRobot::new(robot, bad, req.joints, req.grounded, req.from),
+            Err(Error::InvalidParameter { .. })
+        ));
+        let mut bad = SimConfig::default();
+        bad.imu.output_rate_hz = Some(0.0);
+        assert!(SimRobot::new(robot, bad, req.joints, req.grounded, req.from).is_err());
+        let two = [true, true, false, false, false, false];
+        assert!(matches!(
+            SimRobot::new(robot, SimConfig::default(), req.joints, two, req.from),
+            Err(Error::TooFewSupportLegs { count: 2, .. })
+        ));
+        let mut sim = section5(SimConfig::default());
+        sim.advance_to(0.1).unwrap();
+        assert!(sim.advance_to(0.05).is_err());
+        assert!(sim.advance_to(f64::NAN).is_err());
+        let mut cmd = *sim.command();
+        cmd[2].rates.x = f64::NAN;
+        assert_eq!(sim.write_joints(&cmd), Err(DriverFault::Device));
+        sim.inject_fault(SimDevice::Imu, DriverFault::Timeout, 2);
+        assert!(sim.read_attitude().is_err());
+        assert!(sim.read_attitude().is_err());
+        assert!(sim.read_attitude().is_ok());
+    }
+}
