@@ -193,9 +193,10 @@ pub fn run<P: Profile<f64> + Clone, const N: usize>(
                 r.attitude,
                 r.attitude_rates().unwrap_or(Attitude::zero()),
             ),
-            None => (f64::NAN, Attitude::zero(), Attitude::zero()),
+            // Not reached: without an accepted reading a running step fails.
+            None => (t, Attitude::zero(), Attitude::zero()),
         };
-        let new_reading = imu_time != last_stamp && imu_time.is_finite();
+        let new_reading = rep.measured.is_some() && imu_time != last_stamp;
         last_stamp = imu_time;
         trace.push(TracePoint {
             time: t,

@@ -106,6 +106,13 @@ impl Default for ServoConfig {
 
 impl ServoConfig {
     /// Ideal servos: infinite bandwidth, no backlash, no quantisation.
+    ///
+    /// # Example
+    /// ```
+    /// let s = hexapose::sim::ServoConfig::ideal();
+    /// assert!(s.bandwidth_hz.is_infinite());
+    /// assert_eq!((s.backlash, s.quantisation), (0.0, 0.0));
+    /// ```
     pub fn ideal() -> Self {
         ServoConfig {
             bandwidth_hz: f64::INFINITY,
@@ -178,6 +185,13 @@ impl Default for ImuConfig {
 
 impl ImuConfig {
     /// An ideal IMU: the exact current state at every read.
+    ///
+    /// # Example
+    /// ```
+    /// let imu = hexapose::sim::ImuConfig::ideal();
+    /// assert_eq!(imu.output_rate_hz, None);
+    /// assert_eq!((imu.latency, imu.attitude_noise, imu.rate_noise), (0.0, 0.0, 0.0));
+    /// ```
     pub fn ideal() -> Self {
         ImuConfig {
             output_rate_hz: None,
@@ -400,6 +414,20 @@ impl<const N: usize> SimRobot<N> {
     /// [`Error::InvalidParameter`] for an invalid configuration, [`Error::NonFinite`] for a
     /// non-finite angle or attitude, [`Error::TooFewSupportLegs`] for fewer than three grounded
     /// legs and [`Error::Degenerate`] for grounded feet on one line.
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use hexapose::sim::{SimConfig, SimRobot};
+    /// use hexapose::{paper_prototype, Attitude};
+    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let start = Attitude::new(0.0, 0.05, 0.0);
+    /// let sim = SimRobot::new(paper_prototype(), SimConfig::default(), [q; 6], [true; 6], start)?;
+    /// // Standing still, the body is where the legs put it.
+    /// assert_relative_eq!(sim.body_attitude().pitch, 0.05, epsilon = 1e-12);
+    /// assert_eq!(sim.contacts(), [true; 6]);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
     pub fn new(
         robot: Robot<f64, N>,
         config: SimConfig,
@@ -491,6 +519,18 @@ impl<const N: usize> SimRobot<N> {
     ///
     /// # Errors
     /// Those of [`SimRobot::new`].
+    ///
+    /// # Example
+    /// ```
+    /// use approx::assert_relative_eq;
+    /// use hexapose::sim::{SimConfig, SimRobot};
+    /// use hexapose::{HexapodPlanner, PlanRequest};
+    /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
+    /// let sim = SimRobot::from_plan(&plan, SimConfig::default())?;
+    /// assert_relative_eq!(sim.body_attitude().to_vector(), plan.attitudes().0.to_vector(), epsilon = 1e-12);
+    /// assert_eq!(sim.contacts(), plan.stance().grounded);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
     pub fn from_plan<P: Profile<f64>>(
         plan: &PosturePlan<f64, N, P>,
         config: SimConfig,
