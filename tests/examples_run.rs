@@ -170,3 +170,24 @@ fn quadruped_plans_and_prints() {
 fn phantomx_plans_and_prints() {
     check_demo("phantomx", 6);
 }
+
+#[test]
+fn custom_driver_runs_the_plan_through_the_controller() {
+    let (ok, out, err) = run("custom_driver", &[]);
+    assert!(ok, "{err}");
+    // One header and a row every 20 steps, the last at the end of the plan.
+    assert!(out.lines().count() >= 10, "{out}");
+    assert!(
+        out.lines().last().is_some_and(|l| l.contains("1.99")),
+        "{out}"
+    );
+    // A bus failure is returned, the command held, and the abort stops along the path.
+    let (ok, out, err) = run("custom_driver", &["--fail-at", "30"]);
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("driver error: actuators driver: communication failure"),
+        "{out}"
+    );
+    assert!(out.contains("abort: a jerk-limited stop"), "{out}");
+    assert_fails_cleanly("custom_driver", &["--steps", "x"]);
+}
