@@ -22,7 +22,9 @@
 //! - `fig6_joint_rates.svg`: their joint rates, with the rate-limit band and Table 2's V_e;
 //! - `fig7_follower_foot.svg`: follower leg 1's foot position, velocity and acceleration;
 //! - `stability_margin.svg`: the centre-of-pressure margin over time against the threshold;
-//! - `support_polygon.svg`: the support polygon and the pressure-centre track, from above.
+//! - `support_polygon.svg`: the support polygon and the pressure-centre track, from above;
+//! - `closed_loop_rates.svg`: the simulated robot in closed loop (`hexapose::sim`, the data of
+//!   `examples/compare_methods.rs`): target against measured attitude rate for each method.
 //!
 //! `docs/figures/frames.svg` (the conventions diagram) is drawn by hand; this example leaves it
 //! alone.
@@ -34,10 +36,11 @@ use std::process::ExitCode;
 
 use hexapose::planner::Method;
 use hexapose::profile::AnyProfile;
+use hexapose::sim::{self, Experiment};
 use hexapose::{
     pressure_centre, Attitude, AttitudeTrajectory, BodyMotion, LegRole, Linear, PaperSCurve,
-    PlanRequest, PlanSample, PlannerConfig, PosturePlan, PosturePlanner, Profile, SwingShape,
-    Trapezoidal, PAPER_TABLE2_RATE_LIMITS_DEG_S,
+    PeriodChoice, PlanRequest, PlanSample, PlannerConfig, PosturePlan, PosturePlanner, Profile,
+    SwingShape, Trapezoidal, PAPER_TABLE2_RATE_LIMITS_DEG_S,
 };
 use nalgebra::Vector3;
 use plotters::coord::Shift;
@@ -50,7 +53,7 @@ type Area<'a> = DrawingArea<SVGBackend<'a>, Shift>;
 type Res<T = ()> = Result<T, Box<dyn Error>>;
 
 /// The files this example writes, in order.
-const FIGURES: [&str; 7] = [
+const FIGURES: [&str; 8] = [
     "fig3_attitude_rate.svg",
     "fig4_attitude_acceleration.svg",
     "fig5_joint_angles.svg",
@@ -58,6 +61,7 @@ const FIGURES: [&str; 7] = [
     "fig7_follower_foot.svg",
     "stability_margin.svg",
     "support_polygon.svg",
+    "closed_loop_rates.svg",
 ];
 
 /// The support legs the paper plots (1-based).
@@ -1109,6 +1113,92 @@ fn polygon_figure(data: &Data, path: &Path) -> Res {
     )
 }
 
+/// The closed-loop simulation: for each method on the paper's period, the plan's attitude rates
+/// (at each IMU reading's timestamp) against the rates the simulated IMU measured.
+fn closed_loop_figure(data: &Data, path: &Path) -> Res {
+    let t = data.period;
+    let methods = [
+        (
+            "linear",
+            Method::Linear { period: t },
+            PeriodChoice::Natural,
+        ),
+        ("trapezoidal", Method::trapezoidal(t), PeriodChoice::Natural),
+        (
+            "smooth (paper S-curve)",
+            Method::paper(),
+            PeriodChoice::Natural,
+        ),
+        (
+            "jerk-limited",
+            Method::jerk_limited(),
+            PeriodChoice::Fixed(t),
+        ),
+    ];
+    let experiment = Experiment::default();
+    let mut panels = Vec::new();
+    let mut all = Vec::new();
+    for (name, method, period) in methods {
+        let plan = PosturePlanner::new(PlannerConfig {
+            method,
+            period,
+            ..data.config
+        })
+        .plan(&data.request)?;
+        let run = sim::run(&plan, &experiment)?;
+        let step = (run.trace.len() / data.points.max(1)).max(1);
+        let pts: Vec<_> = run.trace.iter().filter(|p| p.new_reading).collect();
+        let mut curves = Vec::new();
+        for axis in 0..3 {
+            let target: Vec<(f64, f64)> = run
+                .trace
+                .iter()
+                .step_by(step)
+                .map(|p| (p.time, p.target_rates.to_degrees()[axis]))
+                .collect();
+            let measured: Vec<(f64, f64)> = pts
+                .iter()
+                .map(|p| (p.imu_time, p.imu_rates.to_degrees()[axis]))
+                .collect();
+            all.extend(target.iter().chain(&measured).map(|p| p.1));
+            curves.push(Curve::new(DARK, Dash::Dashed, target));
+            let mut m = Curve::new(AXIS[axis], Dash::Solid, measured);
+            m.width = 1;
+            curves.push(m);
+        }
+        panels.push(Panel {
+            caption: format!("{name}, T = {:.5} s", plan.period()),
+            x_desc: "t (s)".into(),
+            y_desc: "attitude rate (°/s)".into(),
+            x: (0.0, t + experiment.settle_time),
+            curves,
+            ..Panel::default()
+        });
+    }
+    let y = range(all, 0.08);
+    for p in &mut panels {
+        p.y = y;
+    }
+    let mut keys: Vec<Key> = (0..3)
+        .map(|i| {
+            line(
+                AXIS[i],
+                Dash::Solid,
+                format!("{}: measured by the simulated IMU", AXES[i]),
+            )
+        })
+        .collect();
+    keys.push(line(DARK, Dash::Dashed, "target (the plan's Euler rates)"));
+    figure(
+        path,
+        (1400, 900),
+        "Closed loop on the simulated robot (hexapose::sim, 500 Hz): target against measured attitude rate",
+        (2, 2),
+        &panels,
+        &keys,
+    )
+}
+
 fn run() -> Result<Vec<PathBuf>, String> {
     let argv: Vec<String> = std::env::args().skip(1).collect();
     let args = parse_args(&argv)?;
@@ -1122,6 +1212,7 @@ fn run() -> Result<Vec<PathBuf>, String> {
     follower_figure(&data, &paths[4]).map_err(fail)?;
     margin_figure(&data, &paths[5]).map_err(fail)?;
     polygon_figure(&data, &paths[6]).map_err(fail)?;
+    closed_loop_figure(&data, &paths[7]).map_err(fail)?;
     Ok(paths)
 }
 

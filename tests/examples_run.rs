@@ -44,7 +44,7 @@ fn assert_fails_cleanly(name: &str, args: &[&str]) {
 }
 
 /// The figures `plot_paper` promises, with a word each must contain.
-const FIGURES: [(&str, &str); 7] = [
+const FIGURES: [(&str, &str); 8] = [
     ("fig3_attitude_rate.svg", "attitude rate"),
     ("fig4_attitude_acceleration.svg", "impulse"),
     ("fig5_joint_angles.svg", "leg 6"),
@@ -52,6 +52,7 @@ const FIGURES: [(&str, &str); 7] = [
     ("fig7_follower_foot.svg", "velocity (cm/s)"),
     ("stability_margin.svg", "threshold"),
     ("support_polygon.svg", "support polygon"),
+    ("closed_loop_rates.svg", "simulated IMU"),
 ];
 
 fn scratch(name: &str) -> PathBuf {
