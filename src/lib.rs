@@ -98,9 +98,12 @@ pub use profile::{
     Knots, Linear, PaperSCurve, PeakAtReference, Profile, ProfileSample, Quintic, Scaled, Septic,
     Trapezoidal,
 };
+#[cfg(any(feature = "json", feature = "toml"))]
+pub use robot::LoadError;
 pub use robot::{
     corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
-    LinkLengths, Robot, Side, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
+    LinkLengths, Problem, ProblemPath, Problems, Robot, RobotReport, RobotSpec, Side,
+    CHECKS_PER_LEG, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
 };
 pub use scalar::Real;
 pub use stability::{

@@ -7,14 +7,20 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{f64_of, Error, Joint};
-use crate::scalar::{c, is_finite, Real};
+use crate::error::{Error, Joint};
+use crate::scalar::{c, Real};
 
+#[cfg(any(feature = "json", feature = "toml"))]
+mod load;
 mod presets;
+mod spec;
+#[cfg(any(feature = "json", feature = "toml"))]
+pub use load::LoadError;
 pub use presets::{
     corner_hexapod, paper_prototype, quadruped, PAPER_TABLE2_RATE_LIMITS_DEG_S,
     PRESET_SERVO_RATE_DEG_S,
 };
+pub use spec::{Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG};
 
 /// Which side of the body a leg is on. It fixes the side sign σ of MODEL §1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -40,6 +46,8 @@ impl Side {
 /// Lengths of a leg's three links (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+// Unknown fields are refused: a misspelt optional field must not be silently ignored.
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct LinkLengths<T> {
     /// l1: heel (coxa) joint to hip (femur) joint.
     pub coxa: T,
@@ -52,6 +60,8 @@ pub struct LinkLengths<T> {
 /// Limits of one joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+// Unknown fields are refused: a misspelt optional field must not be silently ignored.
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct JointLimits<T> {
     /// Lowest angle (rad).
     pub min: T,
@@ -110,6 +120,8 @@ impl<T: Real> JointLimits<T> {
 /// The limits of a leg's three joints.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+// Unknown fields are refused: a misspelt optional field must not be silently ignored.
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct LegLimits<T> {
     /// θ1, the heel joint.
     pub coxa: JointLimits<T>,
@@ -133,6 +145,8 @@ impl<T> LegLimits<T> {
 /// The plain description of one leg, as a user writes it. Validate it with [`Leg::new`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+// Unknown fields are refused: a misspelt optional field must not be silently ignored.
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct LegSpec<T> {
     /// The heel (coxa) joint's position in the body frame B (m): `B_P_Gi` of Eq. 7.
     pub mount: [T; 3],
@@ -224,78 +238,10 @@ impl<T: Real> Leg<T> {
         }
     }
 
+    /// The first problem of `spec` as an [`Error::InvalidRobot`] naming `leg` (1-based). The
+    /// rules live in `spec.rs`, shared with [`RobotSpec::validate_all`].
     pub(crate) fn validate(spec: &LegSpec<T>, leg: Option<usize>) -> Result<(), Error> {
-        let bad = |field: &'static str, reason: &'static str, value: T| Error::InvalidRobot {
-            leg,
-            field,
-            reason,
-            value: f64_of(value),
-        };
-        for (&m, field) in spec.mount.iter().zip(["mount x", "mount y", "mount z"]) {
-            if !is_finite(m) {
-                return Err(bad(field, "is not finite", m));
-            }
-        }
-        let y = spec.mount_yaw;
-        if !is_finite(y) || y.abs() > T::two_pi() {
-            return Err(bad("mount yaw", "must be finite and within [-2π, 2π]", y));
-        }
-        for (l, field) in [
-            (spec.links.coxa, "coxa length"),
-            (spec.links.femur, "femur length"),
-            (spec.links.tibia, "tibia length"),
-        ] {
-            if !is_finite(l) {
-                return Err(bad(field, "is not finite", l));
-            }
-        }
-        // A zero coxa length is a real design (the femur on the heel axis); femur and tibia
-        // must be positive for the knee triangle to exist.
-        if spec.links.coxa < T::zero() {
-            return Err(bad("coxa length", "must not be negative", spec.links.coxa));
-        }
-        for (l, field) in [
-            (spec.links.femur, "femur length"),
-            (spec.links.tibia, "tibia length"),
-        ] {
-            if l <= T::zero() {
-                return Err(bad(field, "must be positive", l));
-            }
-        }
-        for joint in Joint::ALL {
-            let lim = spec.limits.get(joint);
-            let field = match joint {
-                Joint::Coxa => "coxa limits",
-                Joint::Femur => "femur limits",
-                Joint::Tibia => "tibia limits",
-            };
-            if !is_finite(lim.min) || !is_finite(lim.max) {
-                return Err(bad(field, "min and max must be finite", lim.min));
-            }
-            if lim.min > lim.max {
-                return Err(bad(field, "min must not exceed max", lim.min));
-            }
-            if lim.max - lim.min > c::<T>(2.0) * T::two_pi() {
-                return Err(bad(field, "span more than two turns", lim.max - lim.min));
-            }
-            if !is_finite(lim.max_rate) || lim.max_rate <= T::zero() {
-                return Err(bad(
-                    field,
-                    "rate limit must be positive and finite",
-                    lim.max_rate,
-                ));
-            }
-            if let Some(a) = lim.max_acceleration {
-                if !is_finite(a) || a <= T::zero() {
-                    return Err(bad(
-                        field,
-                        "acceleration limit must be positive and finite",
-                        a,
-                    ));
-                }
-            }
-        }
-        Ok(())
+        spec::first_error(spec, leg)
     }
 
     /// The description this leg was built from.
@@ -488,7 +434,8 @@ mod serde_impl {
                 }
             }
             let legs = legs.ok_or_else(|| de::Error::missing_field("legs"))?;
-            Robot::new(legs).map_err(de::Error::custom)
+            // Every invalid value at once, with its path, not only the first.
+            RobotSpec::new(legs).into_robot().map_err(de::Error::custom)
         }
     }
 
@@ -555,7 +502,10 @@ mod tests {
         let err = serde_json::from_str::<Hexapod<f64>>(&bad)
             .expect_err("negative femur must be refused")
             .to_string();
-        assert!(err.contains("femur length"), "{err}");
+        assert!(
+            err.contains("legs[0].links.femur: must be positive"),
+            "{err}"
+        );
         // One leg on its own.
         let leg_json = serde_json::to_string(&paper.legs()[0]).expect("leg");
         let leg: Leg<f64> = serde_json::from_str(&leg_json).expect("leg back");

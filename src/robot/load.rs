@@ -1,0 +1,156 @@
+//! Loading robot descriptions from JSON or TOML text and files (features `json` and `toml`).
+//!
+//! These need `std` for the parsers' error messages and for reading files; the checks
+//! themselves ([`RobotSpec::validate_all`]) are `no_std` and allocation-free, and any serde
+//! format can feed them.
+
+use std::io;
+use std::path::{Path, PathBuf};
+use std::string::{String, ToString};
+
+use serde::de::DeserializeOwned;
+
+use super::{Robot, RobotReport, RobotSpec};
+use crate::scalar::Real;
+
+/// Why a robot description could not be loaded.
+///
+/// Problems with the text's syntax or shape (not JSON or TOML, a missing or unknown field, the
+/// wrong number of legs, a string where a number belongs) come from the parser, which stops at
+/// the first and says where (line and column). Once the text parses, **every** invalid value is
+/// reported at once, with its path, in [`LoadError::Invalid`].
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum LoadError<T, const N: usize> {
+    /// The file could not be read.
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: io::Error,
+    },
+    /// The file's extension is neither `.json` nor `.toml`, or the matching feature is off.
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The text is not a robot description in this format: the parser's message, with its
+    /// position.
+    Parse {
+        /// `"JSON"` or `"TOML"`.
+        format: &'static str,
+        /// The parser's message.
+        message: String,
+    },
+    /// The text parsed, but some values are invalid: all of them.
+    Invalid(RobotReport<T, N>),
+}
+
+impl<T: Real, const N: usize> core::fmt::Display for LoadError<T, N> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            LoadError::Read { path, source } => {
+                write!(f, "cannot read {}: {source}", path.display())
+            }
+            LoadError::UnknownFormat { path } => write!(
+                f,
+                "{}: a robot description must be a .json file (feature `json`) or a .toml file \
+                 (feature `toml`)",
+                path.display()
+            ),
+            LoadError::Parse { format, message } => {
+                write!(f, "not a valid {format} robot description: {message}")
+            }
+            LoadError::Invalid(report) => report.fmt(f),
+        }
+    }
+}
+
+impl<T: Real, const N: usize> std::error::Error for LoadError<T, N> {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            LoadError::Read { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+impl<T: Real, const N: usize> From<RobotReport<T, N>> for LoadError<T, N> {
+    fn from(report: RobotReport<T, N>) -> Self {
+        LoadError::Invalid(report)
+    }
+}
+
+impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
+    /// A robot from a JSON description `{ "legs": [ ... ] }` (the form [`RobotSpec`] and
+    /// [`Robot`] serialise to), validated with every problem reported.
+    ///
+    /// # Errors
+    /// [`LoadError::Parse`] for text that is not such a description, [`LoadError::Invalid`]
+    /// listing every invalid value.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{paper_prototype, Hexapod, LoadError};
+    /// let json = serde_json::to_string(&paper_prototype::<f64>()).unwrap();
+    /// assert_eq!(Hexapod::<f64>::from_json_str(&json)?, paper_prototype());
+    ///
+    /// let bad = json.replace("\"femur\":0.07", "\"femur\":-0.07");
+    /// match Hexapod::<f64>::from_json_str(&bad) {
+    ///     Err(LoadError::Invalid(report)) => assert_eq!(report.len(), 6), // one per leg
+    ///     other => panic!("{other:?}"),
+    /// }
+    /// # Ok::<(), LoadError<f64, 6>>(())
+    /// ```
+    #[cfg(feature = "json")]
+    pub fn from_json_str(text: &str) -> Result<Self, LoadError<T, N>> {
+        let spec: RobotSpec<T, N> = serde_json::from_str(text).map_err(|e| LoadError::Parse {
+            format: "JSON",
+            message: e.to_string(),
+        })?;
+        Ok(spec.into_robot()?)
+    }
+
+    /// A robot from a TOML description: a `[[legs]]` table per leg, with the fields of
+    /// [`LegSpec`](crate::LegSpec); see `robots/paper_prototype.toml` in the repository.
+    /// TOML allows `nan` and `inf`, which are reported as invalid values like any other.
+    ///
+    /// # Errors
+    /// As [`Robot::from_json_str`].
+    #[cfg(feature = "toml")]
+    pub fn from_toml_str(text: &str) -> Result<Self, LoadError<T, N>> {
+        let spec: RobotSpec<T, N> = toml::from_str(text).map_err(|e| LoadError::Parse {
+            format: "TOML",
+            message: e.to_string(),
+        })?;
+        Ok(spec.into_robot()?)
+    }
+
+    /// A robot from a `.json` or `.toml` file, chosen by the extension.
+    ///
+    /// # Errors
+    /// [`LoadError::Read`], [`LoadError::UnknownFormat`], and those of
+    /// [`Robot::from_json_str`].
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, LoadError<T, N>> {
+        let path = path.as_ref();
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let read = || {
+            std::fs::read_to_string(path).map_err(|source| LoadError::Read {
+                path: path.to_path_buf(),
+                source,
+            })
+        };
+        match ext.as_deref() {
+            #[cfg(feature = "json")]
+            Some("json") => Self::from_json_str(&read()?),
+            #[cfg(feature = "toml")]
+            Some("toml") => Self::from_toml_str(&read()?),
+            _ => Err(LoadError::UnknownFormat {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+}

@@ -1,0 +1,200 @@
+//! The shipped robot files load, equal the presets, and a broken file reports every problem at
+//! once with its path (issue 8).
+//!
+//! The parts that go through `RobotSpec` and a parser (dev-dependencies) run in every
+//! `cargo test`; the convenience loaders (`Robot::from_json_str`, `from_toml_str`, `load`) need
+//! `--features json,toml`.
+
+use hexapose::{corner_hexapod, paper_prototype, Hexapod, LegSpec, Robot, RobotSpec};
+
+const PAPER_TOML: &str = include_str!("../robots/paper_prototype.toml");
+const CORNER_JSON: &str = include_str!("../robots/corner_hexapod.json");
+const BROKEN_TOML: &str = include_str!("data/broken_paper.toml");
+const BROKEN_JSON: &str = include_str!("data/broken_corner.json");
+
+/// Every number of two leg descriptions agrees within `tol`, and the sides match.
+fn assert_leg_close(a: &LegSpec<f64>, b: &LegSpec<f64>, tol: f64, what: &str) {
+    let nums = |s: &LegSpec<f64>| {
+        let l = &s.limits;
+        let mut v = vec![s.mount[0], s.mount[1], s.mount[2], s.mount_yaw];
+        v.extend([s.links.coxa, s.links.femur, s.links.tibia]);
+        for j in [&l.coxa, &l.femur, &l.tibia] {
+            v.extend([j.min, j.max, j.max_rate, j.max_acceleration.unwrap_or(-1.0)]);
+        }
+        v
+    };
+    assert_eq!(a.side, b.side, "{what}: side");
+    for (k, (x, y)) in nums(a).into_iter().zip(nums(b)).enumerate() {
+        assert!((x - y).abs() <= tol, "{what}: value {k}: {x} vs {y}");
+    }
+}
+
+fn assert_robot_close(a: &Hexapod<f64>, b: &Hexapod<f64>, what: &str) {
+    for (i, (x, y)) in a.legs().iter().zip(b.legs()).enumerate() {
+        assert_leg_close(x.spec(), y.spec(), 1e-12, &format!("{what} legs[{i}]"));
+    }
+}
+
+#[test]
+fn paper_toml_is_the_paper_preset() {
+    let spec: RobotSpec<f64, 6> = toml::from_str(PAPER_TOML).expect("parses");
+    let robot = spec.into_robot().expect("valid");
+    assert_robot_close(&robot, &paper_prototype(), "paper_prototype.toml");
+    // The same file in f32.
+    let spec: RobotSpec<f32, 6> = toml::from_str(PAPER_TOML).expect("parses as f32");
+    assert_eq!(
+        spec.into_robot().expect("valid f32"),
+        paper_prototype::<f32>()
+    );
+}
+
+#[test]
+fn corner_json_is_the_corner_preset() {
+    let spec: RobotSpec<f64, 6> = serde_json::from_str(CORNER_JSON).expect("parses");
+    let robot = spec.into_robot().expect("valid");
+    assert_robot_close(&robot, &corner_hexapod(), "corner_hexapod.json");
+    // A validating `Robot` deserialises from the same text.
+    let direct: Hexapod<f64> = serde_json::from_str(CORNER_JSON).expect("robot");
+    assert_eq!(direct, robot);
+}
+
+#[test]
+fn presets_round_trip_through_both_formats() {
+    for preset in [paper_prototype::<f64>(), corner_hexapod()] {
+        let spec = RobotSpec::from(preset);
+        let json = serde_json::to_string(&spec).expect("json");
+        let back: RobotSpec<f64, 6> = serde_json::from_str(&json).expect("json back");
+        assert_eq!(back, spec);
+        let toml_text = toml::to_string(&spec).expect("toml");
+        let back: RobotSpec<f64, 6> = toml::from_str(&toml_text).expect("toml back");
+        assert_eq!(back.into_robot().expect("valid"), preset);
+    }
+}
+
+const BROKEN_TOML_PATHS: [&str; 6] = [
+    "legs[0].links.femur: must be positive (got -0.07)",
+    "legs[2].mount[1]: is not finite (got inf)",
+    "legs[2].mount_yaw: must be finite and within [-2π, 2π] (got 7)",
+    "legs[3].limits.tibia: min must not exceed max (got 0.5)",
+    "legs[5].limits.coxa.max_rate: rate limit must be positive and finite (got NaN)",
+    "legs[5].limits.femur.max_acceleration: acceleration limit must be positive and finite (got -1)",
+];
+
+const BROKEN_JSON_PATHS: [&str; 3] = [
+    "legs[1].limits.coxa: min must not exceed max (got 1.5)",
+    "legs[4].links.tibia: must be positive (got -0.133)",
+    "legs[4].limits.tibia.max_rate: rate limit must be positive and finite (got 0)",
+];
+
+#[test]
+fn broken_files_report_every_problem_with_its_path() {
+    let spec: RobotSpec<f64, 6> = toml::from_str(BROKEN_TOML).expect("parses");
+    let report = spec.validate_all();
+    let lines: Vec<String> = report.problems().map(|p| p.to_string()).collect();
+    assert_eq!(lines, BROKEN_TOML_PATHS);
+    assert_eq!(report.len(), 6);
+    let text = report.to_string();
+    assert!(
+        text.starts_with("6 problems in the robot description:"),
+        "{text}"
+    );
+    // Robot::new stops at the first problem; it is the report's first, 1-based leg.
+    let first = report.first().expect("first");
+    assert_eq!(
+        Robot::new(spec.legs).expect_err("invalid"),
+        first.to_error()
+    );
+    assert_eq!(first.leg_number(), 1);
+
+    let spec: RobotSpec<f64, 6> = serde_json::from_str(BROKEN_JSON).expect("parses");
+    let lines: Vec<String> = spec
+        .validate_all()
+        .problems()
+        .map(|p| p.to_string())
+        .collect();
+    assert_eq!(lines, BROKEN_JSON_PATHS);
+    // The validating `Robot` deserialiser reports them all too.
+    let err = serde_json::from_str::<Hexapod<f64>>(BROKEN_JSON)
+        .expect_err("invalid")
+        .to_string();
+    for line in BROKEN_JSON_PATHS {
+        assert!(err.contains(line), "{err} lacks {line}");
+    }
+}
+
+#[test]
+fn shape_errors_come_from_the_parser() {
+    // Five legs for a hexapod.
+    let spec: Result<RobotSpec<f64, 5>, _> = serde_json::from_str(CORNER_JSON);
+    assert!(spec
+        .expect_err("six legs")
+        .to_string()
+        .contains("exactly 5"));
+    // A misspelt optional field is refused, not ignored.
+    let typo = PAPER_TOML.replacen(
+        "max_rate = 5.235987755982989 }",
+        "max_rate = 5.2, max_acceleraton = 9.0 }",
+        1,
+    );
+    let err = toml::from_str::<RobotSpec<f64, 6>>(&typo)
+        .expect_err("typo")
+        .to_string();
+    assert!(err.contains("max_acceleraton"), "{err}");
+    let err = serde_json::from_str::<RobotSpec<f64, 6>>(r#"{"legs": [], "name": "x"}"#)
+        .expect_err("shape")
+        .to_string();
+    assert!(!err.is_empty());
+}
+
+#[cfg(all(feature = "json", feature = "toml"))]
+mod loaders {
+    use super::*;
+    use hexapose::LoadError;
+
+    fn repo(path: &str) -> std::path::PathBuf {
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
+    }
+
+    #[test]
+    fn load_picks_the_format_by_extension() {
+        let paper = Hexapod::<f64>::load(repo("robots/paper_prototype.toml")).expect("toml");
+        assert_robot_close(&paper, &paper_prototype(), "load toml");
+        let corner = Hexapod::<f64>::load(repo("robots/corner_hexapod.json")).expect("json");
+        assert_robot_close(&corner, &corner_hexapod(), "load json");
+        assert!(matches!(
+            Hexapod::<f64>::load(repo("robots/nothing.toml")),
+            Err(LoadError::Read { .. })
+        ));
+        assert!(matches!(
+            Hexapod::<f64>::load(repo("Cargo.lock")),
+            Err(LoadError::UnknownFormat { .. })
+        ));
+    }
+
+    #[test]
+    fn loaders_report_every_problem() {
+        match Hexapod::<f64>::from_toml_str(BROKEN_TOML) {
+            Err(LoadError::Invalid(report)) => {
+                let lines: Vec<String> = report.problems().map(|p| p.to_string()).collect();
+                assert_eq!(lines, BROKEN_TOML_PATHS);
+            }
+            other => panic!("{other:?}"),
+        }
+        let err = Hexapod::<f64>::from_json_str(BROKEN_JSON).expect_err("invalid");
+        let text = err.to_string();
+        assert!(text.starts_with("3 problems"), "{text}");
+        for line in BROKEN_JSON_PATHS {
+            assert!(text.contains(line), "{text}");
+        }
+        let err = Hexapod::<f64>::from_toml_str("legs = 3").expect_err("shape");
+        assert!(
+            matches!(err, LoadError::Parse { format: "TOML", .. }),
+            "{err:?}"
+        );
+        assert!(err
+            .to_string()
+            .starts_with("not a valid TOML robot description"));
+        let err = Hexapod::<f64>::from_json_str("{").expect_err("syntax");
+        assert!(err.to_string().contains("line 1"), "{err}");
+    }
+}
