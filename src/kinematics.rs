@@ -61,7 +61,7 @@ impl<T: Real> Leg<T> {
     pub fn forward(&self, q: &Vector3<T>) -> Vector3<T> {
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
-        let (s23, c23) = (q.y + q.z).sin_cos();
+        let (s23, c23) = sum_sin_cos(s2, c2, q.z);
         let l = &self.spec.links;
         let r = l.coxa + l.femur * c2 + l.tibia * c23;
         let z = l.femur * s2 + l.tibia * s23;
@@ -341,7 +341,7 @@ impl<T: Real> Leg<T> {
     pub fn jacobian(&self, q: &Vector3<T>) -> Matrix3<T> {
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
-        let (s23, c23) = (q.y + q.z).sin_cos();
+        let (s23, c23) = sum_sin_cos(s2, c2, q.z);
         let l = &self.spec.links;
         let r = l.coxa + l.femur * c2 + l.tibia * c23;
         let z = l.femur * s2 + l.tibia * s23;
@@ -350,7 +350,8 @@ impl<T: Real> Leg<T> {
     }
 
     /// Joint rates from a foot velocity in the heel frame (Eq. 3, `θ̇ = J⁻¹·Ṗ`), solved in closed
-    /// form. Non-finite inputs give [`Error::NonFinite`].
+    /// form. Non-finite inputs, and rates that overflow the scalar type, give
+    /// [`Error::NonFinite`].
     ///
     /// # Errors
     /// [`Error::Singular`] when the knee is within `√ε` of straight (`|sin θ3|`) or the foot is
@@ -383,8 +384,8 @@ impl<T: Real> Leg<T> {
         }
         let (s1, c1) = q.x.sin_cos();
         let (s2, c2) = q.y.sin_cos();
-        let (s3, _) = q.z.sin_cos();
-        let (s23, c23) = (q.y + q.z).sin_cos();
+        let (s3, c3) = q.z.sin_cos();
+        let (s23, c23) = (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3);
         let l = &self.spec.links;
         let r = l.coxa + l.femur * c2 + l.tibia * c23;
         let z = l.femur * s2 + l.tibia * s23;
@@ -444,11 +445,19 @@ impl<T: Real> Leg<T> {
         let vv = v.y * sol.cos_phi - v.x * sol.sin_phi;
         let det = l.femur * l.tibia * sol.s3;
         let rl = sol.r - l.coxa;
-        Ok(Vector3::new(
+        let rates = Vector3::new(
             vv / (self.sigma * sol.r),
             l.tibia * (sol.c23 * vu + sol.s23 * v.z) / det,
             -(rl * vu + sol.z * v.z) / det,
-        ))
+        );
+        // A finite but huge foot velocity can overflow the rates (found by fuzzing).
+        if !all_finite(&rates) {
+            return Err(Error::NonFinite {
+                what: "joint rates",
+                leg: None,
+            });
+        }
+        Ok(rates)
     }
 }
 
@@ -473,6 +482,14 @@ impl<T: Real> LegSolution<T> {
     pub fn reach(&self) -> T {
         self.r
     }
+}
+
+/// sin and cos of θ2 + θ3 from those of θ2 and from θ3, by the addition formulas: the sum
+/// itself can overflow for huge finite angles (found by fuzzing: θ2 = θ3 = −f64::MAX gave NaN).
+#[inline(always)]
+fn sum_sin_cos<T: Real>(s2: T, c2: T, q3: T) -> (T, T) {
+    let (s3, c3) = q3.sin_cos();
+    (s2 * c3 + c2 * s3, c2 * c3 - s2 * s3)
 }
 
 #[allow(clippy::too_many_arguments)]

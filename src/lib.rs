@@ -103,7 +103,7 @@ pub use robot::LoadError;
 pub use robot::{
     corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
     LinkLengths, Problem, ProblemPath, Problems, Robot, RobotReport, RobotSpec, Side,
-    CHECKS_PER_LEG, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
+    CHECKS_PER_LEG, MAX_LENGTH, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
 };
 pub use scalar::Real;
 pub use stability::{

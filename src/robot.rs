@@ -20,7 +20,9 @@ pub use presets::{
     corner_hexapod, paper_prototype, quadruped, PAPER_TABLE2_RATE_LIMITS_DEG_S,
     PRESET_SERVO_RATE_DEG_S,
 };
-pub use spec::{Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG};
+pub use spec::{
+    Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG, MAX_LENGTH,
+};
 
 /// Which side of the body a leg is on. It fixes the side sign σ of MODEL §1.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -197,7 +199,8 @@ impl<T: Real> TryFrom<LegSpec<T>> for Leg<T> {
 impl<T: Real> Leg<T> {
     /// Validates a leg description.
     ///
-    /// Rejects non-finite values, non-positive link lengths, `min > max` limits, non-positive
+    /// Rejects non-finite values, mount coordinates or link lengths beyond
+    /// [`MAX_LENGTH`](crate::MAX_LENGTH) (1000 m), non-positive link lengths, `min > max` limits, non-positive
     /// rate or acceleration limits, and a mount yaw outside `[-2π, 2π]`, each with
     /// [`Error::InvalidRobot`] naming the field.
     ///

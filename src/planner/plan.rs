@@ -10,7 +10,7 @@ use crate::planner::foothold::{footholds, Swing};
 use crate::planner::roles::{golden_min, judge};
 use crate::planner::timing::shortest_period;
 use crate::planner::{Ground, LegRole, PeriodChoice, PlanRequest, PlannerConfig};
-use crate::profile::Profile;
+use crate::profile::{representable, Profile};
 use crate::robot::Robot;
 use crate::scalar::{c, Real};
 use crate::stability::{pressure_centre, BodyMotion, MassProperties, Plane, SupportPolygon};
@@ -92,7 +92,9 @@ pub struct ValidationReport<T: Real, const N: usize> {
     /// Each joint's rate limit (rad/s), for comparison.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub rate_limits: [[T; 3]; N],
-    /// The peak |θ̈| of each joint (rad/s²), from the normalised-time analysis.
+    /// The peak |θ̈| of each joint (rad/s²), from the normalised-time analysis. It is `+∞` for
+    /// every moving joint when the profile's velocity steps (the linear baseline), which is the
+    /// true value; such a plan is refused only where a joint has an acceleration limit.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub peak_accelerations: [[T; 3]; N],
     /// The shortest period the rate and acceleration limits allow (s).
@@ -576,6 +578,20 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             }
         }
     };
+    // The time scaling k = T0/T must keep the profile's rates representable (found by fuzzing:
+    // a 1e-32 s period in f32 gave NaN accelerations in the samples).
+    let k = natural / period;
+    if !(k.is_finite()
+        && representable(plan.profile.peak_velocity(), k, 1)
+        && representable(plan.profile.peak_acceleration(), k, 2)
+        && representable(plan.profile.peak_jerk(), k, 3))
+    {
+        return Err(Error::InvalidParameter {
+            name: "period",
+            reason: "too far from the profile's own duration for the scalar type",
+            value: f64_of(period),
+        });
+    }
     if let (Some(b), false) = (bottleneck, matches!(config.period, PeriodChoice::Shortest)) {
         if period * slack < b.period {
             return Err(limit_refusal(
@@ -740,7 +756,7 @@ fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
     let lim = plan.robot.legs()[i].limits().get(joint);
     let (value, bound, kind) = if acceleration {
         (
-            plan.acc_peaks[i][j] / (period * period),
+            plan.acc_peaks[i][j] / period / period,
             lim.max_acceleration.unwrap_or(T::zero()),
             LimitKind::Acceleration,
         )
@@ -790,7 +806,8 @@ fn validate<T: Real, const N: usize, P: Profile<T>>(
     report.checked_instants = 0;
     for i in 0..N {
         for j in 0..3 {
-            report.peak_accelerations[i][j] = plan.acc_peaks[i][j] / (period * period);
+            // Divided twice: period² can underflow, and 0/0 was NaN (found by fuzzing).
+            report.peak_accelerations[i][j] = plan.acc_peaks[i][j] / period / period;
         }
     }
     let slack = T::one() + c::<T>(LIMIT_SLACK);

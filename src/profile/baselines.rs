@@ -241,7 +241,8 @@ impl<T: Real> Linear<T> {
     /// The linear profile of period `period` (s).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when `period` is not finite and positive.
+    /// [`Error::InvalidParameter`] when `period` is not finite and positive, or so short that
+    /// 1/T overflows.
     ///
     /// # Example
     /// ```
@@ -254,9 +255,18 @@ impl<T: Real> Linear<T> {
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(period: T) -> Result<Self, Error> {
-        Ok(Linear {
+        let p = Linear {
             period: positive("period T", period)?,
-        })
+        };
+        // A subnormal period makes 1/T overflow (found by fuzzing).
+        if !p.peak_velocity().is_finite() {
+            return Err(Error::InvalidParameter {
+                name: "period T",
+                reason: "too small for the scalar type (the velocity overflows)",
+                value: f64_of(period),
+            });
+        }
+        Ok(p)
     }
 
     /// The period T (s).

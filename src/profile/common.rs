@@ -41,6 +41,17 @@ pub(crate) fn positive<T: Real>(name: &'static str, x: T) -> Result<T, Error> {
     }
 }
 
+/// `true` when `peak · scaleᵖᵒʷᵉʳ` is finite, or when `peak` is already infinite (a deliberate
+/// step, such as the linear baseline's acceleration). Multiplying one factor at a time keeps a
+/// tiny peak times a huge scale from overflowing early.
+pub(crate) fn representable<T: Real>(peak: T, scale: T, power: u32) -> bool {
+    let mut x = peak;
+    for _ in 0..power {
+        x *= scale;
+    }
+    !peak.is_finite() || x.is_finite()
+}
+
 /// Where a time `t` falls relative to a profile of duration `period`.
 pub(crate) enum Phase<T> {
     /// Before the start, or NaN: the start rest state applies.

@@ -158,7 +158,8 @@ impl<T: Real> JerkLimited<T> {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] when the displacement is zero or not finite, when a limit is
-    /// not finite and positive, or when the duration overflows the scalar type.
+    /// not finite and positive, or when the duration overflows the scalar type or a limit on
+    /// s = x/d falls below 1e-30 (the subnormal range, where the samples lose their accuracy).
     ///
     /// # Example
     /// ```
@@ -379,7 +380,9 @@ impl<T: Real> SevenSegment<T> {
         let two = c::<T>(2.0);
         // Ramp to the velocity limit: with a constant-acceleration phase when the acceleration
         // limit is reached on the way (v·j ≥ a²), without one otherwise.
-        let (tj, tc) = if v * j >= a * a {
+        // v·j ≥ a² compared as v/a ≥ a/j: the products underflow for tiny limits in f32 and
+        // picked the wrong case, whose peak speed broke the limit (found by fuzzing: s = 1.8).
+        let (tj, tc) = if v / a >= a / j {
             (a / j, (v / a - a / j).max(T::zero()))
         } else {
             ((v / j).sqrt(), T::zero())
@@ -388,7 +391,7 @@ impl<T: Real> SevenSegment<T> {
         let (tj, tc, tv) = if v * ramp <= T::one() {
             // The velocity limit is reached: cruise for the rest.
             (tj, tc, (T::one() / v - ramp).max(T::zero()))
-        } else if v * j >= a * a && two * j * (a / j) * (a / j) * (a / j) <= T::one() {
+        } else if v / a >= a / j && two * j * (a / j) * (a / j) * (a / j) <= T::one() {
             // The acceleration limit is reached, the velocity limit is not: the peak speed
             // solves v_p²/a + v_p·a/j = 1 (stable form of the quadratic root).
             let r = a * a / j;
@@ -399,7 +402,16 @@ impl<T: Real> SevenSegment<T> {
             ((T::one() / (two * j)).cbrt(), T::zero(), T::zero())
         };
         let duration = c::<T>(4.0) * tj + two * tc + tv;
-        if !(duration.is_finite() && tj > T::zero()) {
+        // Limits (on s) below 1e-30 reach the subnormal range, where a·u²/2 rounds away and the
+        // samples overshoot (found by fuzzing: an acceleration limit of 5e-324 gave s = 1.98).
+        let floor = c::<T>(1e-30);
+        if !(duration.is_finite()
+            && tj > T::zero()
+            && v >= floor
+            && a >= floor
+            && j >= floor
+            && j * tj >= floor)
+        {
             return Err(Error::InvalidParameter {
                 name: "limits",
                 reason: "too extreme for the scalar type (the duration overflows or vanishes)",

@@ -19,6 +19,7 @@ mod trajectory;
 
 pub use any::AnyProfile;
 pub use baselines::{Linear, Trapezoidal};
+pub(crate) use common::representable;
 pub use jerk_limited::{JerkLimited, JerkLimits};
 pub use paper_scurve::PaperSCurve;
 pub use period::{shortest_period, PeakAtReference};

@@ -1,6 +1,6 @@
 //! Polynomial rest-to-rest profiles: the quintic of Eq. 25-26 (MODEL §9) and the septic.
 
-use crate::error::Error;
+use crate::error::{f64_of, Error};
 use crate::scalar::{c, Real};
 
 use super::common::{phase, positive, rest, Phase};
@@ -75,7 +75,8 @@ impl<T: Real> Quintic<T> {
     /// The quintic of period `period` (s).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when `period` is not finite and positive.
+    /// [`Error::InvalidParameter`] when `period` is not finite and positive, or so short that
+    /// the jerk 1/T³ overflows the scalar type.
     ///
     /// # Example
     /// ```
@@ -87,9 +88,18 @@ impl<T: Real> Quintic<T> {
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(period: T) -> Result<Self, Error> {
-        Ok(Quintic {
+        let p = Quintic {
             period: positive("period T", period)?,
-        })
+        };
+        // T³ must not underflow, or the samples divide zero by zero (found by fuzzing).
+        if !p.peak_jerk().is_finite() {
+            return Err(Error::InvalidParameter {
+                name: "period T",
+                reason: "too small for the scalar type (the jerk overflows)",
+                value: f64_of(period),
+            });
+        }
+        Ok(p)
     }
 
     /// The period T (s).
@@ -172,7 +182,8 @@ impl<T: Real> Septic<T> {
     /// The septic of period `period` (s).
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] when `period` is not finite and positive.
+    /// [`Error::InvalidParameter`] when `period` is not finite and positive, or so short that
+    /// the jerk 1/T³ overflows the scalar type.
     ///
     /// # Example
     /// ```
@@ -186,9 +197,18 @@ impl<T: Real> Septic<T> {
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(period: T) -> Result<Self, Error> {
-        Ok(Septic {
+        let p = Septic {
             period: positive("period T", period)?,
-        })
+        };
+        // T³ must not underflow, or the samples divide zero by zero (found by fuzzing).
+        if !p.peak_jerk().is_finite() {
+            return Err(Error::InvalidParameter {
+                name: "period T",
+                reason: "too small for the scalar type (the jerk overflows)",
+                value: f64_of(period),
+            });
+        }
+        Ok(p)
     }
 
     /// The period T (s).

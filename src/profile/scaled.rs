@@ -3,7 +3,7 @@
 use crate::error::{f64_of, Error};
 use crate::scalar::Real;
 
-use super::common::{phase, positive, rest, Phase};
+use super::common::{phase, positive, representable, rest, Phase};
 use super::{Knots, Profile, ProfileSample};
 
 /// A profile stretched (or compressed) in time to a new period T′, keeping its shape:
@@ -82,7 +82,16 @@ impl<T: Real, P: Profile<T>> Scaled<T, P> {
     pub fn new(inner: P, period: T) -> Result<Self, Error> {
         let period = positive("period T", period)?;
         let rate = inner.duration() / period;
-        if !(rate.is_finite() && rate > T::zero()) {
+        // The scaled peaks must be representable too: k times the peak rate, k squared times the
+        // peak acceleration, k cubed times the peak jerk (an inner peak that is already
+        // infinite, a deliberate step, stays so). Found by fuzzing: A = 1.7e-306 scaled to
+        // 4.5 s gave an infinite jerk sample.
+        if !(rate.is_finite()
+            && rate > T::zero()
+            && representable(inner.peak_velocity(), rate, 1)
+            && representable(inner.peak_acceleration(), rate, 2)
+            && representable(inner.peak_jerk(), rate, 3))
+        {
             return Err(Error::InvalidParameter {
                 name: "period T",
                 reason: "too far from the profile's own duration for the scalar type",

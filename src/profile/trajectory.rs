@@ -1,9 +1,10 @@
 //! The attitude trajectory E(t) = E_f + (E_a − E_f)·s(t) (Eq. 12, MODEL §6).
 
 use crate::attitude::Attitude;
-use crate::error::Error;
+use crate::error::{f64_of, Error};
 use crate::scalar::Real;
 
+use super::common::representable;
 use super::Profile;
 
 /// One sample of an [`AttitudeTrajectory`]: the attitude and its first three time derivatives
@@ -39,7 +40,8 @@ impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, P> {
     /// The move from `start` (E_f) to `target` (E_a) along `profile`.
     ///
     /// # Errors
-    /// [`Error::NonFinite`] when either attitude has a NaN or infinite component.
+    /// [`Error::NonFinite`] when either attitude has a NaN or infinite component;
+    /// [`Error::InvalidParameter`] when the change is so large that its rates overflow.
     ///
     /// # Example
     /// ```
@@ -60,6 +62,19 @@ impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, P> {
         let start = start.check_finite("start attitude")?;
         let target = target.check_finite("target attitude")?;
         let delta = (target - start).check_finite("attitude change")?;
+        // The rates, accelerations and jerk (the change times the profile's peaks) must be
+        // representable too (found by fuzzing: a 1e306 rad change gave an infinite jerk).
+        let m = delta.yaw.abs().max(delta.pitch.abs()).max(delta.roll.abs());
+        if !(representable(profile.peak_velocity(), m, 1)
+            && representable(profile.peak_acceleration(), m, 1)
+            && representable(profile.peak_jerk(), m, 1))
+        {
+            return Err(Error::InvalidParameter {
+                name: "attitude change",
+                reason: "too large for this profile's rates in the scalar type",
+                value: f64_of(m),
+            });
+        }
         Ok(AttitudeTrajectory {
             start,
             target,

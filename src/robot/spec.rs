@@ -30,6 +30,13 @@ use crate::scalar::{c, is_finite, Real};
 /// the 3 joints, min, max, the range, the rate limit and the acceleration limit.
 pub const CHECKS_PER_LEG: usize = 22;
 
+/// The largest mount coordinate or link length accepted (m): far beyond any legged robot, and
+/// far enough from `f32`'s range that no kinematic product overflows. Found by fuzzing: links of
+/// 3.4e38 m passed validation in `f32` and the forward kinematics overflowed.
+pub const MAX_LENGTH: f64 = 1e3;
+
+const TOO_LONG: &str = "must not exceed 1000 m in magnitude";
+
 /// One check's finding: where, the older [`Error::InvalidRobot`] field name, why, and the value.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Finding {
@@ -73,10 +80,12 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
     match k {
         0..=2 => {
             let m = spec.mount[k];
-            if is_finite(m) {
-                None
-            } else {
+            if !is_finite(m) {
                 found(MOUNT_PATHS[k], MOUNT_FIELDS[k], "is not finite", m)
+            } else if m.abs() > c(MAX_LENGTH) {
+                found(MOUNT_PATHS[k], MOUNT_FIELDS[k], TOO_LONG, m)
+            } else {
+                None
             }
         }
         3 => {
@@ -97,6 +106,8 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
             let l = [spec.links.coxa, spec.links.femur, spec.links.tibia][i];
             if !is_finite(l) {
                 found(LINK_PATHS[i], LINK_FIELDS[i], "is not finite", l)
+            } else if l > c(MAX_LENGTH) {
+                found(LINK_PATHS[i], LINK_FIELDS[i], TOO_LONG, l)
             } else if i == 0 && l < T::zero() {
                 // A zero coxa length is a real design (the femur on the heel axis).
                 found(LINK_PATHS[i], LINK_FIELDS[i], "must not be negative", l)
@@ -298,8 +309,9 @@ impl<T: Real, const N: usize> RobotSpec<T, N> {
     }
 
     /// Checks every field of every leg and reports all the problems (an empty report when the
-    /// description is valid). The rules are those of [`Leg::new`]: finite values, non-negative
-    /// coxa and positive femur and tibia lengths, `min ≤ max` within two turns, positive finite
+    /// description is valid). The rules are those of [`Leg::new`]: finite values, mount
+    /// coordinates and link lengths within [`MAX_LENGTH`] (1000 m), non-negative coxa and
+    /// positive femur and tibia lengths, `min ≤ max` within two turns, positive finite
     /// rate and acceleration limits, a mount yaw within `[-2π, 2π]`.
     pub fn validate_all(&self) -> RobotReport<T, N> {
         let count = self

@@ -1,0 +1,289 @@
+//! Regression tests for what `cargo fuzz` found (issue 8, `fuzz/run.sh`). Each case is the
+//! crashing input's values, decoded; the comment says what went wrong before the fix.
+
+use hexapose::planner::Method;
+use hexapose::{
+    paper_prototype, Attitude, AttitudeTrajectory, DriverFault, Error, JerkLimited, JerkLimits,
+    Joint, Leg, LimitKind, Linear, PaperSCurve, PeriodChoice, PlanRequest, PlannerConfig,
+    PosturePlanner, Profile, Quintic, Scaled, Septic,
+};
+use nalgebra::Vector3;
+
+/// A finite foot velocity of f64::MAX made `joint_rates` return `Ok([.., inf, -inf])`.
+#[test]
+fn huge_foot_velocity_is_an_error_not_infinite_rates() {
+    let robot = hexapose::quadruped::<f64>();
+    let leg = &robot.legs()[1];
+    let q = Vector3::new(0.11084778229420622, 0.21212401758045063, -1.129370640492829);
+    let v = Vector3::new(0.1607537956816969, 0.1842832074464027, f64::MAX);
+    assert!(matches!(
+        leg.joint_rates(&q, &v),
+        Err(Error::NonFinite {
+            what: "joint rates",
+            ..
+        })
+    ));
+    // An ordinary velocity at the same pose still works.
+    let ok = leg
+        .joint_rates(&q, &Vector3::new(0.1, 0.2, 0.3))
+        .expect("rates");
+    assert!(ok.iter().all(|x| x.is_finite()));
+}
+
+/// θ2 = θ3 = −f64::MAX: θ2 + θ3 overflowed to −∞ and the forward kinematics returned NaN.
+#[test]
+fn forward_kinematics_of_huge_finite_angles_is_finite() {
+    let robot = paper_prototype::<f64>();
+    let q = Vector3::new(3.882098286554056e-265, -f64::MAX, -f64::MAX);
+    for leg in robot.legs() {
+        assert!(leg.forward(&q).iter().all(|x| x.is_finite()));
+        assert!(leg.jacobian(&q).iter().all(|x| x.is_finite()));
+        assert!(leg.try_forward(&q).is_ok());
+    }
+}
+
+/// Links of 3.4e38 m passed validation in f32, and the forward kinematics overflowed.
+#[test]
+fn absurd_lengths_are_refused() {
+    let mut spec = paper_prototype::<f32>().specs()[0];
+    spec.links.coxa = 3.4e38;
+    spec.links.tibia = 3.4e38;
+    assert!(matches!(
+        Leg::new(spec),
+        Err(Error::InvalidRobot {
+            field: "coxa length",
+            ..
+        })
+    ));
+    let mut spec = paper_prototype::<f64>().specs()[0];
+    spec.mount[1] = -2.0e3;
+    assert!(Leg::new(spec).is_err());
+    spec.mount[1] = -999.0;
+    assert!(Leg::new(spec).is_ok());
+}
+
+/// A paper S-curve with A = 1.7e-306 (T = 3.3e306 s) stretched to 4.5 s: the rate factor was
+/// finite but k³·A was not, and the sample at t = 0 had an infinite jerk.
+#[test]
+fn scaling_that_overflows_the_jerk_is_refused() {
+    let p = PaperSCurve::new(1.7030438914631026e-306, 0.4233615625238422).expect("valid");
+    assert!(matches!(
+        Scaled::new(p, 4.541695277332723),
+        Err(Error::InvalidParameter { .. })
+    ));
+    // A sensible rescaling of the same kind still works.
+    let p = PaperSCurve::new(8.0f64, 0.3).expect("paper");
+    let s = Scaled::new(p, 1e-3).expect("fast");
+    assert!(s.sample(0.0).jerk.is_finite());
+}
+
+/// Periods so short that 1/T, 1/T² or 1/T³ overflow gave NaN or infinite samples.
+#[test]
+fn periods_whose_powers_overflow_are_refused() {
+    assert!(Quintic::new(2.4380845563421274e-289).is_err());
+    assert!(Septic::new(2.4380845563421274e-289).is_err());
+    assert!(Linear::new(5.43230922487e-312).is_err());
+    for p in [
+        Quintic::new(1e-90f64).map(|p| p.sample(0.0)),
+        Septic::new(1e-90).map(|p| p.sample(0.0)),
+    ] {
+        let s = p.expect("representable");
+        assert!(s.acceleration.is_finite() && s.jerk.is_finite());
+    }
+}
+
+/// A 1e306 rad attitude change on an S-curve with A = 3.9e6: E⃛ = ΔE·s⃛ overflowed to −∞.
+#[test]
+fn attitude_changes_whose_rates_overflow_are_refused() {
+    let p = PaperSCurve::new(3899796.178451626, 0.0012898368435457627).expect("valid");
+    let far = Attitude::new(1e306, -1e306, 0.0);
+    assert!(matches!(
+        AttitudeTrajectory::new(Attitude::zero(), far, p),
+        Err(Error::InvalidParameter { .. })
+    ));
+    let near = Attitude::new(0.1, -0.2, 0.3);
+    assert!(AttitudeTrajectory::new(Attitude::zero(), near, p).is_ok());
+}
+
+/// Tiny limits in f32: v·j and a² underflowed to 0, the wrong closed-form case was taken, and
+/// its peak speed broke the limit, so s(t) reached 1.8.
+#[test]
+fn jerk_limited_with_tiny_f32_limits_stays_in_range() {
+    let lim = JerkLimits::new(9.5393905e-26f32, 3.0535831e-24, 2.1454352e-23).expect("limits");
+    let p = JerkLimited::new(1.0, lim).expect("profile");
+    assert!(p.reached_velocity() <= 9.5393905e-26 * 1.0001);
+    let t = p.duration();
+    for i in 0..=1000 {
+        let s = p.sample(t * i as f32 / 1000.0);
+        assert!(
+            (-1e-6..=1.0 + 1e-6).contains(&s.position),
+            "s({i}/1000 T) = {}",
+            s.position
+        );
+    }
+    let s = p.sample(4.1531504e24);
+    assert!(s.position <= 1.0 + 1e-6, "{}", s.position);
+}
+
+/// An acceleration limit of 5e-324 (subnormal): a·u²/2 rounded to zero and s(t) reached 1.98.
+#[test]
+fn jerk_limited_with_subnormal_limits_is_refused() {
+    let lim = JerkLimits::new(9.962615396353094, 5e-324, 0.16784924086366063).expect("limits");
+    assert!(matches!(
+        JerkLimited::new(1.0, lim),
+        Err(Error::InvalidParameter { .. })
+    ));
+}
+
+/// The planner in f32 with no motion (E_f = E_a) and a fixed period of 1e-32 s for a 1.6 s
+/// profile: k² overflowed and the sampled Euler accelerations were 0·∞ = NaN.
+#[test]
+fn planner_refuses_a_period_whose_time_scaling_overflows() {
+    let mut req = PlanRequest::<f64, 6>::paper_section5();
+    req.from = Attitude::zero();
+    req.to = Attitude::zero();
+    let req = PlanRequest {
+        joints: req.joints.map(|q| q.map(|x| x as f32)),
+        grounded: req.grounded,
+        from: Attitude::zero(),
+        to: Attitude::zero(),
+    };
+    let config = PlannerConfig {
+        method: Method::JerkLimited {
+            max_velocity: 4.9921494,
+            max_acceleration: 20.0,
+            max_jerk: 50.226067,
+        },
+        period: PeriodChoice::Fixed(1.0126513e-32),
+        ..PlannerConfig::new(paper_prototype::<f32>())
+    };
+    let err = PosturePlanner::new(config).plan(&req).expect_err("refused");
+    assert!(
+        matches!(err, Error::InvalidParameter { name: "period", .. }),
+        "{err}"
+    );
+    // The same with a sane period plans, and every sample is finite.
+    let config = PlannerConfig {
+        period: PeriodChoice::Fixed(1.5),
+        ..config
+    };
+    let plan = PosturePlanner::new(config).plan(&req).expect("plan");
+    for i in 0..=10 {
+        let s = plan.sample(1.5 * i as f32 / 10.0).expect("sample");
+        assert!(s.attitude_accelerations.roll.is_finite());
+    }
+}
+
+/// The linear baseline in f32 with a period of 3.9e-34 s and no motion: the report's peak
+/// accelerations were 0/(T²) = 0/0 = NaN. With motion, they are +∞ (documented: s' steps).
+#[test]
+fn planner_report_has_no_nan_accelerations() {
+    let base = PlanRequest::<f64, 6>::paper_section5();
+    let req = PlanRequest {
+        joints: base.joints.map(|q| q.map(|x| x as f32)),
+        grounded: base.grounded,
+        from: Attitude::zero(),
+        to: Attitude::zero(),
+    };
+    let config = PlannerConfig {
+        method: Method::Linear {
+            period: 3.8501545e-34,
+        },
+        ..PlannerConfig::new(paper_prototype::<f32>())
+    };
+    match PosturePlanner::new(config).plan(&req) {
+        Ok(plan) => {
+            for row in plan.report().peak_accelerations {
+                assert!(row.iter().all(|a| !a.is_nan()), "{row:?}");
+            }
+        }
+        Err(e) => assert!(!e.to_string().is_empty()),
+    }
+    let config = PlannerConfig {
+        method: Method::Linear { period: 2.0 },
+        period: PeriodChoice::Shortest,
+        ..PlannerConfig::default()
+    };
+    let plan = PosturePlanner::new(config)
+        .plan(&PlanRequest::paper_section5())
+        .expect("linear plan");
+    for (i, row) in plan.report().peak_accelerations.iter().enumerate() {
+        for &a in row.iter() {
+            let a: f64 = a;
+            assert!(!a.is_nan());
+            if plan.roles()[i] != hexapose::LegRole::Air && a != 0.0 {
+                assert_eq!(a, f64::INFINITY);
+            }
+        }
+    }
+}
+
+/// Every error variant prints something, whatever its values (NaN and infinities included).
+#[test]
+fn every_error_variant_prints_with_extreme_values() {
+    let x = [
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        -0.0,
+        f64::MAX,
+        5e-324,
+    ];
+    for &v in &x {
+        let errors = [
+            Error::NonFinite {
+                what: "x",
+                leg: None,
+            },
+            Error::OutOfReach {
+                leg: Some(1),
+                distance: v,
+                min: v,
+                max: v,
+            },
+            Error::JointLimit {
+                leg: Some(usize::MAX),
+                joint: Joint::Tibia,
+                kind: LimitKind::Acceleration,
+                value: v,
+                bound: v,
+                time: Some(v),
+            },
+            Error::Singular {
+                leg: None,
+                value: v,
+                reason: "straight knee",
+            },
+            Error::InvalidRobot {
+                leg: Some(0),
+                field: "f",
+                reason: "r",
+                value: v,
+            },
+            Error::InvalidParameter {
+                name: "n",
+                reason: "r",
+                value: v,
+            },
+            Error::Degenerate { what: "w" },
+            Error::TooFewSupportLegs {
+                count: 0,
+                required: 3,
+            },
+            Error::Unstable {
+                time: v,
+                margin: v,
+                threshold: v,
+            },
+            Error::NoFoothold { leg: 0 },
+            Error::StaleSensor { age: v, max_age: v },
+            Error::Driver {
+                device: "imu",
+                fault: DriverFault::Timeout,
+            },
+        ];
+        for e in errors {
+            assert!(!e.to_string().trim().is_empty(), "{e:?}");
+        }
+    }
+}
