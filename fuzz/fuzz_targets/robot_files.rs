@@ -1,0 +1,93 @@
+//! Robot-description deserialisation from arbitrary bytes, as JSON and as TOML: the plain
+//! `RobotSpec` with `validate_all`, the validating `Robot` deserialiser and the loaders. A
+//! description that loads is finite and valid; the report agrees with `Robot::new`; every error
+//! prints.
+#![no_main]
+
+use hexapose::{Robot, RobotSpec};
+use hexapose_fuzz::{finite, printable, Float};
+use libfuzzer_sys::fuzz_target;
+use serde::de::DeserializeOwned;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    check::<f64, 6>(text);
+    check::<f32, 6>(text);
+    check::<f64, 4>(text);
+});
+
+fn check<T: Float + DeserializeOwned + serde::Serialize, const N: usize>(text: &str) {
+    // JSON.
+    match serde_json::from_str::<RobotSpec<T, N>>(text) {
+        Ok(spec) => spec_oracle(spec),
+        Err(e) => printable(&e),
+    }
+    match Robot::<T, N>::from_json_str(text) {
+        Ok(robot) => robot_oracle(&robot),
+        Err(e) => printable(&e),
+    }
+    match serde_json::from_str::<Robot<T, N>>(text) {
+        Ok(robot) => robot_oracle(&robot),
+        Err(e) => printable(&e),
+    }
+    // TOML.
+    match toml::from_str::<RobotSpec<T, N>>(text) {
+        Ok(spec) => spec_oracle(spec),
+        Err(e) => printable(&e),
+    }
+    match Robot::<T, N>::from_toml_str(text) {
+        Ok(robot) => robot_oracle(&robot),
+        Err(e) => printable(&e),
+    }
+}
+
+fn spec_oracle<T: Float + serde::Serialize + DeserializeOwned, const N: usize>(
+    spec: RobotSpec<T, N>,
+) {
+    let report = spec.validate_all();
+    assert_eq!(report.len(), report.problems().count(), "report count");
+    for p in report.problems() {
+        printable(&p);
+        printable(&p.path());
+        printable(&p.to_error());
+    }
+    printable(&report);
+    match Robot::new(spec.legs) {
+        Ok(robot) => {
+            assert!(report.is_empty(), "Robot::new accepted what the report refuses");
+            robot_oracle(&robot);
+        }
+        Err(e) => {
+            printable(&e);
+            let first = report.first().expect("Robot::new refused a description with no problems");
+            assert_eq!(e.to_string(), first.to_error().to_string(), "first problem");
+        }
+    }
+}
+
+fn robot_oracle<T: Float + serde::Serialize + DeserializeOwned, const N: usize>(
+    robot: &Robot<T, N>,
+) {
+    for leg in robot.legs() {
+        let s = leg.spec();
+        for x in s.mount {
+            finite("mount", x);
+        }
+        finite("mount yaw", s.mount_yaw);
+        finite("links", s.links.coxa);
+        finite("links", s.links.femur);
+        finite("links", s.links.tibia);
+        for j in [&s.limits.coxa, &s.limits.femur, &s.limits.tibia] {
+            finite("limit", j.min);
+            finite("limit", j.max);
+            finite("rate limit", j.max_rate);
+            assert!(j.min <= j.max, "LIMIT: min > max in a loaded robot");
+        }
+    }
+    // What loads serialises and loads back to the same robot.
+    let json = serde_json::to_string(robot).expect("a valid robot serialises");
+    let back: Robot<T, N> = serde_json::from_str(&json).expect("and loads back");
+    assert_eq!(&back, robot, "JSON round trip");
+}
