@@ -270,7 +270,9 @@ impl SimConfig {
             compliance: None,
             imu: ImuConfig::ideal(),
             contact: ContactConfig {
-                release_tolerance: 0.0,
+                // Rigid feet, but not a knife edge: a picometre absorbs the fit's rounding, so a
+                // foot is released only when its leg really pulls it up.
+                release_tolerance: 1e-12,
                 slip_radius: 0.005,
             },
             max_substep: 5e-4,
