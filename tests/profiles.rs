@@ -176,6 +176,12 @@ fn jerk_params() -> impl Strategy<Value = (f64, f64, f64, f64)> {
 }
 
 proptest! {
+    // Explicit, like the other law tests: PROPTEST_CASES sets the count (see
+    // scripts/proptest-volume.sh); 256 by default.
+    #![proptest_config(ProptestConfig::with_cases(
+        std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(256)
+    ))]
+
     #[test]
     fn paper_scurve_is_smooth_and_matches_closed_forms((a, ta) in paper_params(), k in log_uniform(0.1, 10.0)) {
         let p = PaperSCurve::new(a, ta).unwrap();
