@@ -68,6 +68,8 @@ for t in "${targets[@]}"; do
             kind="NaN/infinity in an Ok result"
         elif grep -q 'LIMIT:' "$log"; then
             kind="joint outside its limits"
+        elif grep -q 'RANGE:' "$log"; then
+            kind="value out of its range (s outside [0, 1], a non-positive duration)"
         elif grep -q 'ERROR: libFuzzer: timeout' "$log"; then
             kind="timeout (> ${timeout} s for one input)"
         elif grep -q 'out-of-memory' "$log"; then

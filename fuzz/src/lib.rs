@@ -4,9 +4,10 @@
 //! - no panic (libFuzzer reports any panic as a crash);
 //! - every `Ok` result finite: a violation panics with a message starting `NON-FINITE`;
 //! - every sampled joint within its limits: a violation panics with `LIMIT`;
-//! - every error printable: `to_string()` must not be empty (`UNPRINTABLE`).
+//! - every error printable: `to_string()` must not be empty (`UNPRINTABLE`);
+//! - values in their range: profile positions in `[0, 1]`, positive durations (`RANGE`).
 //!
-//! `fuzz/run.sh` sorts crashes into NaN findings (`NON-FINITE`) and the rest by these prefixes.
+//! `fuzz/run.sh` sorts crashes by these prefixes; anything else is a panic of the crate itself.
 
 use core::fmt::{Debug, Display};
 
