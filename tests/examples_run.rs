@@ -192,3 +192,17 @@ fn custom_driver_runs_the_plan_through_the_controller() {
     assert!(out.contains("abort: a jerk-limited stop"), "{out}");
     assert_fails_cleanly("custom_driver", &["--steps", "x"]);
 }
+
+#[test]
+#[cfg(all(feature = "json", feature = "toml"))]
+fn load_robot_reports_every_problem() {
+    let (ok, out, _) = run("load_robot", &["robots/paper_prototype.toml"]);
+    assert!(ok && out.contains("a valid robot with 6 legs"), "{out}");
+    let (ok, _, err) = run("load_robot", &["tests/data/broken_paper.toml"]);
+    assert!(!ok);
+    assert!(
+        err.contains("legs[3].limits.tibia: min must not exceed max"),
+        "{err}"
+    );
+    assert!(err.lines().count() >= 6, "{err}");
+}
