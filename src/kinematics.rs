@@ -242,12 +242,31 @@ impl<T: Real> Leg<T> {
         // (x', z) = [[k1, -k2], [k2, k1]]·(c2, s2), and |(x', z)|² = k1² + k2² = n, so this
         // inverse is already a unit vector (to rounding): no normalising square root needed.
         let n = k1 * k1 + k2 * k2;
-        let (c2, s2) = if n > T::zero() {
+        let (a, b) = (k1 * xp + k2 * z, k1 * z - k2 * xp);
+        let (mut c2, mut s2) = if n > T::zero() {
             let inv = T::one() / n;
-            ((k1 * xp + k2 * z) * inv, (k1 * z - k2 * xp) * inv)
+            (a * inv, b * inv)
         } else {
             (T::one(), T::zero())
         };
+        // For tiny links in f32, n (a length to the fourth power) underflows and the cheap form
+        // loses the unit length (found by fuzzing: 1e-19 m links gave an infinite Jacobian);
+        // then normalise (a, b) directly, scaled first so that nothing underflows.
+        let unit_err = (c2 * c2 + s2 * s2 - T::one()).abs();
+        // (`unit_err != unit_err` catches NaN.)
+        #[allow(clippy::eq_op)]
+        if unit_err > c::<T>(1e-3) || unit_err != unit_err {
+            let m = a.abs().max(b.abs());
+            if m > T::zero() && m.is_finite() {
+                let (a, b) = (a / m, b / m);
+                let len = (a * a + b * b).sqrt();
+                c2 = a / len;
+                s2 = b / len;
+            } else {
+                c2 = T::one();
+                s2 = T::zero();
+            }
+        }
         let theta2 = atan2(s2, c2);
         let theta3 = atan2(s3, c3);
         // θ1 = σ·(φ - ψ), wrapped to (-π, π] by atan2 of the relative direction.

@@ -287,3 +287,70 @@ fn every_error_variant_prints_with_extreme_values() {
         }
     }
 }
+
+/// Found by the CI fuzz run after the IK lost its normalising square root: links of 1.36e-19 m
+/// in f32 made k1² + k2² underflow, and the solution's Jacobian came out infinite.
+#[test]
+fn tiny_f32_links_keep_a_finite_solution() {
+    use hexapose::{JointLimits, Leg, LegLimits, LegSpec, LinkLengths, Side};
+    let l = 1.356_315_6e-19_f32;
+    let wide = JointLimits {
+        min: -3.27451,
+        max: -0.274_509_82,
+        max_rate: 2.901_960_8,
+        max_acceleration: Some(14.509_804),
+    };
+    let spec = LegSpec {
+        mount: [0.3, 0.3, 0.0],
+        mount_yaw: l,
+        side: Side::Left,
+        links: LinkLengths {
+            coxa: l,
+            femur: l,
+            tibia: l,
+        },
+        limits: LegLimits {
+            coxa: JointLimits {
+                min: l,
+                max: l,
+                max_rate: 1.355_716e-19,
+                max_acceleration: None,
+            },
+            femur: wide,
+            tibia: wide,
+        },
+    };
+    let leg = Leg::new(spec).expect("valid, if absurd");
+    if let Ok(sol) = leg.solve(&nalgebra::Vector3::new(
+        1.177_296_6e-19,
+        0.0,
+        3.672_488_4e-20,
+    )) {
+        assert!(sol.joints.iter().all(|x| x.is_finite()));
+        assert!(
+            sol.jacobian(&leg).iter().all(|x| x.is_finite()),
+            "{:?}",
+            sol.jacobian(&leg)
+        );
+    }
+}
+
+/// Found by the CI fuzz run: f32 jerk-limited limits 45 decades apart (v = 2.8e-11,
+/// j = 3.5e34) lost the ramp time's digits, so the profile overshot to s = 1.77. Such limits are
+/// now refused; a profile that is returned stays in [0, 1].
+#[test]
+fn jerk_limited_limits_decades_apart_are_refused_or_exact() {
+    use hexapose::{JerkLimited, JerkLimits, Profile};
+    let lim = JerkLimits {
+        velocity: 2.750_316_6e-11_f32,
+        acceleration: 1.904_940_3e34,
+        jerk: 3.487_880_7e34,
+    };
+    if let Ok(p) = JerkLimited::new(1.0f32, lim) {
+        let n = 2000;
+        for k in 0..=n {
+            let s = p.sample(p.duration() * k as f32 / n as f32).position;
+            assert!((-1e-6..=1.0 + 1e-6).contains(&s), "s = {s}");
+        }
+    }
+}

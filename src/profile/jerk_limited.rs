@@ -437,6 +437,22 @@ impl<T: Real> SevenSegment<T> {
             s2[1] + ap * tj - half * j * tj * tj,
             T::zero(),
         ];
+        // The shape must be what it claims: peaks within the limits and the distance 1. In f32
+        // with limits many decades apart, v/j can fall into the subnormal range and the ramp
+        // time lose its digits (found by fuzzing: v = 2.8e-11, j = 3.5e34 reached 1.78·v and
+        // s = 1.77). A profile that misses by more than rounding is refused, not returned.
+        let rel = c::<T>(1e-3);
+        let distance = two * s3[0] + s3[1] * tv;
+        if !(s3[1] <= v * (T::one() + rel)
+            && ap <= a * (T::one() + rel)
+            && (distance - T::one()).abs() <= rel)
+        {
+            return Err(Error::InvalidParameter {
+                name: "limits",
+                reason: "too far apart for the scalar type (the shape loses its digits)",
+                value: f64_of(v),
+            });
+        }
         let zero = [T::zero(); 3];
         let mirror = |s: [T; 3]| [T::one() - s[0], s[1], -s[2]];
         let t1 = tj;
