@@ -1,6 +1,7 @@
 //! The sampling paths allocate nothing: [`Robot::map_pose`], [`Robot::joints_at`],
 //! [`Leg::inverse`], [`Leg::jacobian`] and [`Leg::joint_rates`] are called many times under a
-//! counting global allocator, in `f64` and `f32`, and the count must not move.
+//! counting global allocator, in `f64` and `f32`, and the count must not move. So are planning,
+//! sampling a plan at 1 kHz, and `PostureController::step` and `abort()` over a whole plan.
 //!
 //! The allocator counts only on a thread that has armed it (a thread-local flag), so the test
 //! harness's own allocations on other threads (output capture, result reporting) are not counted.
@@ -16,7 +17,12 @@ use std::hint::black_box;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use hexapose::{paper_prototype, Attitude, BodyPose, BodyRates, LegMotion, Real, Stance};
+use hexapose::control::{ControllerConfig, Phase, PostureController};
+use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators};
+use hexapose::{
+    paper_prototype, Attitude, BodyPose, BodyRates, DriverFault, HexapodPlanner, LegMotion,
+    PlanRequest, PosturePlan, Profile, Real, Stance,
+};
 use nalgebra::Vector3;
 
 /// `System`, counting every allocation (alloc, alloc_zeroed, realloc) made on an armed thread.
@@ -197,4 +203,80 @@ fn planning_and_sampling_allocate_nothing_f64() {
 #[test]
 fn planning_and_sampling_allocate_nothing_f32() {
     assert_eq!(planning_and_sampling::<f32>(), (0, 0));
+}
+
+// --- The controller (issue 5): a whole plan of steps, an error step, abort() and the stop.
+
+/// A driver that keeps only the last command and reports the plan's attitude with an offset.
+struct Fixed<'a, T: Real, P> {
+    plan: &'a PosturePlan<T, 6, P>,
+    now: T,
+    fail_imu: bool,
+    last: [LegMotion<T>; 6],
+}
+
+impl<T: Real, P> ErrorType for Fixed<'_, T, P> {
+    type Error = DriverFault;
+}
+
+impl<T: Real, P> JointActuators<T, 6> for Fixed<'_, T, P> {
+    fn write_joints(&mut self, targets: &[LegMotion<T>; 6]) -> Result<(), DriverFault> {
+        self.last = *targets;
+        Ok(())
+    }
+}
+
+impl<T: Real, P: Profile<T>> AttitudeSensor<T> for Fixed<'_, T, P> {
+    fn read_attitude(&mut self) -> Result<ImuReading<T>, DriverFault> {
+        if self.fail_imu {
+            return Err(DriverFault::Timeout);
+        }
+        let s = self.plan.sample(self.now).map_err(|_| DriverFault::Other)?;
+        let off: T = nalgebra::convert(0.01);
+        Ok(ImuReading {
+            attitude: s.attitude + Attitude::new(T::zero(), off, -off),
+            angular_velocity: nalgebra::Vector3::zeros(),
+            time: self.now,
+        })
+    }
+}
+
+fn controller_run<T: Real>() {
+    let plan = HexapodPlanner::<T>::paper()
+        .plan(&PlanRequest::paper_section5())
+        .expect("the Section 5 plan");
+    let mut ctl = PostureController::new(plan, ControllerConfig::default()).expect("config");
+    let mut hw = Fixed {
+        plan: &plan,
+        now: T::zero(),
+        fail_imu: false,
+        last: [LegMotion::default(); 6],
+    };
+    let dt: T = nalgebra::convert(0.002);
+    let (steps, allocations) = allocations_in(|| {
+        let mut ok = 0;
+        for k in 0..1200 {
+            hw.now = dt * nalgebra::convert::<f64, T>(k as f64);
+            hw.fail_imu = k == 300;
+            if k == 700 {
+                black_box(ctl.abort()).expect("abort");
+            }
+            ok += usize::from(black_box(ctl.step(hw.now, &mut hw)).is_ok());
+        }
+        ok
+    });
+    assert_eq!(allocations, 0, "the controller allocated");
+    assert_eq!(steps, 1199);
+    assert_eq!(ctl.phase(), Phase::Stopped);
+    black_box(hw.last);
+}
+
+#[test]
+fn controller_allocates_nothing_f64() {
+    controller_run::<f64>();
+}
+
+#[test]
+fn controller_allocates_nothing_f32() {
+    controller_run::<f32>();
 }
