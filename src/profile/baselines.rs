@@ -4,7 +4,7 @@
 use crate::error::{f64_of, Error};
 use crate::scalar::{c, Real};
 
-use super::common::{infinity, phase, positive, rest, Phase};
+use super::common::{infinity, period_fits, phase, positive, rest, Phase};
 use super::{Knots, Profile, ProfileSample};
 
 /// A trapezoidal velocity profile: constant acceleration for `f·T`, cruise, constant
@@ -258,15 +258,13 @@ impl<T: Real> Linear<T> {
         let p = Linear {
             period: positive("period T", period)?,
         };
-        // A subnormal period makes 1/T overflow (found by fuzzing).
-        if !p.peak_velocity().is_finite() {
-            return Err(Error::InvalidParameter {
-                name: "period T",
-                reason: "too small for the scalar type (the velocity overflows)",
-                value: f64_of(period),
-            });
-        }
-        Ok(p)
+        let peak = p.peak_velocity();
+        period_fits(
+            p,
+            peak,
+            period,
+            "too small for the scalar type (the velocity overflows)",
+        )
     }
 
     /// The period T (s).

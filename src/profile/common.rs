@@ -52,6 +52,26 @@ pub(crate) fn representable<T: Real>(peak: T, scale: T, power: u32) -> bool {
     !peak.is_finite() || x.is_finite()
 }
 
+/// `Ok(profile)` of a fixed-period profile when `peak`, its highest derivative that must stay
+/// finite, is representable; a period so short that `peak` overflows (1/T, 1/T³ of a subnormal
+/// T, found by fuzzing) is [`Error::InvalidParameter`] naming `what` overflowed.
+pub(crate) fn period_fits<T: Real, P>(
+    profile: P,
+    peak: T,
+    period: T,
+    reason: &'static str,
+) -> Result<P, Error> {
+    if peak.is_finite() {
+        Ok(profile)
+    } else {
+        Err(Error::InvalidParameter {
+            name: "period T",
+            reason,
+            value: f64_of(period),
+        })
+    }
+}
+
 /// Where a time `t` falls relative to a profile of duration `period`.
 pub(crate) enum Phase<T> {
     /// Before the start, or NaN: the start rest state applies.

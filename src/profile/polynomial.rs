@@ -1,9 +1,9 @@
 //! Polynomial rest-to-rest profiles: the quintic of Eq. 25-26 (MODEL §9) and the septic.
 
-use crate::error::{f64_of, Error};
+use crate::error::Error;
 use crate::scalar::{c, Real};
 
-use super::common::{phase, positive, rest, Phase};
+use super::common::{period_fits, phase, positive, rest, Phase};
 use super::{Knots, Profile, ProfileSample};
 
 /// Shared serde plumbing for the two period-only polynomial profiles.
@@ -91,15 +91,14 @@ impl<T: Real> Quintic<T> {
         let p = Quintic {
             period: positive("period T", period)?,
         };
-        // T³ must not underflow, or the samples divide zero by zero (found by fuzzing).
-        if !p.peak_jerk().is_finite() {
-            return Err(Error::InvalidParameter {
-                name: "period T",
-                reason: "too small for the scalar type (the jerk overflows)",
-                value: f64_of(period),
-            });
-        }
-        Ok(p)
+        // T³ must not underflow, or the samples divide zero by zero.
+        let peak = p.peak_jerk();
+        period_fits(
+            p,
+            peak,
+            period,
+            "too small for the scalar type (the jerk overflows)",
+        )
     }
 
     /// The period T (s).
@@ -200,15 +199,14 @@ impl<T: Real> Septic<T> {
         let p = Septic {
             period: positive("period T", period)?,
         };
-        // T³ must not underflow, or the samples divide zero by zero (found by fuzzing).
-        if !p.peak_jerk().is_finite() {
-            return Err(Error::InvalidParameter {
-                name: "period T",
-                reason: "too small for the scalar type (the jerk overflows)",
-                value: f64_of(period),
-            });
-        }
-        Ok(p)
+        // T³ must not underflow, or the samples divide zero by zero.
+        let peak = p.peak_jerk();
+        period_fits(
+            p,
+            peak,
+            period,
+            "too small for the scalar type (the jerk overflows)",
+        )
     }
 
     /// The period T (s).
