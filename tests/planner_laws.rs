@@ -39,6 +39,24 @@ fn check_dense_with(
         Err(
             Error::TooFewSupportLegs { .. } | Error::Unstable { .. } | Error::NoFoothold { .. },
         ) => return Ok(None),
+        // A given period may be too short, but only if it is shorter than the shortest one.
+        Err(e @ Error::JointLimit { .. }) if matches!(config.period, PeriodChoice::Fixed(_)) => {
+            let PeriodChoice::Fixed(p) = config.period else {
+                unreachable!()
+            };
+            let shortest = PosturePlanner::new(PlannerConfig {
+                period: PeriodChoice::Shortest,
+                ..config
+            })
+            .plan(&req)
+            .map_err(|e2| TestCaseError::fail(format!("{e}; and Shortest refused: {e2}")))?;
+            prop_assert!(
+                p < shortest.period(),
+                "{p} s was refused ({e}) but the shortest period is {}",
+                shortest.period()
+            );
+            return Ok(None);
+        }
         Err(e) => return Err(TestCaseError::fail(format!("unexpected refusal {e}"))),
     };
     let n = (plan.period() * OUTPUT_RATE_HZ * 10.0).ceil() as usize;
@@ -126,6 +144,48 @@ proptest! {
         check_dense(corner_hexapod(), req, PeriodChoice::Shortest)?;
         check_dense(corner_hexapod(), req, PeriodChoice::Fixed(period))?;
     }
+}
+
+/// Found by CI at volume: leg 1's femur rate has two humps (τ ≈ 0.30 and 0.70) whose peaks
+/// differ by 2.5·10⁻⁵, and the grid's highest sample sat on the lower one. Refining only that
+/// hump made the shortest period 2.5·10⁻⁵ too short, and validation refused the plan. Every
+/// local peak is now refined.
+#[test]
+fn a_two_humped_rate_still_sets_the_shortest_period() {
+    let to = [
+        -3.284_195_161_401_697,
+        11.598_720_261_181_68,
+        1.880_753_371_814_915,
+    ];
+    let req = stance_request(Vector3::new(0.0, 0.3, -1.6), [0.0; 3], to, [true; 6]);
+    let plan = PosturePlanner::new(PlannerConfig {
+        period: PeriodChoice::Shortest,
+        ..PlannerConfig::new(corner_hexapod())
+    })
+    .plan(&req)
+    .expect("the shortest period plans");
+    // The two humps, measured on a fine grid of the plan at its own period.
+    let n = 20_000;
+    let limit = corner_hexapod::<f64>().legs()[0].limits().femur.max_rate;
+    let (mut early, mut late) = (0.0f64, 0.0f64);
+    for k in 0..=n {
+        let tau = k as f64 / n as f64;
+        let r = plan.sample(tau * plan.period()).expect("sample").legs[0].rates[1].abs();
+        if tau < 0.5 {
+            early = early.max(r);
+        } else {
+            late = late.max(r);
+        }
+    }
+    assert!(late > early * (1.0 + 1e-5), "early {early}, late {late}");
+    // The later, higher hump sets the period: it meets the limit to within the slack.
+    assert!(late <= limit * (1.0 + 1e-6), "{late} > {limit}");
+    // (The planner adds a 1e-6 slack to the period, so the peak sits that much under the limit.)
+    assert!(
+        late >= limit * (1.0 - 2e-6),
+        "{late} well under {limit}: not the shortest"
+    );
+    check_dense(corner_hexapod(), req, PeriodChoice::Shortest).expect("dense check");
 }
 
 /// Random maneuvers around the paper's Section 5 case, where leg 1 must step: the follower's

@@ -20,6 +20,7 @@ use crate::robot::{paper_prototype, Robot};
 use crate::scalar::{all_finite, c, is_finite, Real};
 use crate::stability::{MassProperties, Plane};
 
+mod extrema;
 pub mod foothold;
 mod method;
 mod plan;

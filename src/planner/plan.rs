@@ -6,8 +6,9 @@ use nalgebra::Vector3;
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::mapping::{leg_motion, swing_motion, BodyPose, LegMotion, PoseFrame, Stance};
+use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
-use crate::planner::roles::{golden_min, judge};
+use crate::planner::roles::judge;
 use crate::planner::timing::shortest_period;
 use crate::planner::{Ground, LegRole, PeriodChoice, PlanRequest, PlannerConfig};
 use crate::profile::{representable, Profile};
@@ -133,6 +134,9 @@ pub struct PosturePlan<T: Real, const N: usize, P> {
     threshold: T,
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     rate_peaks: [[T; 3]; N],
+    /// Where each rate peak is, in normalised time.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    rate_peak_taus: [[T; 3]; N],
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     acc_peaks: [[T; 3]; N],
     report: ValidationReport<T, N>,
@@ -376,17 +380,32 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         Ok(self.eval(tau, T::one())?.legs[i].rates)
     }
 
-    /// The normalised-time instants to analyse: a uniform grid plus the profile's knots.
+    /// The normalised-time instants to analyse, in increasing order: a uniform grid of
+    /// `samples + 1` instants with the profile's interior knots merged in (where a profile
+    /// changes phase, a rate can have a corner).
     fn analysis_instants(&self, samples: usize, mut f: impl FnMut(T)) {
         let n: T = c(samples as f64);
-        for k in 0..=samples {
-            f(c::<T>(k as f64) / n);
-        }
-        for &kt in self.profile.knots().as_slice() {
-            let tau = kt / self.natural;
-            if tau > T::zero() && tau < T::one() {
+        let knots = self.profile.knots();
+        let mut knots = knots
+            .as_slice()
+            .iter()
+            .map(|&k| k / self.natural)
+            .peekable();
+        let mut last: Option<T> = None;
+        let mut emit = |tau: T, f: &mut dyn FnMut(T)| {
+            if last.is_none_or(|l| tau > l) {
+                last = Some(tau);
                 f(tau);
             }
+        };
+        for k in 0..=samples {
+            let tau = c::<T>(k as f64) / n;
+            while let Some(kt) = knots.next_if(|&kt| kt < tau) {
+                if kt > T::zero() {
+                    emit(kt, &mut f);
+                }
+            }
+            emit(tau, &mut f);
         }
     }
 }
@@ -495,6 +514,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         gravity: config.gravity,
         threshold: config.stability_threshold,
         rate_peaks: [[T::zero(); 3]; N],
+        rate_peak_taus: [[T::zero(); 3]; N],
         acc_peaks: [[T::zero(); 3]; N],
         report: ValidationReport {
             static_margin: T::zero(),
@@ -643,6 +663,9 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     Ok(plan)
 }
 
+/// How many local extrema of each sampled quantity are refined between samples.
+const TROUGHS: usize = 4;
+
 /// `true` when follower `i`'s swing stays reachable and inside the limits along the whole
 /// normalised path (period 1).
 fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
@@ -655,21 +678,19 @@ fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
         Ok(s) => leg.limit_clearance(&s.legs[i].joints),
         Err(_) => -T::one(),
     };
+    let mut troughs = Troughs::<T, TROUGHS>::new();
     let n: T = c(samples as f64);
-    let mut worst = (T::zero(), T::max_value().unwrap_or(T::one()));
     for k in 0..=samples {
         let tau = c::<T>(k as f64) / n;
         let cl = clearance(tau);
         if cl < T::zero() {
             return false;
         }
-        if cl < worst.1 {
-            worst = (tau, cl);
-        }
+        troughs.push(tau, cl);
     }
-    let lo = (worst.0 - T::one() / n).max(T::zero());
-    let hi = (worst.0 + T::one() / n).min(T::one());
-    golden_min(clearance, lo, hi, 40).1 >= T::zero()
+    troughs
+        .refine(clearance, 40)
+        .is_some_and(|(_, cl)| cl >= T::zero())
 }
 
 /// Fills `rate_peaks` (max |dq/dτ|) and `acc_peaks` (max |d²q/dτ²|) for every support and
@@ -678,7 +699,8 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
     plan: &mut PosturePlan<T, N, P>,
     samples: usize,
 ) -> Result<(), Error> {
-    let mut best_tau = [[T::zero(); 3]; N];
+    // Peaks of |dq/dτ| are the troughs of −|dq/dτ|.
+    let mut troughs = [[Troughs::<T, TROUGHS>::new(); 3]; N];
     let mut rate_peaks = [[T::zero(); 3]; N];
     let mut acc_peaks = [[T::zero(); 3]; N];
     let h: T = c(1e-5);
@@ -704,10 +726,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
             }
             let r = mid.legs[i].rates;
             for j in 0..3 {
-                if r[j].abs() > rate_peaks[i][j] {
-                    rate_peaks[i][j] = r[j].abs();
-                    best_tau[i][j] = tau;
-                }
+                troughs[i][j].push(tau, -r[j].abs());
             }
             if let (Ok(a), Ok(b)) = (&a, &b) {
                 let acc = (b.legs[i].rates - a.legs[i].rates) / (hi - lo);
@@ -720,22 +739,20 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
     if let Some(e) = failure {
         return Err(e);
     }
-    // Refine each rate peak between its neighbouring samples.
-    let step = T::one() / c::<T>(samples as f64);
+    // Refine every local peak between its neighbouring instants.
     for i in 0..N {
         if plan.roles[i] == LegRole::Air {
             continue;
         }
         for j in 0..3 {
-            let t0 = best_tau[i][j];
-            let lo = (t0 - step).max(T::zero());
-            let hi = (t0 + step).min(T::one());
             let f = |tau: T| match plan.leg_rate_tau(i, tau) {
                 Ok(r) => -r[j].abs(),
                 Err(_) => T::zero(),
             };
-            let (_, neg) = golden_min(f, lo, hi, 40);
-            rate_peaks[i][j] = rate_peaks[i][j].max(-neg);
+            if let Some((tau, neg)) = troughs[i][j].refine(f, 40) {
+                rate_peaks[i][j] = -neg;
+                plan.rate_peak_taus[i][j] = tau;
+            }
         }
     }
     // A profile whose velocity steps has infinite acceleration at the steps.
@@ -821,6 +838,7 @@ fn validate<T: Real, const N: usize, P: Profile<T>>(
     }
     let slack = T::one() + c::<T>(LIMIT_SLACK);
     let mut failure = None;
+    let mut margins = Troughs::<T, TROUGHS>::new();
     let snapshot = &*plan;
     snapshot.analysis_instants(samples, |tau| {
         if failure.is_some() {
@@ -835,6 +853,7 @@ fn validate<T: Real, const N: usize, P: Profile<T>>(
             }
         };
         report.checked_instants += 1;
+        margins.push(tau, s.margin);
         if s.margin < report.min_margin {
             report.min_margin = s.margin;
             report.min_margin_time = t;
@@ -881,6 +900,36 @@ fn validate<T: Real, const N: usize, P: Profile<T>>(
     });
     if let Some(e) = failure {
         return Err(e);
+    }
+    // The rate peaks between the instants, from the analysis (the period does not move them
+    // in normalised time).
+    for i in 0..N {
+        for j in 0..3 {
+            let r = snapshot.rate_peaks[i][j] / period;
+            if snapshot.roles[i] != LegRole::Air && r > report.peak_rates[i][j] {
+                report.peak_rates[i][j] = r;
+                report.peak_rate_times[i][j] = snapshot.rate_peak_taus[i][j] * period;
+            }
+        }
+    }
+    // The margin between the instants: refine each of its troughs.
+    let margin_at = |tau: T| {
+        snapshot
+            .eval(tau * period, period)
+            .map_or(T::max_value().unwrap_or(T::one()), |s| s.margin)
+    };
+    if let Some((tau, m)) = margins.refine(margin_at, 40) {
+        if m < report.min_margin {
+            report.min_margin = m;
+            report.min_margin_time = tau * period;
+        }
+        if m < snapshot.threshold {
+            return Err(Error::Unstable {
+                time: f64_of(tau * period),
+                margin: f64_of(m),
+                threshold: f64_of(snapshot.threshold),
+            });
+        }
     }
     plan.report = report;
     Ok(())

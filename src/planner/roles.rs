@@ -7,15 +7,16 @@
 //! E_a only, and its printed algorithm has two typos (line 6 should read θ > θmax, and the limit
 //! test belongs inside the loop); this is the corrected, whole-path form.
 //!
-//! The path is sampled at `samples + 1` evenly spaced values of `s`, and the smallest joint-limit
-//! clearance is then refined between samples by golden-section search, so a limit crossed
-//! between two samples is still found.
+//! The path is sampled at `samples + 1` evenly spaced values of `s`, and every local minimum of
+//! the joint-limit clearance is then refined between its neighbouring samples by golden-section
+//! search, so a limit crossed between two samples is still found.
 
 use nalgebra::Vector3;
 
 use crate::attitude::Attitude;
 use crate::error::Error;
-use crate::mapping::{BodyPose, Stance};
+use crate::mapping::{BodyPose, BodyRates, LegMotion, Stance};
+use crate::planner::extrema::Troughs;
 use crate::planner::LegRole;
 use crate::robot::Robot;
 use crate::scalar::{c, Real};
@@ -78,6 +79,22 @@ pub fn judge<T: Real, const N: usize>(
     out
 }
 
+/// Leg `i`'s joints and rates (for ṡ = 1) at `s`, with its foot held at `foot`.
+fn motion_at<T: Real, const N: usize>(
+    robot: &Robot<T, N>,
+    i: usize,
+    foot: &Vector3<T>,
+    from: &Attitude<T>,
+    to: &Attitude<T>,
+    s: T,
+) -> Result<LegMotion<T>, Error> {
+    let pose = BodyPose::from_attitude(attitude_at(from, to, s));
+    let rates = BodyRates::from_attitude_rates(*to - *from);
+    // The rates matter only through the Jacobian: a singular one makes the leg unusable for
+    // support.
+    robot.leg_motion_at(i, foot, &pose, &rates)
+}
+
 /// The clearance of leg `i` at `s`: the smallest joint-limit clearance (rad), or the error.
 fn clearance_at<T: Real, const N: usize>(
     robot: &Robot<T, N>,
@@ -87,13 +104,12 @@ fn clearance_at<T: Real, const N: usize>(
     to: &Attitude<T>,
     s: T,
 ) -> Result<T, Error> {
-    let pose = BodyPose::from_attitude(attitude_at(from, to, s));
-    let delta = *to - *from;
-    let rates = crate::mapping::BodyRates::from_attitude_rates(delta);
-    // Rates with ṡ = 1: a singular Jacobian makes the leg unusable for support.
-    let m = robot.leg_motion_at(i, foot, &pose, &rates)?;
+    let m = motion_at(robot, i, foot, from, to, s)?;
     Ok(robot.legs()[i].limit_clearance(&m.joints))
 }
+
+/// How many local minima of the sampled clearance are refined.
+const TROUGHS: usize = 4;
 
 fn judge_leg<T: Real, const N: usize>(
     robot: &Robot<T, N>,
@@ -104,17 +120,11 @@ fn judge_leg<T: Real, const N: usize>(
     samples: usize,
 ) -> LegJudgement<T> {
     let n: T = c(samples as f64);
-    let mut best = T::max_value().unwrap_or(T::one() / T::default_epsilon());
-    let mut best_k = 0;
+    let mut troughs = Troughs::<T, TROUGHS>::new();
     for k in 0..=samples {
         let s = c::<T>(k as f64) / n;
         match clearance_at(robot, i, foot, from, to, s) {
-            Ok(cl) => {
-                if cl < best {
-                    best = cl;
-                    best_k = k;
-                }
-            }
+            Ok(cl) => troughs.push(s, cl),
             Err(e) => {
                 return LegJudgement {
                     role: LegRole::Follower,
@@ -125,97 +135,39 @@ fn judge_leg<T: Real, const N: usize>(
             }
         }
     }
-    // Refine the smallest clearance between the neighbouring samples.
-    let lo = c::<T>(best_k.saturating_sub(1) as f64) / n;
-    let hi = c::<T>((best_k + 1).min(samples) as f64) / n;
-    let f = |s: T| match clearance_at(robot, i, foot, from, to, s) {
-        Ok(cl) => cl,
-        Err(_) => -T::one(),
-    };
-    let (s_min, cl_min) = golden_min(f, lo, hi, 40);
-    if cl_min < best {
-        best = cl_min;
-        if cl_min < T::zero() {
-            return LegJudgement {
-                role: LegRole::Follower,
-                clearance: cl_min,
-                at_s: s_min,
-                reason: clearance_at(robot, i, foot, from, to, s_min).err(),
-            };
-        }
-        return LegJudgement {
-            role: LegRole::Support,
-            clearance: best,
-            at_s: s_min,
-            reason: None,
-        };
-    }
+    // Refine every local minimum of the sampled clearance, so a limit crossed between two
+    // samples is found even when another trough's samples are lower.
+    let f = |s: T| clearance_at(robot, i, foot, from, to, s).unwrap_or(-T::one());
+    let (at_s, clearance) = troughs.refine(f, 40).unwrap_or((T::zero(), T::zero()));
+    let reason = failure_at(robot, i, foot, from, to, at_s);
     LegJudgement {
-        role: LegRole::Support,
-        clearance: best,
-        at_s: c::<T>(best_k as f64) / n,
-        reason: None,
-    }
-}
-
-/// Golden-section search for the minimum of `f` on `[lo, hi]`: returns `(x, f(x))` of the best
-/// point visited, ends included.
-pub(crate) fn golden_min<T: Real>(f: impl Fn(T) -> T, lo: T, hi: T, iterations: usize) -> (T, T) {
-    let inv_phi: T = c(0.618_033_988_749_894_8);
-    let (mut a, mut b) = (lo, hi);
-    let mut best = (lo, f(lo));
-    let fh = f(hi);
-    if fh < best.1 {
-        best = (hi, fh);
-    }
-    let mut x1 = b - (b - a) * inv_phi;
-    let mut x2 = a + (b - a) * inv_phi;
-    let mut f1 = f(x1);
-    let mut f2 = f(x2);
-    for _ in 0..iterations {
-        if f1 < best.1 {
-            best = (x1, f1);
-        }
-        if f2 < best.1 {
-            best = (x2, f2);
-        }
-        if f1 < f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - (b - a) * inv_phi;
-            f1 = f(x1);
+        role: if reason.is_some() {
+            LegRole::Follower
         } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + (b - a) * inv_phi;
-            f2 = f(x2);
-        }
+            LegRole::Support
+        },
+        clearance,
+        at_s,
+        reason,
     }
-    if f1 < best.1 {
-        best = (x1, f1);
-    }
-    if f2 < best.1 {
-        best = (x2, f2);
-    }
-    best
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn golden_section_finds_an_interior_minimum() {
-        let (x, fx) = golden_min(|x: f64| (x - 0.3) * (x - 0.3) + 1.0, 0.0, 1.0, 60);
-        approx::assert_relative_eq!(x, 0.3, epsilon = 1e-8);
-        approx::assert_relative_eq!(fx, 1.0, epsilon = 1e-12);
-    }
-
-    #[test]
-    fn golden_section_keeps_an_endpoint_minimum() {
-        let (x, _) = golden_min(|x: f64| x, 0.2, 1.0, 30);
-        assert_eq!(x, 0.2);
-    }
+/// Why leg `i` cannot hold its foot at `s`: the mapping's error, or the joint limit it breaks
+/// (beyond rounding); `None` when it can.
+fn failure_at<T: Real, const N: usize>(
+    robot: &Robot<T, N>,
+    i: usize,
+    foot: &Vector3<T>,
+    from: &Attitude<T>,
+    to: &Attitude<T>,
+    s: T,
+) -> Option<Error> {
+    let m = match motion_at(robot, i, foot, from, to, s) {
+        Ok(m) => m,
+        Err(e) => return Some(e),
+    };
+    robot.legs()[i]
+        .check_limits(&m.joints)
+        .err()
+        .map(|e| e.with_leg(i + 1))
 }
