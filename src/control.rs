@@ -13,11 +13,14 @@
 //!    back to the plan's own validated sample when the corrected attitude is out of reach or
 //!    out of the joint limits;
 //! 5. clamps every joint into its angle limits and to what its rate limit allows since the last
-//!    command, and the feed-forward rates to the rate limits;
+//!    command, and the feed-forward rates to the rate limits; a joint with an acceleration
+//!    limit is moved second order instead, its commanded velocity changing by at most
+//!    `max_acceleration · dt` per step and braking ahead of its angle limits;
 //! 6. writes all targets in one synchronised command.
 //!
-//! Whatever the sensors say, no command leaves the joint limits or moves a joint faster than
-//! its rate limit. On any error the step writes nothing, so the servos hold the last safe
+//! Whatever the sensors say, no command leaves the joint limits, moves a joint faster than its
+//! rate limit, or (where a joint has one) changes its commanded velocity faster than its
+//! acceleration limit. On any error the step writes nothing, so the servos hold the last safe
 //! command, and the error is returned: [`Error::Driver`] (naming `"imu"` or `"actuators"`, with
 //! the driver's [`kind`](crate::hal::Error::kind)) for a driver failure, [`Error::NonFinite`] or
 //! [`Error::StaleSensor`] for a reading that was rejected.
@@ -39,6 +42,8 @@ use crate::mapping::{BodyPose, BodyRates, LegMotion};
 use crate::planner::{LegRole, PlanRequest, PosturePlan};
 use crate::profile::{JerkLimitedStop, Profile, ProfileSample};
 use crate::scalar::{c, Real};
+
+mod limits;
 
 /// The controller's configuration, with named fields and a [`Default`].
 ///
@@ -668,8 +673,8 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         Ok(out)
     }
 
-    /// Clamps every joint into its angle limits and within its rate limit of the last command;
-    /// returns whether anything was clamped.
+    /// Holds every joint to its angle, rate and (when it has one) acceleration limit, from the
+    /// last command (see `control/limits.rs`); returns whether anything was clamped.
     fn limit(&self, command: &mut [LegMotion<T>; N], t: T) -> bool {
         let dt = self
             .last_command_time
@@ -678,25 +683,16 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         for (i, (cmd, last)) in command.iter_mut().zip(&self.last_command).enumerate() {
             let lim = self.plan.robot().legs()[i].limits();
             for joint in Joint::ALL {
-                let l = lim.get(joint);
                 let j = joint.index();
-                let want = cmd.joints[j];
-                let q0 = last.joints[j];
-                let reach = l.max_rate * dt;
-                let mut q = if want.is_finite() { want } else { q0 };
-                q = q.clamp(l.min, l.max).clamp(q0 - reach, q0 + reach);
-                q = q.clamp(l.min, l.max);
-                let want_rate = cmd.rates[j];
-                let rate = if want_rate.is_finite() {
-                    want_rate.clamp(-l.max_rate, l.max_rate)
-                } else {
-                    T::zero()
-                };
-                if q != want || rate != want_rate {
-                    limited = true;
-                }
-                cmd.joints[j] = q;
-                cmd.rates[j] = rate;
+                let r = limits::limit_joint(
+                    lim.get(joint),
+                    (last.joints[j], last.rates[j]),
+                    (cmd.joints[j], cmd.rates[j]),
+                    dt,
+                );
+                limited |= r.clamped;
+                cmd.joints[j] = r.angle;
+                cmd.rates[j] = r.rate;
             }
         }
         limited

@@ -71,7 +71,8 @@ pub struct JointLimits<T> {
     pub max: T,
     /// Largest rate magnitude (rad/s).
     pub max_rate: T,
-    /// Largest acceleration magnitude (rad/s²), when the servo has one worth enforcing.
+    /// Largest acceleration magnitude (rad/s²), when the servo has one worth enforcing: the
+    /// planner's shortest period respects it, and the controller shapes every command to it.
     #[cfg_attr(feature = "serde", serde(default = "no_limit"))]
     pub max_acceleration: Option<T>,
 }

@@ -8,7 +8,7 @@
 
 mod hal_support;
 
-use hal_support::{plans, smooth, METHODS};
+use hal_support::{accel_limited_plan, plans, smooth, JOINT_ACCELERATION, METHODS};
 use hexapose::control::{ControllerConfig, Phase, PostureController};
 use hexapose::hal::{AttitudeSensor, JointActuators, JointSensors};
 use hexapose::sim::{SimConfig, SimRobot};
@@ -103,4 +103,51 @@ fn closed_loop_on_the_ideal_sim_stays_within_a_step_of_the_plan() {
     let last = last.unwrap();
     assert!(worst < 1e-3, "{worst}");
     assert!(last < worst / 2.0, "{last} vs {worst}");
+}
+
+/// On a robot whose joints have acceleration limits, the controller shapes every command to
+/// them; a plan whose period was chosen for those limits is still followed, and no joint's
+/// commanded velocity changes faster than its limit.
+#[test]
+fn acceleration_limited_commands_still_follow_a_plan_made_for_them() {
+    let plan = accel_limited_plan();
+    let mut sim = SimRobot::from_plan(plan, SimConfig::ideal()).unwrap();
+    let mut ctl = PostureController::new(*plan, ControllerConfig::open_loop()).unwrap();
+    let steps = ((plan.period() + 0.1) * RATE).ceil() as usize;
+    let (mut worst, mut clamped) = (0.0f64, 0usize);
+    let (mut prev, mut v_prev) = (*ctl.last_command(), [[0.0; 3]; 6]);
+    let mut peak_acc = 0.0f64;
+    for k in 0..=steps {
+        let t = k as f64 / RATE;
+        sim.advance_to(t).unwrap();
+        let rep = ctl.step(t, &mut sim).unwrap();
+        clamped += usize::from(rep.limited);
+        let e = (sim.body_attitude().to_vector() - rep.target.to_vector())
+            .abs()
+            .max();
+        worst = worst.max(e);
+        if k > 0 {
+            for i in 0..6 {
+                for j in 0..3 {
+                    let v = (rep.command[i].joints[j] - prev[i].joints[j]) * RATE;
+                    peak_acc = peak_acc.max((v - v_prev[i][j]).abs() * RATE);
+                    v_prev[i][j] = v;
+                }
+            }
+        }
+        prev = rep.command;
+    }
+    assert_eq!(ctl.phase(), Phase::Finished);
+    assert!(
+        peak_acc <= JOINT_ACCELERATION * (1.0 + 1e-9),
+        "commanded acceleration {peak_acc} over {JOINT_ACCELERATION}"
+    );
+    // The plan uses its limit (the shortest period is set by it) …
+    assert!(peak_acc > 0.9 * JOINT_ACCELERATION, "{peak_acc}");
+    // … and is followed all the same, exactly: the shaping never had to clamp.
+    assert_eq!(clamped, 0);
+    assert!(
+        worst < 1e-9,
+        "attitude off by {worst:e} rad ({clamped} steps clamped)"
+    );
 }

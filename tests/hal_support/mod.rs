@@ -134,3 +134,63 @@ pub(crate) fn check_command(
     }
     Ok(())
 }
+
+/// The acceleration limit [`accel_limited_plan`]'s robot gives every joint (rad/s²).
+pub(crate) const JOINT_ACCELERATION: f64 = 4.0;
+
+/// The Section 5 maneuver (paper's S-curve, shortest period) on the paper's robot with every
+/// joint limited to [`JOINT_ACCELERATION`], built once per test binary.
+pub(crate) fn accel_limited_plan() -> &'static Plan {
+    static PLAN: OnceLock<Plan> = OnceLock::new();
+    PLAN.get_or_init(|| {
+        let mut specs = hexapose::paper_prototype::<f64>().specs();
+        for s in &mut specs {
+            for l in [&mut s.limits.coxa, &mut s.limits.femur, &mut s.limits.tibia] {
+                l.max_acceleration = Some(JOINT_ACCELERATION);
+            }
+        }
+        let robot = Robot::new(specs).expect("valid robot");
+        PosturePlanner::new(PlannerConfig {
+            period: PeriodChoice::Shortest,
+            ..PlannerConfig::new(robot)
+        })
+        .plan(&PlanRequest::paper_section5())
+        .expect("the Section 5 maneuver plans")
+    })
+}
+
+/// `Err` with a description when the velocity implied by the commands, `(q − q_prev)/dt`,
+/// changes from `v_prev` by more than a joint's acceleration limit allows in `dt`. Returns the
+/// implied velocities.
+pub(crate) fn check_acceleration(
+    robot: &Robot<f64, 6>,
+    prev: &[LegMotion<f64>; 6],
+    v_prev: &[[f64; 3]; 6],
+    dt: f64,
+    cmd: &[LegMotion<f64>; 6],
+) -> Result<[[f64; 3]; 6], String> {
+    let mut v = [[0.0; 3]; 6];
+    if dt <= 0.0 {
+        return Ok(*v_prev);
+    }
+    for (i, leg) in robot.legs().iter().enumerate() {
+        for (j, joint) in hexapose::Joint::ALL.iter().enumerate() {
+            let (q, q0) = (cmd[i].joints[j], prev[i].joints[j]);
+            v[i][j] = (q - q0) / dt;
+            let Some(a) = leg.limits().get(*joint).max_acceleration else {
+                continue;
+            };
+            // Rounding of q and q0, divided by dt.
+            let rounding = 8.0 * f64::EPSILON * (1.0 + q.abs()) / dt;
+            let allowed = a * dt * (1.0 + 1e-9) + rounding;
+            let dv = (v[i][j] - v_prev[i][j]).abs();
+            if dv > allowed {
+                return Err(format!(
+                    "leg {} {joint}: velocity changed by {dv} in {dt} s, more than {allowed}",
+                    i + 1
+                ));
+            }
+        }
+    }
+    Ok(v)
+}
