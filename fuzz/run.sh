@@ -6,7 +6,8 @@
 #   fuzz/run.sh 600             # 10 minutes per target
 #   fuzz/run.sh 3600 planner    # one hour, one target
 #
-# Needs the nightly toolchain and cargo-fuzz (`cargo install cargo-fuzz --locked`). Each run
+# Needs cargo-fuzz (`cargo install cargo-fuzz --locked`) and the nightly toolchain, or failing
+# that the stable one, whose unstable flags it unlocks with RUSTC_BOOTSTRAP=1. Each run
 # starts from the committed seeds in fuzz/corpus/<target>/ (so what a run starts from is fixed)
 # and writes the inputs it discovers to fuzz/corpus-work/<target>/ (git-ignored, emptied at the
 # start unless FUZZ_KEEP_CORPUS=1, which lets long local campaigns build on each other).
@@ -14,7 +15,8 @@
 # replay it with `cargo +nightly fuzz run <target> <artifact>`.
 #
 # Environment: FUZZ_SANITIZER (default `none`: the crate is safe Rust; `address` for ASan),
-# FUZZ_SEED (libFuzzer's -seed, default 1), FUZZ_TIMEOUT (seconds one input may take, default 10).
+# FUZZ_SEED (libFuzzer's -seed, default 1), FUZZ_TIMEOUT (seconds one input may take, default
+# 10), FUZZ_STABLE=1 (use the stable toolchain even when there is a nightly one).
 set -uo pipefail
 cd "$(dirname "$0")"
 
@@ -29,13 +31,22 @@ sanitizer=${FUZZ_SANITIZER:-none}
 seed=${FUZZ_SEED:-1}
 timeout=${FUZZ_TIMEOUT:-10}
 
-if ! cargo +nightly fuzz --version >/dev/null 2>&1; then
+if ! cargo fuzz --version >/dev/null 2>&1; then
     echo "cargo-fuzz is missing: cargo install cargo-fuzz --locked" >&2
     exit 2
 fi
+# The fuzz build needs rustc's unstable flags: the nightly toolchain when there is one, else the
+# stable one with RUSTC_BOOTSTRAP=1 (the same compiler with its unstable flags unlocked).
+if [ "${FUZZ_STABLE:-0}" != 1 ] && cargo +nightly --version >/dev/null 2>&1; then
+    toolchain=(+nightly)
+else
+    toolchain=()
+    export RUSTC_BOOTSTRAP=1
+    echo "fuzzing with $(rustc --version) and RUSTC_BOOTSTRAP=1"
+fi
 
 echo "building the fuzz targets (sanitizer: $sanitizer)"
-if ! cargo +nightly fuzz build --debug-assertions --sanitizer "$sanitizer" >logs.build 2>&1; then
+if ! cargo "${toolchain[@]}" fuzz build --debug-assertions --sanitizer "$sanitizer" >logs.build 2>&1; then
     cat logs.build >&2
     exit 2
 fi
@@ -51,7 +62,7 @@ for t in "${targets[@]}"; do
     fi
     mkdir -p "$work" "corpus/$t" "artifacts/$t"
     log=logs/$t.log
-    cargo +nightly fuzz run --debug-assertions --sanitizer "$sanitizer" "$t" "$work" "corpus/$t" -- \
+    cargo "${toolchain[@]}" fuzz run --debug-assertions --sanitizer "$sanitizer" "$t" "$work" "corpus/$t" -- \
         -max_total_time="$secs" -seed="$seed" -timeout="$timeout" -print_final_stats=1 \
         -close_fd_mask=1 >"$log" 2>&1
     rc=$?
