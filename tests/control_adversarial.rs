@@ -64,6 +64,17 @@ fn config() -> impl Strategy<Value = ControllerConfig<f64>> {
         })
 }
 
+/// A run of steps: each step's reading, and the time to the next step (mostly a 500 Hz loop,
+/// sometimes far shorter or longer).
+fn script() -> impl Strategy<Value = Vec<(Reading, f64)>> {
+    let step = prop_oneof![
+        6 => Just(0.002f64),
+        1 => 1e-7f64..1e-3,
+        1 => 0.01f64..0.5,
+    ];
+    prop::collection::vec((reading(), step), 20..160)
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
 
@@ -71,11 +82,7 @@ proptest! {
     fn commands_keep_the_limits_whatever_the_imu_says(
         method in 0usize..4,
         cfg in config(),
-        script in prop::collection::vec((reading(), prop_oneof![
-            6 => Just(0.002f64),
-            1 => 1e-7f64..1e-3,
-            1 => 0.01f64..0.5,
-        ]), 20..160),
+        script in script(),
         abort_at in prop::option::of(0usize..160),
     ) {
         run(&plans()[method], cfg, &script, abort_at)?;
@@ -84,11 +91,7 @@ proptest! {
     #[test]
     fn commands_keep_acceleration_limits_whatever_the_imu_says(
         cfg in config(),
-        script in prop::collection::vec((reading(), prop_oneof![
-            6 => Just(0.002f64),
-            1 => 1e-7f64..1e-3,
-            1 => 0.01f64..0.5,
-        ]), 20..160),
+        script in script(),
         abort_at in prop::option::of(0usize..160),
     ) {
         run(accel_limited_plan(), cfg, &script, abort_at)?;

@@ -74,56 +74,66 @@ pub fn judge<T: Real, const N: usize>(
         if !stance.grounded[i] {
             continue;
         }
-        *o = judge_leg(robot, i, &stance.feet[i], from, to, samples);
+        let leg = HeldLeg {
+            robot,
+            i,
+            foot: &stance.feet[i],
+            from,
+            to,
+        };
+        *o = judge_leg(&leg, samples);
     }
     out
 }
 
-/// Leg `i`'s joints and rates (for ṡ = 1) at `s`, with its foot held at `foot`.
-fn motion_at<T: Real, const N: usize>(
-    robot: &Robot<T, N>,
+/// One grounded leg with its foot held, along the path from `from` to `to`.
+struct HeldLeg<'a, T: Real, const N: usize> {
+    robot: &'a Robot<T, N>,
     i: usize,
-    foot: &Vector3<T>,
-    from: &Attitude<T>,
-    to: &Attitude<T>,
-    s: T,
-) -> Result<LegMotion<T>, Error> {
-    let pose = BodyPose::from_attitude(attitude_at(from, to, s));
-    let rates = BodyRates::from_attitude_rates(*to - *from);
-    // The rates matter only through the Jacobian: a singular one makes the leg unusable for
-    // support.
-    robot.leg_motion_at(i, foot, &pose, &rates)
+    foot: &'a Vector3<T>,
+    from: &'a Attitude<T>,
+    to: &'a Attitude<T>,
 }
 
-/// The clearance of leg `i` at `s`: the smallest joint-limit clearance (rad), or the error.
-fn clearance_at<T: Real, const N: usize>(
-    robot: &Robot<T, N>,
-    i: usize,
-    foot: &Vector3<T>,
-    from: &Attitude<T>,
-    to: &Attitude<T>,
-    s: T,
-) -> Result<T, Error> {
-    let m = motion_at(robot, i, foot, from, to, s)?;
-    Ok(robot.legs()[i].limit_clearance(&m.joints))
+impl<T: Real, const N: usize> HeldLeg<'_, T, N> {
+    /// The leg's joints and rates (for ṡ = 1) at `s`.
+    fn motion_at(&self, s: T) -> Result<LegMotion<T>, Error> {
+        let pose = BodyPose::from_attitude(attitude_at(self.from, self.to, s));
+        let rates = BodyRates::from_attitude_rates(*self.to - *self.from);
+        // The rates matter only through the Jacobian: a singular one makes the leg unusable
+        // for support.
+        self.robot.leg_motion_at(self.i, self.foot, &pose, &rates)
+    }
+
+    /// The smallest joint-limit clearance at `s` (rad), or the error.
+    fn clearance_at(&self, s: T) -> Result<T, Error> {
+        let m = self.motion_at(s)?;
+        Ok(self.robot.legs()[self.i].limit_clearance(&m.joints))
+    }
+
+    /// Why the leg cannot hold its foot at `s`: the mapping's error, or the joint limit it
+    /// breaks (beyond rounding); `None` when it can.
+    fn failure_at(&self, s: T) -> Option<Error> {
+        let m = match self.motion_at(s) {
+            Ok(m) => m,
+            Err(e) => return Some(e),
+        };
+        self.robot.legs()[self.i]
+            .check_limits(&m.joints)
+            .err()
+            .map(|e| e.with_leg(self.i + 1))
+    }
 }
 
 /// How many local minima of the sampled clearance are refined.
 const TROUGHS: usize = 4;
 
-fn judge_leg<T: Real, const N: usize>(
-    robot: &Robot<T, N>,
-    i: usize,
-    foot: &Vector3<T>,
-    from: &Attitude<T>,
-    to: &Attitude<T>,
-    samples: usize,
-) -> LegJudgement<T> {
+fn judge_leg<T: Real, const N: usize>(leg: &HeldLeg<'_, T, N>, samples: usize) -> LegJudgement<T> {
     let n: T = c(samples as f64);
     let mut troughs = Troughs::<T, TROUGHS>::new();
     for k in 0..=samples {
         let s = c::<T>(k as f64) / n;
-        match clearance_at(robot, i, foot, from, to, s) {
+        match leg.clearance_at(s) {
             Ok(cl) => troughs.push(s, cl),
             Err(e) => {
                 return LegJudgement {
@@ -137,9 +147,9 @@ fn judge_leg<T: Real, const N: usize>(
     }
     // Refine every local minimum of the sampled clearance, so a limit crossed between two
     // samples is found even when another trough's samples are lower.
-    let f = |s: T| clearance_at(robot, i, foot, from, to, s).unwrap_or(-T::one());
+    let f = |s: T| leg.clearance_at(s).unwrap_or(-T::one());
     let (at_s, clearance) = troughs.refine(f, 40).unwrap_or((T::zero(), T::zero()));
-    let reason = failure_at(robot, i, foot, from, to, at_s);
+    let reason = leg.failure_at(at_s);
     LegJudgement {
         role: if reason.is_some() {
             LegRole::Follower
@@ -150,24 +160,4 @@ fn judge_leg<T: Real, const N: usize>(
         at_s,
         reason,
     }
-}
-
-/// Why leg `i` cannot hold its foot at `s`: the mapping's error, or the joint limit it breaks
-/// (beyond rounding); `None` when it can.
-fn failure_at<T: Real, const N: usize>(
-    robot: &Robot<T, N>,
-    i: usize,
-    foot: &Vector3<T>,
-    from: &Attitude<T>,
-    to: &Attitude<T>,
-    s: T,
-) -> Option<Error> {
-    let m = match motion_at(robot, i, foot, from, to, s) {
-        Ok(m) => m,
-        Err(e) => return Some(e),
-    };
-    robot.legs()[i]
-        .check_limits(&m.joints)
-        .err()
-        .map(|e| e.with_leg(i + 1))
 }
