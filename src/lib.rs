@@ -120,13 +120,13 @@ pub use profile::{
     Knots, Linear, PaperSCurve, PeakAtReference, Profile, ProfileSample, Quintic, Scaled, Septic,
     Trapezoidal,
 };
-#[cfg(any(feature = "json", feature = "toml"))]
-pub use robot::LoadError;
 pub use robot::{
     corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
     LinkLengths, Problem, ProblemPath, Problems, Robot, RobotReport, RobotSpec, Side,
     CHECKS_PER_LEG, MAX_LENGTH, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
 };
+#[cfg(any(feature = "json", feature = "toml"))]
+pub use robot::{LoadError, ShapeProblem};
 pub use scalar::Real;
 pub use stability::{
     pressure_centre, support_margin, BodyMotion, MassProperties, Plane, SupportPolygon,

@@ -13,6 +13,8 @@ use crate::scalar::{c, Real};
 #[cfg(any(feature = "json", feature = "toml"))]
 mod load;
 mod presets;
+#[cfg(any(feature = "json", feature = "toml"))]
+mod shape;
 mod spec;
 #[cfg(any(feature = "json", feature = "toml"))]
 pub use load::LoadError;
@@ -20,6 +22,8 @@ pub use presets::{
     corner_hexapod, paper_prototype, quadruped, PAPER_TABLE2_RATE_LIMITS_DEG_S,
     PRESET_SERVO_RATE_DEG_S,
 };
+#[cfg(any(feature = "json", feature = "toml"))]
+pub use shape::ShapeProblem;
 pub use spec::{
     Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG, MAX_LENGTH,
 };

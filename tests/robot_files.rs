@@ -187,6 +187,12 @@ mod loaders {
             assert!(text.contains(line), "{text}");
         }
         let err = Hexapod::<f64>::from_toml_str("legs = 3").expect_err("shape");
+        assert_eq!(
+            err.to_string(),
+            "1 problem with the shape of the TOML robot description:\n  \
+             legs: expected a list of legs, found a number"
+        );
+        let err = Hexapod::<f64>::from_toml_str("legs = [").expect_err("syntax");
         assert!(
             matches!(err, LoadError::Parse { format: "TOML", .. }),
             "{err:?}"
@@ -196,5 +202,93 @@ mod loaders {
             .starts_with("not a valid TOML robot description"));
         let err = Hexapod::<f64>::from_json_str("{").expect_err("syntax");
         assert!(err.to_string().contains("line 1"), "{err}");
+    }
+
+    const MISSHAPEN_TOML: &str = include_str!("data/misshapen_paper.toml");
+
+    /// Every shape mistake in the file, in the schema's order (top level last).
+    const MISSHAPEN_TOML_PROBLEMS: [&str; 6] = [
+        "legs[0].limits.coxa.max_acceleraton: unknown field; expected one of min, max, \
+         max_rate, max_acceleration",
+        "legs[1].mount_yaw: missing",
+        "legs[2].side: expected \"left\" or \"right\", found \"up\"",
+        "legs[3].mount: expected 3 numbers, found 2 items",
+        "legs[4].links.femur: expected a number, found a string",
+        "name: unknown field; expected only `legs`",
+    ];
+
+    fn shape_problems<T: std::fmt::Debug, const N: usize>(err: LoadError<T, N>) -> Vec<String> {
+        match err {
+            LoadError::Shape { problems, .. } => problems.iter().map(ToString::to_string).collect(),
+            other => panic!("not a shape error: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn every_shape_problem_is_reported_with_its_path() {
+        let err = Hexapod::<f64>::from_toml_str(MISSHAPEN_TOML).expect_err("misshapen");
+        let text = err.to_string();
+        assert!(
+            text.starts_with("6 problems with the shape of the TOML robot description:"),
+            "{text}"
+        );
+        assert_eq!(shape_problems(err), MISSHAPEN_TOML_PROBLEMS);
+        // The plain serde parser stops at the first of them.
+        assert!(toml::from_str::<RobotSpec<f64, 6>>(MISSHAPEN_TOML).is_err());
+
+        // The same kinds of mistake in JSON, and the wrong number of legs.
+        let mut value: serde_json::Value = serde_json::from_str(CORNER_JSON).expect("json");
+        let legs = value["legs"].as_array_mut().expect("legs");
+        legs.pop();
+        legs[0]["side"] = serde_json::Value::Bool(true);
+        legs[1]["limits"]["tibia"]
+            .as_object_mut()
+            .expect("tibia")
+            .remove("max_rate");
+        legs[2]["links"] = serde_json::json!([0.05, 0.07, 0.13]);
+        let text = serde_json::to_string(&value).expect("json");
+        let lines = shape_problems(Hexapod::<f64>::from_json_str(&text).expect_err("misshapen"));
+        assert_eq!(
+            lines,
+            [
+                "legs: expected exactly 6 legs, found 5",
+                "legs[0].side: expected \"left\" or \"right\", found a boolean",
+                "legs[1].limits.tibia.max_rate: missing",
+                "legs[2].links: expected a table, found a list",
+            ]
+        );
+    }
+
+    /// The shape check mirrors the serde form of `RobotSpec`: every preset, in either format and
+    /// with the optional acceleration limits set or not, passes it and loads back unchanged.
+    #[test]
+    fn every_serialised_preset_passes_the_shape_check() {
+        for preset in [paper_prototype::<f64>(), corner_hexapod()] {
+            let mut spec = RobotSpec::from(preset);
+            for with_acceleration in [false, true] {
+                if with_acceleration {
+                    for leg in &mut spec.legs {
+                        leg.limits.femur.max_acceleration = Some(12.5);
+                    }
+                }
+                let robot = spec.into_robot().expect("valid");
+                let json = serde_json::to_string(&spec).expect("json");
+                assert_eq!(
+                    Hexapod::<f64>::from_json_str(&json).expect("json loads"),
+                    robot
+                );
+                let toml_text = toml::to_string(&spec).expect("toml");
+                assert_eq!(
+                    Hexapod::<f64>::from_toml_str(&toml_text).expect("toml loads"),
+                    robot
+                );
+            }
+        }
+        // A quadruped description is checked against its own leg count.
+        let quad = RobotSpec::from(hexapose::quadruped::<f64>());
+        let json = serde_json::to_string(&quad).expect("json");
+        assert!(Robot::<f64, 4>::from_json_str(&json).is_ok());
+        let lines = shape_problems(Hexapod::<f64>::from_json_str(&json).expect_err("4 legs"));
+        assert_eq!(lines, ["legs: expected exactly 6 legs, found 4"]);
     }
 }

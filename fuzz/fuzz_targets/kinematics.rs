@@ -6,7 +6,9 @@ use hexapose::{
     corner_hexapod, paper_prototype, quadruped, JointLimits, Leg, LegLimits, LegSpec, LinkLengths,
     Side,
 };
-use hexapose_fuzz::{note, finite, finite3, finite33, oracle, printable, within_limits, Float, Input};
+use hexapose_fuzz::{
+    finite, finite3, finite33, note, oracle, printable, within_limits, Float, Input,
+};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -41,7 +43,11 @@ fn leg<T: Float>(u: &mut Input<'_>) -> Option<Leg<T>> {
             let spec = LegSpec {
                 mount: [u.value(-0.3, 0.3), u.value(-0.3, 0.3), u.value(-0.1, 0.1)],
                 mount_yaw: u.value(-7.0, 7.0),
-                side: if u.byte() % 2 == 0 { Side::Left } else { Side::Right },
+                side: if u.byte() % 2 == 0 {
+                    Side::Left
+                } else {
+                    Side::Right
+                },
                 links: LinkLengths {
                     coxa: u.value(0.0, 0.2),
                     femur: u.value(0.0, 0.3),

@@ -7,10 +7,10 @@
 
 use hexapose::planner::Method;
 use hexapose::{
-    corner_hexapod, paper_prototype, Attitude, Ground, MassProperties, PeriodChoice, Plane,
-    PlanRequest, PlannerConfig, PosturePlanner, Profile, Robot, SwingShape,
+    corner_hexapod, paper_prototype, Attitude, Ground, MassProperties, PeriodChoice, PlanRequest,
+    Plane, PlannerConfig, PosturePlanner, Profile, Robot, SwingShape,
 };
-use hexapose_fuzz::{note, finite, finite3, oracle, printable, within_limits, Float, Input};
+use hexapose_fuzz::{finite, finite3, note, oracle, printable, within_limits, Float, Input};
 use libfuzzer_sys::fuzz_target;
 use nalgebra::{Matrix3, Vector3};
 
@@ -154,7 +154,11 @@ fn run<T: Float>(u: &mut Input<'_>, robot: Robot<T, 6>) {
     let planner = PosturePlanner::new(config);
     oracle(planner.plan(&req), |plan| {
         let period = plan.period();
-        note!("period {period:?}, roles {:?}, report {:?}", plan.roles(), plan.report());
+        note!(
+            "period {period:?}, roles {:?}, report {:?}",
+            plan.roles(),
+            plan.report()
+        );
         finite("period", period);
         assert!(period > T::zero(), "RANGE: period {period:?}");
         let rep = plan.report();
@@ -168,7 +172,10 @@ fn run<T: Float>(u: &mut Input<'_>, robot: Robot<T, 6>) {
                 // +inf is the documented value when the profile's velocity steps.
                 let a = rep.peak_accelerations[i][j];
                 let step = !plan.profile().peak_acceleration().is_finite();
-                assert!(a.is_finite() || (step && a > T::zero()), "NON-FINITE: peak acceleration = {a:?}");
+                assert!(
+                    a.is_finite() || (step && a > T::zero()),
+                    "NON-FINITE: peak acceleration = {a:?}"
+                );
             }
         }
         finite("profile duration", plan.profile().duration());

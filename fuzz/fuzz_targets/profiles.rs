@@ -8,7 +8,7 @@ use hexapose::{
     shortest_period, AnyProfile, Attitude, AttitudeTrajectory, Error, JerkLimited, JerkLimits,
     Linear, PaperSCurve, PeakAtReference, Profile, Quintic, Septic, Trapezoidal,
 };
-use hexapose_fuzz::{note, finite, oracle, printable, Float, Input};
+use hexapose_fuzz::{finite, note, oracle, printable, Float, Input};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -39,9 +39,13 @@ fn run<T: Float>(u: &mut Input<'_>) {
     let built: Result<AnyProfile<T>, Error> = match u.byte() % 10 {
         0 => PaperSCurve::new(u.value(0.0, 50.0), u.value(0.0, 1.0)).map(Into::into),
         1 => PaperSCurve::from_period(u.value(0.0, 10.0), u.value(0.0, 0.3)).map(Into::into),
-        2 => JerkLimits::new(u.value(0.0, 10.0), u.value(0.0, 100.0), u.value(0.0, 1000.0))
-            .and_then(|l| JerkLimited::new(u.value(-10.0, 10.0), l))
-            .map(Into::into),
+        2 => JerkLimits::new(
+            u.value(0.0, 10.0),
+            u.value(0.0, 100.0),
+            u.value(0.0, 1000.0),
+        )
+        .and_then(|l| JerkLimited::new(u.value(-10.0, 10.0), l))
+        .map(Into::into),
         3 => {
             let n = (u.byte() % 4) as usize;
             let d: Vec<T> = (0..n).map(|_| u.value(-10.0, 10.0)).collect();
@@ -55,7 +59,9 @@ fn run<T: Float>(u: &mut Input<'_>) {
         7 => Septic::new(u.value(0.0, 10.0)).map(Into::into),
         8 => {
             let d = u.value(-10.0, 10.0);
-            oracle(limits::<T>(u).min_duration(d), |t| finite("min_duration", t));
+            oracle(limits::<T>(u).min_duration(d), |t| {
+                finite("min_duration", t)
+            });
             return;
         }
         _ => {

@@ -4,7 +4,7 @@
 //! prints.
 #![no_main]
 
-use hexapose::{Robot, RobotSpec};
+use hexapose::{LoadError, Robot, RobotSpec};
 use hexapose_fuzz::{finite, printable, Float};
 use libfuzzer_sys::fuzz_target;
 use serde::de::DeserializeOwned;
@@ -20,11 +20,15 @@ fuzz_target!(|data: &[u8]| {
 
 fn check<T: Float + DeserializeOwned + serde::Serialize, const N: usize>(text: &str) {
     // JSON.
-    match serde_json::from_str::<RobotSpec<T, N>>(text) {
+    let plain = serde_json::from_str::<RobotSpec<T, N>>(text);
+    let plain_ok = plain.is_ok();
+    match plain {
         Ok(spec) => spec_oracle(spec),
         Err(e) => printable(&e),
     }
-    match Robot::<T, N>::from_json_str(text) {
+    let loaded = Robot::<T, N>::from_json_str(text);
+    loader_oracle(&loaded, plain_ok);
+    match loaded {
         Ok(robot) => robot_oracle(&robot),
         Err(e) => printable(&e),
     }
@@ -33,13 +37,39 @@ fn check<T: Float + DeserializeOwned + serde::Serialize, const N: usize>(text: &
         Err(e) => printable(&e),
     }
     // TOML.
-    match toml::from_str::<RobotSpec<T, N>>(text) {
+    let plain = toml::from_str::<RobotSpec<T, N>>(text);
+    let plain_ok = plain.is_ok();
+    match plain {
         Ok(spec) => spec_oracle(spec),
         Err(e) => printable(&e),
     }
-    match Robot::<T, N>::from_toml_str(text) {
+    let loaded = Robot::<T, N>::from_toml_str(text);
+    loader_oracle(&loaded, plain_ok);
+    match loaded {
         Ok(robot) => robot_oracle(&robot),
         Err(e) => printable(&e),
+    }
+}
+
+/// The loader's shape check mirrors serde: it never refuses a description that serde reads
+/// (`plain_ok`), and the loader never accepts one that serde refuses.
+fn loader_oracle<T: Float, const N: usize>(
+    loaded: &Result<Robot<T, N>, LoadError<T, N>>,
+    plain_ok: bool,
+) {
+    match loaded {
+        Err(LoadError::Shape { problems, .. }) => {
+            assert!(
+                !plain_ok,
+                "the shape check refused what serde reads: {problems:?}"
+            );
+            assert!(!problems.is_empty(), "a shape error without problems");
+        }
+        Err(LoadError::Parse { .. }) => assert!(!plain_ok, "a parse error for what serde reads"),
+        Ok(_) | Err(LoadError::Invalid(_)) => {
+            assert!(plain_ok, "the loader accepted what serde refuses")
+        }
+        Err(_) => {}
     }
 }
 
@@ -56,12 +86,17 @@ fn spec_oracle<T: Float + serde::Serialize + DeserializeOwned, const N: usize>(
     printable(&report);
     match Robot::new(spec.legs) {
         Ok(robot) => {
-            assert!(report.is_empty(), "Robot::new accepted what the report refuses");
+            assert!(
+                report.is_empty(),
+                "Robot::new accepted what the report refuses"
+            );
             robot_oracle(&robot);
         }
         Err(e) => {
             printable(&e);
-            let first = report.first().expect("Robot::new refused a description with no problems");
+            let first = report
+                .first()
+                .expect("Robot::new refused a description with no problems");
             assert_eq!(e.to_string(), first.to_error().to_string(), "first problem");
         }
     }

@@ -165,13 +165,19 @@ pub fn finite<T: Float>(what: &str, x: T) {
 /// Panics unless every component is finite.
 #[track_caller]
 pub fn finite3<T: Float>(what: &str, v: &Vector3<T>) {
-    assert!(v.iter().all(|x| x.is_finite()), "NON-FINITE: {what} = {v:?}");
+    assert!(
+        v.iter().all(|x| x.is_finite()),
+        "NON-FINITE: {what} = {v:?}"
+    );
 }
 
 /// Panics unless every entry is finite.
 #[track_caller]
 pub fn finite33<T: Float>(what: &str, m: &Matrix3<T>) {
-    assert!(m.iter().all(|x| x.is_finite()), "NON-FINITE: {what} = {m:?}");
+    assert!(
+        m.iter().all(|x| x.is_finite()),
+        "NON-FINITE: {what} = {m:?}"
+    );
 }
 
 /// Panics unless the error prints something.

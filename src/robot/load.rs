@@ -10,15 +10,18 @@ use std::string::{String, ToString};
 
 use serde::de::DeserializeOwned;
 
+use super::shape::{shape_problems, Node, ShapeProblem};
 use super::{Robot, RobotReport, RobotSpec};
 use crate::scalar::Real;
 
 /// Why a robot description could not be loaded.
 ///
-/// Problems with the text's syntax or shape (not JSON or TOML, a missing or unknown field, the
-/// wrong number of legs, a string where a number belongs) come from the parser, which stops at
-/// the first and says where (line and column). Once the text parses, **every** invalid value is
-/// reported at once, with its path, in [`LoadError::Invalid`].
+/// Three stages, each reporting everything it finds: text that is not JSON or TOML at all is a
+/// [`LoadError::Parse`] (the parser's message, with line and column); a description of the wrong
+/// shape (a missing or unknown field, the wrong number of legs, a string where a number belongs)
+/// is a [`LoadError::Shape`] listing **every** such problem with its path; and a description of
+/// the right shape with invalid values is a [`LoadError::Invalid`] listing every invalid value
+/// with its path.
 #[derive(Debug)]
 #[non_exhaustive]
 pub enum LoadError<T, const N: usize> {
@@ -34,13 +37,20 @@ pub enum LoadError<T, const N: usize> {
         /// The file.
         path: PathBuf,
     },
-    /// The text is not a robot description in this format: the parser's message, with its
-    /// position.
+    /// The text is not valid JSON or TOML: the parser's message, with its position.
     Parse {
         /// `"JSON"` or `"TOML"`.
         format: &'static str,
         /// The parser's message.
         message: String,
+    },
+    /// The text parses, but is not shaped like a robot description: every missing, unknown or
+    /// mistyped field, in file order, each with its path.
+    Shape {
+        /// `"JSON"` or `"TOML"`.
+        format: &'static str,
+        /// The problems (at least one).
+        problems: Vec<ShapeProblem>,
     },
     /// The text parsed, but some values are invalid: all of them.
     Invalid(RobotReport<T, N>),
@@ -60,6 +70,22 @@ impl<T: Real, const N: usize> core::fmt::Display for LoadError<T, N> {
             ),
             LoadError::Parse { format, message } => {
                 write!(f, "not a valid {format} robot description: {message}")
+            }
+            LoadError::Shape { format, problems } => {
+                match problems.len() {
+                    1 => write!(
+                        f,
+                        "1 problem with the shape of the {format} robot description:"
+                    )?,
+                    n => write!(
+                        f,
+                        "{n} problems with the shape of the {format} robot description:"
+                    )?,
+                }
+                for p in problems {
+                    write!(f, "\n  {p}")?;
+                }
+                Ok(())
             }
             LoadError::Invalid(report) => report.fmt(f),
         }
@@ -86,8 +112,8 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// [`Robot`] serialise to), validated with every problem reported.
     ///
     /// # Errors
-    /// [`LoadError::Parse`] for text that is not such a description, [`LoadError::Invalid`]
-    /// listing every invalid value.
+    /// [`LoadError::Parse`] for text that is not JSON, [`LoadError::Shape`] listing every
+    /// missing, unknown or mistyped field, [`LoadError::Invalid`] listing every invalid value.
     ///
     /// # Example
     /// ```
@@ -104,10 +130,11 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// ```
     #[cfg(feature = "json")]
     pub fn from_json_str(text: &str) -> Result<Self, LoadError<T, N>> {
-        let spec: RobotSpec<T, N> = serde_json::from_str(text).map_err(|e| LoadError::Parse {
-            format: "JSON",
-            message: e.to_string(),
-        })?;
+        const FORMAT: &str = "JSON";
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| parse(FORMAT, e))?;
+        check_shape::<T, N>(FORMAT, &Node::from(&value))?;
+        // From the text again, not the value tree: serde then also refuses duplicate keys.
+        let spec: RobotSpec<T, N> = serde_json::from_str(text).map_err(|e| parse(FORMAT, e))?;
         Ok(spec.into_robot()?)
     }
 
@@ -119,10 +146,10 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// As [`Robot::from_json_str`].
     #[cfg(feature = "toml")]
     pub fn from_toml_str(text: &str) -> Result<Self, LoadError<T, N>> {
-        let spec: RobotSpec<T, N> = toml::from_str(text).map_err(|e| LoadError::Parse {
-            format: "TOML",
-            message: e.to_string(),
-        })?;
+        const FORMAT: &str = "TOML";
+        let table: toml::Table = toml::from_str(text).map_err(|e| parse(FORMAT, e))?;
+        check_shape::<T, N>(FORMAT, &Node::from(&table))?;
+        let spec: RobotSpec<T, N> = toml::from_str(text).map_err(|e| parse(FORMAT, e))?;
         Ok(spec.into_robot()?)
     }
 
@@ -152,5 +179,25 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
                 path: path.to_path_buf(),
             }),
         }
+    }
+}
+
+fn parse<T, const N: usize>(format: &'static str, e: impl ToString) -> LoadError<T, N> {
+    LoadError::Parse {
+        format,
+        message: e.to_string(),
+    }
+}
+
+/// Every shape problem of a parsed description, or `Ok` when there is none.
+fn check_shape<T, const N: usize>(
+    format: &'static str,
+    root: &Node<'_>,
+) -> Result<(), LoadError<T, N>> {
+    let problems = shape_problems(root, N);
+    if problems.is_empty() {
+        Ok(())
+    } else {
+        Err(LoadError::Shape { format, problems })
     }
 }

@@ -14,7 +14,9 @@
 //! again when it is read, so it works the same on a microcontroller. With the `serde` feature a
 //! [`RobotSpec`] deserialises from any serde format without validating, so that
 //! [`RobotSpec::validate_all`] can see every value; the `json` and `toml` features add
-//! [`Robot::from_json_str`] and [`Robot::from_toml_str`], which do both steps.
+//! [`Robot::from_json_str`] and [`Robot::from_toml_str`], which first list every problem with
+//! the file's shape (missing, unknown or mistyped fields, also with paths), then every invalid
+//! value, then build the robot.
 //!
 //! [`Robot::from_json_str`]: crate::Robot::from_json_str
 //! [`Robot::from_toml_str`]: crate::Robot::from_toml_str
