@@ -4,7 +4,12 @@
 //! ```text
 //! cargo run --example phantomx                         # pitch 10°, roll -8° on the S-curve
 //! cargo run --example phantomx -- --to 5,12,6 --shortest
+//! cargo run --example phantomx -- --to 0,-24,-3        # nose down 24°: leg 1 must step
 //! ```
+//!
+//! Pitching the nose down 24° takes the front-left foot out of its joint limits, so Algorithm 1
+//! makes leg 1 a follower: it lifts and steps to a new foothold during the adjustment while the
+//! other five carry the body.
 //!
 //! The robot is [`hexapose::corner_hexapod`]: legs 1 front-left, 2 front-right, 3 middle-left,
 //! 4 middle-right, 5 rear-left, 6 rear-right. Options: `--to a,b,g` (deg), `--shortest`,

@@ -170,6 +170,14 @@ fn quadruped_plans_and_prints() {
 #[test]
 fn phantomx_plans_and_prints() {
     check_demo("phantomx", 6);
+    // Nose down 24°: the front-left leg cannot keep its foot and steps.
+    let (ok, out, err) = run("phantomx", &["--to", "0,-24,-3"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("  leg 1: follower"), "{out}");
+    for i in 2..=6 {
+        assert!(out.contains(&format!("  leg {i}: support")), "{out}");
+    }
+    assert!(out.contains("follower leg 1 steps to"), "{out}");
 }
 
 #[test]
