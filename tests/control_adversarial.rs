@@ -112,6 +112,7 @@ fn run(
     let mut prev = *ctl.last_command();
     let mut prev_t: Option<f64> = None;
     let mut v_prev = [[0.0; 3]; 6];
+    let mut dt_prev = 0.0;
     let mut t = 0.0;
     let mut last_stamp = 0.0f64;
     for (k, (r, dt)) in script.iter().enumerate() {
@@ -159,8 +160,11 @@ fn run(
                 if let Err(why) = check_command(&robot, &prev, dt_cmd, cmd) {
                     return Err(TestCaseError::fail(format!("step {k} at t = {t}: {why}")));
                 }
-                v_prev = check_acceleration(&robot, &prev, &v_prev, dt_cmd, cmd)
+                v_prev = check_acceleration(&robot, &prev, (&v_prev, dt_prev), dt_cmd, cmd)
                     .map_err(|why| TestCaseError::fail(format!("step {k} at t = {t}: {why}")))?;
+                if dt_cmd > 0.0 {
+                    dt_prev = dt_cmd;
+                }
                 prev = *cmd;
                 prev_t = Some(t);
             }

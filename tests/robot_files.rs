@@ -245,7 +245,7 @@ mod loaders {
             .as_object_mut()
             .expect("tibia")
             .remove("max_rate");
-        legs[2]["links"] = serde_json::json!([0.05, 0.07, 0.13]);
+        legs[2]["links"] = serde_json::json!([0.05, 0.07]);
         let text = serde_json::to_string(&value).expect("json");
         let lines = shape_problems(Hexapod::<f64>::from_json_str(&text).expect_err("misshapen"));
         assert_eq!(
@@ -254,8 +254,43 @@ mod loaders {
                 "legs: expected exactly 6 legs, found 5",
                 "legs[0].side: expected \"left\" or \"right\", found a boolean",
                 "legs[1].limits.tibia.max_rate: missing",
-                "legs[2].links: expected a table, found a list",
+                "legs[2].links: expected a table, or a list of 3 values (coxa, femur, tibia), \
+                 found a list of 2",
             ]
+        );
+    }
+
+    /// serde's other forms (a struct as a list of its fields, a unit variant as a one-key table)
+    /// load, and the shape check does not complain about them when it explains another mistake.
+    #[test]
+    fn serdes_alternative_forms_load_and_are_not_blamed() {
+        let mut value: serde_json::Value = serde_json::from_str(CORNER_JSON).expect("json");
+        let leg = &mut value["legs"][0];
+        let links = leg["links"].clone();
+        leg["links"] = serde_json::json!([links["coxa"], links["femur"], links["tibia"]]);
+        let coxa = leg["limits"]["coxa"].clone();
+        leg["limits"]["coxa"] = serde_json::json!([coxa["min"], coxa["max"], coxa["max_rate"]]);
+        let side = leg["side"].as_str().expect("side").to_string();
+        leg["side"] = serde_json::json!({ side: null });
+        let text = serde_json::to_string(&value).expect("json");
+        assert_eq!(
+            Hexapod::<f64>::from_json_str(&text).expect("loads"),
+            corner_hexapod()
+        );
+        // With one real mistake added, only that one is reported.
+        value["legs"][1]["mount_yaw"] = serde_json::json!("45°");
+        let text = serde_json::to_string(&value).expect("json");
+        let lines = shape_problems(Hexapod::<f64>::from_json_str(&text).expect_err("mistake"));
+        assert_eq!(
+            lines,
+            ["legs[1].mount_yaw: expected a number, found a string"]
+        );
+        // A duplicate key is refused by serde, which the value tree cannot see: serde's message.
+        let dup = CORNER_JSON.replacen("\"mount_yaw\"", "\"mount_yaw\": 0.0, \"mount_yaw\"", 1);
+        let err = Hexapod::<f64>::from_json_str(&dup).expect_err("duplicate");
+        assert!(
+            matches!(&err, LoadError::Parse { message, .. } if message.contains("duplicate")),
+            "{err:?}"
         );
     }
 
@@ -277,6 +312,12 @@ mod loaders {
                     Hexapod::<f64>::from_json_str(&json).expect("json loads"),
                     robot
                 );
+                // serde refuses a duplicate key, which the value tree hides (it keeps the last):
+                // the shape check then sees this whole valid description and must find
+                // nothing to blame, so the error is serde's own.
+                let dup = format!("{{\"legs\": [], {}", &json[1..]);
+                let err = Hexapod::<f64>::from_json_str(&dup).expect_err("duplicate key");
+                assert!(matches!(err, LoadError::Parse { .. }), "{err:?}");
                 let toml_text = toml::to_string(&spec).expect("toml");
                 assert_eq!(
                     Hexapod::<f64>::from_toml_str(&toml_text).expect("toml loads"),

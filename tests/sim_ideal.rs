@@ -105,9 +105,10 @@ fn closed_loop_on_the_ideal_sim_stays_within_a_step_of_the_plan() {
     assert!(last < worst / 2.0, "{last} vs {worst}");
 }
 
-/// On a robot whose joints have acceleration limits, the controller shapes every command to
-/// them; a plan whose period was chosen for those limits is still followed, and no joint's
-/// commanded velocity changes faster than its limit.
+/// On a robot whose joints have acceleration limits, the shaping does no harm: a plan whose
+/// period was chosen for those limits is followed exactly, without a clamp, and no joint's
+/// commanded velocity changes faster than its limit. (That the shaping acts when the target
+/// jumps is shown by `tests/control_adversarial.rs` and the unit tests of `control/limits.rs`.)
 #[test]
 fn acceleration_limited_commands_still_follow_a_plan_made_for_them() {
     let plan = accel_limited_plan();

@@ -92,8 +92,14 @@ fn second_order<T: Real>(
         .clamp(-down, up)
         .clamp(v0 - a * dt, v0 + a * dt)
         .clamp(-l.max_rate, l.max_rate);
-    let angle = (q0 + v * dt).clamp(l.min, l.max);
-    let rate = (angle - q0) / dt;
+    let free = q0 + v * dt;
+    let angle = free.clamp(l.min, l.max);
+    // The velocity carried to the next step is the one chosen, not (angle − q0)/dt: in f32 at a
+    // high loop rate a·dt² can be below one ulp of the angle, and a velocity rebuilt from the
+    // rounded step could then never change (found in review: a joint frozen at 10 kHz). Only a
+    // step the angle limits cut short moves slower.
+    let rate = if angle == free { v } else { (angle - q0) / dt };
+    let rate = rate.clamp(-l.max_rate, l.max_rate);
     // Rounding aside, an unclamped step lands on the target.
     let tol = c::<T>(64.0) * T::default_epsilon() * (T::one() + want.abs());
     let on_target = (angle - want).abs() <= tol; // false for a NaN want
@@ -177,6 +183,46 @@ mod tests {
             assert!(!r.clamped, "clamped at {t}");
             assert!((r.angle - 0.4 * t.sin()).abs() < 1e-12);
             (q, v) = (r.angle, r.rate);
+        }
+    }
+
+    /// f32 at 10 kHz: a·dt² = 4e-8 is below one ulp of the angle (1.2e-7 near 1.5 rad), yet the
+    /// joint ramps to its target, and its velocity never changes faster than the limit.
+    #[test]
+    fn f32_at_a_high_loop_rate_still_moves() {
+        let (a, dt) = (4.0f32, 1e-4f32);
+        let l = JointLimits {
+            min: -2.5f32,
+            max: 2.5,
+            max_rate: 5.0,
+            max_acceleration: Some(a),
+        };
+        let (mut q, mut v) = (1.5f32, 0.0f32);
+        for _ in 0..30_000 {
+            let r = limit_joint(&l, (q, v), (2.0, 0.0), dt);
+            assert!((r.rate - v).abs() <= a * dt * 1.001, "{} -> {}", v, r.rate);
+            (q, v) = (r.angle, r.rate);
+        }
+        assert!((q - 2.0).abs() < 1e-4, "stuck at {q}");
+        // Following a slow sine from its own velocity stays on it.
+        let (mut q, mut v) = (1.5f32, 0.2f32);
+        let mut worst = 0.0f32;
+        for k in 1..30_000 {
+            let t = k as f32 * dt;
+            let r = limit_joint(&l, (q, v), (1.5 + 0.2 * t.sin(), 0.2 * t.cos()), dt);
+            (q, v) = (r.angle, r.rate);
+            worst = worst.max((q - (1.5 + 0.2 * t.sin())).abs());
+        }
+        assert!(worst < 1e-4, "drifted {worst} rad");
+    }
+
+    #[test]
+    fn the_rate_limit_holds_to_the_last_bit() {
+        let l = limits(Some(5.0));
+        for k in 0..10_000 {
+            let dt = 1e-7 * (1.0 + k as f64 * 1e-3);
+            let r = limit_joint(&l, (0.3, 2.0), (0.9, 2.0), dt);
+            assert!(r.rate.abs() <= l.max_rate, "{} at dt = {dt}", r.rate);
         }
     }
 

@@ -87,7 +87,10 @@ impl<T: Real, const K: usize> Troughs<T, K> {
 
     /// Adds the next sample; `x` must exceed every `x` pushed before.
     pub(crate) fn push(&mut self, x: T, value: T) {
-        if self.lowest.is_none_or(|(_, v)| value < v) {
+        // A NaN sample is never the lowest (nor, by the comparisons below, a trough).
+        #[allow(clippy::eq_op)]
+        let is_number = value == value;
+        if is_number && self.lowest.is_none_or(|(_, v)| value < v) {
             self.lowest = Some((x, value));
         }
         if let Some((x1, v1)) = self.last {
@@ -211,6 +214,18 @@ mod tests {
         assert_eq!(t.refine(|_| 3.0, 10), Some((0.0, 3.0)));
         // Nothing pushed, nothing found.
         assert_eq!(Troughs::<f64, 2>::new().refine(|x| x, 10), None);
+    }
+
+    #[test]
+    fn a_nan_sample_is_never_the_lowest() {
+        let mut t = Troughs::<f64, 2>::new();
+        t.push(0.0, f64::NAN);
+        t.push(0.5, 1.0);
+        t.push(1.0, 2.0);
+        assert_eq!(t.lowest(), Some((0.5, 1.0)));
+        let mut t = Troughs::<f64, 2>::new();
+        t.push(0.0, f64::NAN);
+        assert_eq!(t.refine(|_| f64::NAN, 5), None);
     }
 
     #[test]

@@ -27,11 +27,13 @@ pub struct LegJudgement<T> {
     /// Its role.
     pub role: LegRole,
     /// For a support leg, the smallest joint-limit clearance along the path (rad), and the path
-    /// parameter `s` where it occurs. For a follower, the first `s` at which it fails.
+    /// parameter `s` where it occurs. For a follower, where it fails: the first sampled `s` at
+    /// which the mapping fails (out of reach, singular), or else the `s` of its deepest
+    /// joint-limit violation.
     pub clearance: T,
     /// See `clearance`.
     pub at_s: T,
-    /// For a follower, why it cannot support (the first failure along the path).
+    /// For a follower, why it cannot support (its failure at `at_s`).
     pub reason: Option<Error>,
 }
 

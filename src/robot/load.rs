@@ -16,12 +16,12 @@ use crate::scalar::Real;
 
 /// Why a robot description could not be loaded.
 ///
-/// Three stages, each reporting everything it finds: text that is not JSON or TOML at all is a
+/// Each kind reports everything it can: text that is not JSON or TOML at all is a
 /// [`LoadError::Parse`] (the parser's message, with line and column); a description of the wrong
 /// shape (a missing or unknown field, the wrong number of legs, a string where a number belongs)
 /// is a [`LoadError::Shape`] listing **every** such problem with its path; and a description of
 /// the right shape with invalid values is a [`LoadError::Invalid`] listing every invalid value
-/// with its path.
+/// with its path. What serde's derived form of [`RobotSpec`] accepts is exactly what loads.
 #[derive(Debug)]
 #[non_exhaustive]
 pub enum LoadError<T, const N: usize> {
@@ -37,7 +37,8 @@ pub enum LoadError<T, const N: usize> {
         /// The file.
         path: PathBuf,
     },
-    /// The text is not valid JSON or TOML: the parser's message, with its position.
+    /// The text is not valid JSON or TOML, or serde refused it for a reason the shape check
+    /// cannot name (a duplicate key): the parser's message, with its position.
     Parse {
         /// `"JSON"` or `"TOML"`.
         format: &'static str,
@@ -130,12 +131,15 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// ```
     #[cfg(feature = "json")]
     pub fn from_json_str(text: &str) -> Result<Self, LoadError<T, N>> {
-        const FORMAT: &str = "JSON";
-        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| parse(FORMAT, e))?;
-        check_shape::<T, N>(FORMAT, &Node::from(&value))?;
-        // From the text again, not the value tree: serde then also refuses duplicate keys.
-        let spec: RobotSpec<T, N> = serde_json::from_str(text).map_err(|e| parse(FORMAT, e))?;
-        Ok(spec.into_robot()?)
+        match serde_json::from_str::<RobotSpec<T, N>>(text) {
+            Ok(spec) => Ok(spec.into_robot()?),
+            // Explain the refusal: every shape problem, or serde's message when the text is
+            // not JSON or the problem is one the shape check cannot see (a duplicate key).
+            Err(e) => Err(match serde_json::from_str::<serde_json::Value>(text) {
+                Ok(value) => shape_or_parse("JSON", &Node::from(&value), e),
+                Err(_) => parse("JSON", e),
+            }),
+        }
     }
 
     /// A robot from a TOML description: a `[[legs]]` table per leg, with the fields of
@@ -146,11 +150,13 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// As [`Robot::from_json_str`].
     #[cfg(feature = "toml")]
     pub fn from_toml_str(text: &str) -> Result<Self, LoadError<T, N>> {
-        const FORMAT: &str = "TOML";
-        let table: toml::Table = toml::from_str(text).map_err(|e| parse(FORMAT, e))?;
-        check_shape::<T, N>(FORMAT, &Node::from(&table))?;
-        let spec: RobotSpec<T, N> = toml::from_str(text).map_err(|e| parse(FORMAT, e))?;
-        Ok(spec.into_robot()?)
+        match toml::from_str::<RobotSpec<T, N>>(text) {
+            Ok(spec) => Ok(spec.into_robot()?),
+            Err(e) => Err(match toml::from_str::<toml::Table>(text) {
+                Ok(table) => shape_or_parse("TOML", &Node::from(&table), e),
+                Err(_) => parse("TOML", e),
+            }),
+        }
     }
 
     /// A robot from a `.json` or `.toml` file, chosen by the extension.
@@ -189,15 +195,17 @@ fn parse<T, const N: usize>(format: &'static str, e: impl ToString) -> LoadError
     }
 }
 
-/// Every shape problem of a parsed description, or `Ok` when there is none.
-fn check_shape<T, const N: usize>(
+/// The error for a description serde refused: every shape problem found, or serde's own
+/// message when the shape check finds none.
+fn shape_or_parse<T, const N: usize>(
     format: &'static str,
     root: &Node<'_>,
-) -> Result<(), LoadError<T, N>> {
+    serde_error: impl ToString,
+) -> LoadError<T, N> {
     let problems = shape_problems(root, N);
     if problems.is_empty() {
-        Ok(())
+        parse(format, serde_error)
     } else {
-        Err(LoadError::Shape { format, problems })
+        LoadError::Shape { format, problems }
     }
 }

@@ -1,15 +1,16 @@
-//! The shape of a robot file, checked before its values: every missing, unknown or mistyped
-//! field at once, each with its path (features `json` and `toml`).
+//! The shape of a robot file: every missing, unknown or mistyped field at once, each with its
+//! path (features `json` and `toml`).
 //!
-//! A parser deserialising straight into [`RobotSpec`](super::RobotSpec) stops at the first field
-//! it cannot place. A file written by hand often has several such mistakes, so the loaders parse
-//! the text into the format's own value tree first, walk it against the description's schema
-//! here, and report every shape problem as a [`ShapeProblem`] with the same paths as
-//! [`RobotReport`](super::RobotReport) uses (`legs[3].limits.tibia.max_rate`). Only a file whose
-//! shape is right goes on to the value checks of [`RobotSpec::validate_all`](super::RobotSpec::validate_all).
+//! serde stops at the first field it cannot place, and a file written by hand often has several
+//! such mistakes. So when serde refuses a description, the loaders parse the text into the
+//! format's own value tree, walk it against the description's schema here, and report every
+//! shape problem as a [`ShapeProblem`], with the paths [`RobotReport`](super::RobotReport) uses
+//! (`legs[3].limits.tibia.max_rate`). serde stays the judge of what is accepted: this walk only
+//! explains a refusal, so a gap in it can make a message less precise but can never refuse a
+//! valid file or accept an invalid one.
 //!
-//! The schema below mirrors the serde form of `RobotSpec` field for field; the tests check that
-//! every preset, serialised to either format, passes it, and that a file it passes deserialises.
+//! The schema mirrors the serde form of `RobotSpec` field for field, including serde's
+//! alternative forms; the tests check that every preset passes it in both formats.
 
 use std::format;
 use std::string::String;
@@ -103,9 +104,11 @@ enum Shape {
     Number,
     /// A list of exactly this many numbers.
     Numbers(usize),
-    /// One of these strings.
+    /// One of these strings (a unit enum variant).
     OneOf(&'static [&'static str]),
     Table(&'static [Field]),
+    /// The list of legs, as many as the robot has.
+    Legs,
 }
 
 const fn req(name: &'static str, shape: Shape) -> Field {
@@ -147,67 +150,41 @@ const LEG: &[Field] = &[
     req("limits", Shape::Table(THREE_JOINTS)),
 ];
 
+const ROOT: &[Field] = &[req("legs", Shape::Legs)];
+
 /// Every shape problem of a robot description with `legs` legs: in the schema's order, each
 /// table's unknown fields after its known ones.
+///
+/// The forms serde also accepts are accepted here: a struct written as a list of its fields in
+/// order (`links = [0.06, 0.07, 0.13]`), and a unit variant written as a one-key table
+/// (`{"left": null}`). The loaders use this only to explain a description serde refused, so a
+/// form it misses can make a message less precise, never refuse a valid file.
 pub(crate) fn shape_problems(root: &Node<'_>, legs: usize) -> Vec<ShapeProblem> {
     let mut out = Vec::new();
-    let Some(fields) = table(&mut out, root, "the description") else {
-        return out;
-    };
-    match fields.iter().find(|(k, _)| *k == "legs") {
-        None => report(&mut out, "legs", "missing".into()),
-        Some((_, Node::List(items))) => {
-            if items.len() != legs {
-                report(
-                    &mut out,
-                    "legs",
-                    format!("expected exactly {legs} legs, found {}", items.len()),
-                );
-            }
-            for (i, leg) in items.iter().enumerate() {
-                check(&mut out, leg, &format!("legs[{i}]"), &Shape::Table(LEG));
-            }
-        }
-        Some((_, other)) => report(
-            &mut out,
-            "legs",
-            format!("expected a list of legs, found {}", other.kind()),
-        ),
-    }
-    for (key, _) in fields {
-        if *key != "legs" {
-            report(&mut out, key, "unknown field; expected only `legs`".into());
-        }
-    }
+    check(&mut out, root, "", &Shape::Table(ROOT), legs);
     out
 }
 
 fn report(out: &mut Vec<ShapeProblem>, path: &str, message: String) {
     out.push(ShapeProblem {
-        path: path.into(),
+        path: if path.is_empty() {
+            "the description".into()
+        } else {
+            path.into()
+        },
         message,
     });
 }
 
-fn table<'n, 'a>(
-    out: &mut Vec<ShapeProblem>,
-    node: &'n Node<'a>,
-    path: &str,
-) -> Option<&'n [(&'a str, Node<'a>)]> {
-    match node {
-        Node::Table(fields) => Some(fields),
-        other => {
-            report(
-                out,
-                path,
-                format!("expected a table, found {}", other.kind()),
-            );
-            None
-        }
+fn child(path: &str, name: &str) -> String {
+    if path.is_empty() {
+        name.into()
+    } else {
+        format!("{path}.{name}")
     }
 }
 
-fn check(out: &mut Vec<ShapeProblem>, node: &Node<'_>, path: &str, shape: &Shape) {
+fn check(out: &mut Vec<ShapeProblem>, node: &Node<'_>, path: &str, shape: &Shape, legs: usize) {
     match shape {
         Shape::Number => {
             if !matches!(node, Node::Number) {
@@ -228,7 +205,7 @@ fn check(out: &mut Vec<ShapeProblem>, node: &Node<'_>, path: &str, shape: &Shape
                     );
                 }
                 for (k, item) in items.iter().enumerate() {
-                    check(out, item, &format!("{path}[{k}]"), &Shape::Number);
+                    check(out, item, &format!("{path}[{k}]"), &Shape::Number, legs);
                 }
             }
             other => report(
@@ -239,6 +216,7 @@ fn check(out: &mut Vec<ShapeProblem>, node: &Node<'_>, path: &str, shape: &Shape
         },
         Shape::OneOf(options) => match node {
             Node::Text(s) if options.contains(s) => {}
+            Node::Table(f) if f.len() == 1 && options.contains(&f[0].0) => {}
             other => {
                 let expected: Vec<String> = options.iter().map(|o| format!("\"{o}\"")).collect();
                 let found = match other {
@@ -252,30 +230,81 @@ fn check(out: &mut Vec<ShapeProblem>, node: &Node<'_>, path: &str, shape: &Shape
                 );
             }
         },
-        Shape::Table(schema) => {
-            let Some(fields) = table(out, node, path) else {
-                return;
-            };
-            for f in schema.iter() {
-                let here = format!("{path}.{}", f.name);
-                match fields.iter().find(|(k, _)| *k == f.name) {
-                    // An optional field may also be written as null (JSON's form of `None`).
-                    Some((_, Node::Other("null"))) if !f.required => {}
-                    Some((_, v)) => check(out, v, &here, &f.shape),
-                    None if f.required => report(out, &here, "missing".into()),
-                    None => {}
-                }
-            }
-            for (key, _) in fields {
-                if !schema.iter().any(|f| f.name == *key) {
-                    let names: Vec<&str> = schema.iter().map(|f| f.name).collect();
+        Shape::Legs => match node {
+            Node::List(items) => {
+                if items.len() != legs {
                     report(
                         out,
-                        &format!("{path}.{key}"),
-                        format!("unknown field; expected one of {}", names.join(", ")),
+                        path,
+                        format!("expected exactly {legs} legs, found {}", items.len()),
                     );
                 }
+                for (i, leg) in items.iter().enumerate() {
+                    check(out, leg, &format!("{path}[{i}]"), &Shape::Table(LEG), legs);
+                }
             }
-        }
+            other => report(
+                out,
+                path,
+                format!("expected a list of legs, found {}", other.kind()),
+            ),
+        },
+        Shape::Table(schema) => match node {
+            Node::Table(fields) => {
+                for f in schema.iter() {
+                    let here = child(path, f.name);
+                    match fields.iter().find(|(k, _)| *k == f.name) {
+                        // An optional field may also be written as null (JSON's form of `None`).
+                        Some((_, Node::Other("null"))) if !f.required => {}
+                        Some((_, v)) => check(out, v, &here, &f.shape, legs),
+                        None if f.required => report(out, &here, "missing".into()),
+                        None => {}
+                    }
+                }
+                for (key, _) in fields {
+                    if !schema.iter().any(|f| f.name == *key) {
+                        let message = match schema {
+                            [only] => format!("unknown field; expected only `{}`", only.name),
+                            _ => {
+                                let names: Vec<&str> = schema.iter().map(|f| f.name).collect();
+                                format!("unknown field; expected one of {}", names.join(", "))
+                            }
+                        };
+                        report(out, &child(path, key), message);
+                    }
+                }
+            }
+            // serde's other form of a struct: its fields in order, trailing optional ones
+            // left out.
+            Node::List(items) => {
+                let required = schema.iter().filter(|f| f.required).count();
+                if items.len() < required || items.len() > schema.len() {
+                    let names: Vec<&str> = schema.iter().map(|f| f.name).collect();
+                    let count = if required == schema.len() {
+                        format!("{required}")
+                    } else {
+                        format!("{required} to {}", schema.len())
+                    };
+                    report(
+                        out,
+                        path,
+                        format!(
+                            "expected a table, or a list of {count} values ({}), found a list of {}",
+                            names.join(", "),
+                            items.len()
+                        ),
+                    );
+                    return;
+                }
+                for (f, item) in schema.iter().zip(items) {
+                    check(out, item, &child(path, f.name), &f.shape, legs);
+                }
+            }
+            other => report(
+                out,
+                path,
+                format!("expected a table, found {}", other.kind()),
+            ),
+        },
     }
 }

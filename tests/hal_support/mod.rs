@@ -160,12 +160,13 @@ pub(crate) fn accel_limited_plan() -> &'static Plan {
 }
 
 /// `Err` with a description when the velocity implied by the commands, `(q − q_prev)/dt`,
-/// changes from `v_prev` by more than a joint's acceleration limit allows in `dt`. Returns the
-/// implied velocities.
+/// changes from `v_prev` (implied the same way over the step before, `dt_prev` long; 0 for
+/// none) by more than a joint's acceleration limit allows in `dt`. Returns the implied
+/// velocities.
 pub(crate) fn check_acceleration(
     robot: &Robot<f64, 6>,
     prev: &[LegMotion<f64>; 6],
-    v_prev: &[[f64; 3]; 6],
+    (v_prev, dt_prev): (&[[f64; 3]; 6], f64),
     dt: f64,
     cmd: &[LegMotion<f64>; 6],
 ) -> Result<[[f64; 3]; 6], String> {
@@ -180,8 +181,15 @@ pub(crate) fn check_acceleration(
             let Some(a) = leg.limits().get(*joint).max_acceleration else {
                 continue;
             };
-            // Rounding of q and q0, divided by dt.
-            let rounding = 8.0 * f64::EPSILON * (1.0 + q.abs()) / dt;
+            // The rounding of the angles, divided by each step's length: an implied velocity
+            // is only as exact as the positions it is rebuilt from.
+            let per_step = 8.0 * f64::EPSILON * (1.0 + q.abs());
+            let rounding = per_step / dt
+                + if dt_prev > 0.0 {
+                    per_step / dt_prev
+                } else {
+                    0.0
+                };
             let allowed = a * dt * (1.0 + 1e-9) + rounding;
             let dv = (v[i][j] - v_prev[i][j]).abs();
             if dv > allowed {
