@@ -40,7 +40,7 @@ use crate::error::{f64_of, Error, Joint};
 use crate::hal::{self, AttitudeSensor, ImuReading, JointActuators, JointSensors};
 use crate::mapping::{BodyPose, BodyRates, LegMotion};
 use crate::planner::{LegRole, PlanRequest, PosturePlan};
-use crate::profile::{JerkLimitedStop, Profile, ProfileSample};
+use crate::profile::{rest, JerkLimitedStop, Profile, ProfileSample};
 use crate::scalar::{c, Real};
 
 mod limits;
@@ -760,15 +760,6 @@ where
         from,
         to: to.check_finite("target attitude")?,
     })
-}
-
-fn rest<T: Real>(s: T) -> ProfileSample<T> {
-    ProfileSample {
-        position: s,
-        velocity: T::zero(),
-        acceleration: T::zero(),
-        jerk: T::zero(),
-    }
 }
 
 /// Wraps an angle difference to (−π, π].

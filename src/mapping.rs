@@ -279,18 +279,25 @@ impl<T: Real, const N: usize> Robot<T, N> {
         self.leg_solve(i, foot_world, pose).map(|s| s.joints)
     }
 
-    fn leg_solve(
-        &self,
-        i: usize,
-        foot_world: &Vector3<T>,
-        pose: &BodyPose<T>,
-    ) -> Result<crate::LegSolution<T>, Error> {
+    /// Leg `i` (0-based) for a mapping at `pose`: a typed error for an index past the last leg
+    /// or a non-finite pose.
+    fn checked_leg(&self, i: usize, pose: &BodyPose<T>) -> Result<&crate::Leg<T>, Error> {
         let leg = self.leg(i).ok_or(Error::InvalidParameter {
             name: "leg index",
             reason: "is past the last leg",
             value: i as f64,
         })?;
         pose.check_finite()?;
+        Ok(leg)
+    }
+
+    fn leg_solve(
+        &self,
+        i: usize,
+        foot_world: &Vector3<T>,
+        pose: &BodyPose<T>,
+    ) -> Result<crate::LegSolution<T>, Error> {
+        let leg = self.checked_leg(i, pose)?;
         let frame = PoseFrame::new(pose, &BodyRates::default());
         let (p, _) = frame.foot_in_heel(leg.mount(), foot_world);
         leg.solve(&p).map_err(|e| e.with_leg(i + 1))
@@ -325,12 +332,7 @@ impl<T: Real, const N: usize> Robot<T, N> {
         pose: &BodyPose<T>,
         rates: &BodyRates<T>,
     ) -> Result<LegMotion<T>, Error> {
-        let leg = self.leg(i).ok_or(Error::InvalidParameter {
-            name: "leg index",
-            reason: "is past the last leg",
-            value: i as f64,
-        })?;
-        pose.check_finite()?;
+        let leg = self.checked_leg(i, pose)?;
         rates.check_finite()?;
         if !all_finite(foot_world) {
             return Err(Error::NonFinite {
@@ -372,12 +374,7 @@ impl<T: Real, const N: usize> Robot<T, N> {
         pose: &BodyPose<T>,
         rates: &BodyRates<T>,
     ) -> Result<LegMotion<T>, Error> {
-        let leg = self.leg(i).ok_or(Error::InvalidParameter {
-            name: "leg index",
-            reason: "is past the last leg",
-            value: i as f64,
-        })?;
-        pose.check_finite()?;
+        let leg = self.checked_leg(i, pose)?;
         rates.check_finite()?;
         if !all_finite(foot_world) || !all_finite(foot_velocity) {
             return Err(Error::NonFinite {

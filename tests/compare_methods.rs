@@ -9,10 +9,12 @@
 
 #![cfg(feature = "sim")]
 
+mod example_support;
 mod hal_support;
 
-use std::path::PathBuf;
 use std::process::Command;
+
+use example_support::example;
 
 use hal_support::plans;
 use hexapose::sim::{run, Experiment};
@@ -40,21 +42,6 @@ fn smooth_deviates_far_less_than_linear() {
         assert!(smo.planned_peak_jerk.is_finite() && !lin.planned_peak_jerk.is_finite());
         assert_eq!(smo.fallbacks, 0);
     }
-}
-
-fn example(name: &str) -> PathBuf {
-    let mut dir = std::env::current_exe().expect("test binary path");
-    dir.pop();
-    if dir.ends_with("deps") {
-        dir.pop();
-    }
-    let path = dir.join("examples").join(name);
-    assert!(
-        path.exists(),
-        "{} is not built; run through cargo test",
-        path.display()
-    );
-    path
 }
 
 #[test]

@@ -1,37 +1,10 @@
 //! The `paper_maneuver` example's output contract (issue 4): the CSV format that other tools
 //! read, the table's key figures, and clean failures on bad arguments.
-//!
-//! `cargo test` builds the examples before it runs the tests, so the binary sits next to this
-//! test's own executable, in `target/<profile>/examples/`.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn example(name: &str) -> PathBuf {
-    let mut dir = std::env::current_exe().expect("test binary path");
-    dir.pop(); // the test binary
-    if dir.ends_with("deps") {
-        dir.pop();
-    }
-    let path = dir.join("examples").join(name);
-    assert!(
-        path.exists(),
-        "{} is not built; run through cargo test",
-        path.display()
-    );
-    path
-}
+mod example_support;
 
 fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(example("paper_maneuver"))
-        .args(args)
-        .output()
-        .expect("the example runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    example_support::run("paper_maneuver", args)
 }
 
 #[test]

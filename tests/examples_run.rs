@@ -1,38 +1,11 @@
 //! Every example runs (issue 7): `plot_paper` writes each figure, `quadruped` and `phantomx`
 //! plan and print, and bad arguments fail with one clean line.
-//!
-//! `cargo test` builds the examples before it runs the tests, so the binaries sit next to this
-//! test's own executable, in `target/<profile>/examples/`.
+
+mod example_support;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
-fn example(name: &str) -> PathBuf {
-    let mut dir = std::env::current_exe().expect("test binary path");
-    dir.pop(); // the test binary
-    if dir.ends_with("deps") {
-        dir.pop();
-    }
-    let path = dir.join("examples").join(name);
-    assert!(
-        path.exists(),
-        "{} is not built; run through cargo test",
-        path.display()
-    );
-    path
-}
-
-fn run(name: &str, args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(example(name))
-        .args(args)
-        .output()
-        .expect("the example runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use example_support::run;
 
 fn assert_fails_cleanly(name: &str, args: &[&str]) {
     let (ok, out, err) = run(name, args);

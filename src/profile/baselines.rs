@@ -4,7 +4,9 @@
 use crate::error::{f64_of, Error};
 use crate::scalar::{c, Real};
 
-use super::common::{infinity, period_fits, phase, positive, rest, Phase};
+#[cfg(feature = "serde")]
+use super::common::PeriodParams;
+use super::common::{infinity, inside, period_fits, period_serde, positive};
 use super::{Knots, Profile, ProfileSample};
 
 /// A trapezoidal velocity profile: constant acceleration for `f·T`, cruise, constant
@@ -16,7 +18,7 @@ use super::{Knots, Profile, ProfileSample};
 ///
 /// This is one of the paper's "uniform speed" baselines (its ref. \[29\], MODEL §6), kept for
 /// comparison. It **breaks Eq. 10 on purpose**: s'' jumps from 0 to a at t = 0, from a to 0
-/// (or to −a) at the end of the acceleration phase, and back to 0 at T, so s'' is not
+/// (or to −a) at the end of the acceleration inside, and back to 0 at T, so s'' is not
 /// continuous and not zero at the ends, and its [`peak_jerk`](Profile::peak_jerk) is infinite.
 /// [`Profile::sample`] reports zero jerk inside every segment.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -116,7 +118,7 @@ impl<T: Real> Trapezoidal<T> {
         self.acceleration_fraction
     }
 
-    /// The duration of each constant-acceleration phase, f·T (s).
+    /// The duration of each constant-acceleration inside, f·T (s).
     pub fn acceleration_time(&self) -> T {
         self.acceleration_fraction * self.period
     }
@@ -140,10 +142,9 @@ impl<T: Real> Profile<T> for Trapezoidal<T> {
 
     /// At a knot, the segment that starts there: s''(0) = a, s''(T) = 0 (rest).
     fn sample(&self, t: T) -> ProfileSample<T> {
-        let t = match phase(t, self.period) {
-            Phase::Before => return rest(T::zero()),
-            Phase::After => return rest(T::one()),
-            Phase::Inside(t) => t,
+        let t = match inside(t, self.period) {
+            Ok(t) => t,
+            Err(end) => return end,
         };
         let ta = self.acceleration_time();
         let v = self.cruise_velocity();
@@ -203,8 +204,8 @@ impl<T: Real> Profile<T> for Trapezoidal<T> {
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
     serde(
-        try_from = "LinearParams<T>",
-        into = "LinearParams<T>",
+        try_from = "PeriodParams<T>",
+        into = "PeriodParams<T>",
         bound(
             serialize = "T: Real + serde::Serialize",
             deserialize = "T: Real + serde::Deserialize<'de>"
@@ -215,27 +216,7 @@ pub struct Linear<T> {
     period: T,
 }
 
-/// The serialised form of a [`Linear`], rebuilt through [`Linear::new`].
-#[cfg(feature = "serde")]
-#[derive(serde::Serialize, serde::Deserialize)]
-struct LinearParams<T> {
-    period: T,
-}
-
-#[cfg(feature = "serde")]
-impl<T: Real> From<Linear<T>> for LinearParams<T> {
-    fn from(p: Linear<T>) -> Self {
-        LinearParams { period: p.period }
-    }
-}
-
-#[cfg(feature = "serde")]
-impl<T: Real> TryFrom<LinearParams<T>> for Linear<T> {
-    type Error = Error;
-    fn try_from(p: LinearParams<T>) -> Result<Self, Error> {
-        Linear::new(p.period)
-    }
-}
+period_serde!(Linear);
 
 impl<T: Real> Linear<T> {
     /// The linear profile of period `period` (s).
@@ -280,10 +261,9 @@ impl<T: Real> Profile<T> for Linear<T> {
 
     /// At a knot, the segment that starts there: s'(0) = 1/T, s'(T) = 0 (rest).
     fn sample(&self, t: T) -> ProfileSample<T> {
-        match phase(t, self.period) {
-            Phase::Before => rest(T::zero()),
-            Phase::After => rest(T::one()),
-            Phase::Inside(t) => ProfileSample {
+        match inside(t, self.period) {
+            Err(end) => end,
+            Ok(t) => ProfileSample {
                 position: t / self.period,
                 velocity: T::one() / self.period,
                 acceleration: T::zero(),
@@ -314,6 +294,7 @@ impl<T: Real> Profile<T> for Linear<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::profile::common::rest;
     use approx::assert_relative_eq;
 
     #[test]

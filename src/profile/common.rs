@@ -72,27 +72,49 @@ pub(crate) fn period_fits<T: Real, P>(
     }
 }
 
-/// Where a time `t` falls relative to a profile of duration `period`.
-pub(crate) enum Phase<T> {
-    /// Before the start, or NaN: the start rest state applies.
-    Before,
-    /// Inside `[0, period)`.
-    Inside(T),
-    /// At or after the end: the end rest state applies.
-    After,
-}
-
-/// Classifies `t` against `[0, period)`. NaN counts as [`Phase::Before`], so sampling at NaN
-/// returns the start rest state.
+/// `Ok(t)` for `t` inside `[0, period)`; otherwise `Err` with the rest state that applies: the
+/// start (s = 0) before the motion and for NaN, the end (s = 1) from `period` on. Every unit
+/// rest-to-rest profile samples through this, so the two rest states are defined once.
 #[inline]
-pub(crate) fn phase<T: Real>(t: T, period: T) -> Phase<T> {
+pub(crate) fn inside<T: Real>(t: T, period: T) -> Result<T, ProfileSample<T>> {
     // `!(t >= 0)` is true for NaN as well as for negative times.
     #[allow(clippy::neg_cmp_op_on_partial_ord)]
     if !(t >= T::zero()) {
-        Phase::Before
+        Err(rest(T::zero()))
     } else if t >= period {
-        Phase::After
+        Err(rest(T::one()))
     } else {
-        Phase::Inside(t)
+        Ok(t)
     }
 }
+
+/// The serialised form of a profile whose only parameter is its period (the linear baseline,
+/// the quintic, the septic), rebuilt through the profile's validating `new`.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+pub(crate) struct PeriodParams<T> {
+    pub(crate) period: T,
+}
+
+/// The `From`/`TryFrom` pair between a period-only profile `$ty` and [`PeriodParams`].
+macro_rules! period_serde {
+    ($ty:ident) => {
+        #[cfg(feature = "serde")]
+        impl<T: Real> From<$ty<T>> for $crate::profile::common::PeriodParams<T> {
+            fn from(p: $ty<T>) -> Self {
+                $crate::profile::common::PeriodParams { period: p.period }
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl<T: Real> TryFrom<$crate::profile::common::PeriodParams<T>> for $ty<T> {
+            type Error = $crate::error::Error;
+            fn try_from(
+                p: $crate::profile::common::PeriodParams<T>,
+            ) -> Result<Self, $crate::error::Error> {
+                $ty::new(p.period)
+            }
+        }
+    };
+}
+pub(crate) use period_serde;

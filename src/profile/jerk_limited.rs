@@ -4,7 +4,7 @@
 use crate::error::{f64_of, Error};
 use crate::scalar::{c, Real};
 
-use super::common::{phase, positive, rest, Phase};
+use super::common::{inside, positive};
 use super::{Knots, Profile, ProfileSample};
 
 /// Velocity, acceleration and jerk limits of one axis (in the axis's units: rad, m, ...).
@@ -495,10 +495,9 @@ impl<T: Real> SevenSegment<T> {
 
     #[inline]
     fn sample(&self, t: T) -> ProfileSample<T> {
-        let t = match phase(t, self.duration()) {
-            Phase::Before => return rest(T::zero()),
-            Phase::After => return rest(T::one()),
-            Phase::Inside(t) => t,
+        let t = match inside(t, self.duration()) {
+            Ok(t) => t,
+            Err(end) => return end,
         };
         // The last segment that starts at or before t (zero-length segments are skipped).
         let mut k = 0;
@@ -524,6 +523,7 @@ impl<T: Real> SevenSegment<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::profile::common::rest;
     use approx::assert_relative_eq;
 
     fn lim(v: f64, a: f64, j: f64) -> JerkLimits<f64> {

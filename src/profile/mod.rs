@@ -20,7 +20,7 @@ mod trajectory;
 
 pub use any::AnyProfile;
 pub use baselines::{Linear, Trapezoidal};
-pub(crate) use common::representable;
+pub(crate) use common::{representable, rest};
 pub use jerk_limited::{JerkLimited, JerkLimits};
 pub use paper_scurve::PaperSCurve;
 pub use period::{shortest_period, PeakAtReference};

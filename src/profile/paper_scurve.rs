@@ -3,7 +3,7 @@
 use crate::error::{f64_of, Error};
 use crate::scalar::{c, Real};
 
-use super::common::{phase, positive, rest, Phase};
+use super::common::{inside, positive};
 use super::{Knots, Profile, ProfileSample};
 
 /// The paper's five-segment S-curve (Section 3.2, Eq. 13-16), in real time with unit
@@ -195,10 +195,9 @@ impl<T: Real> Profile<T> for PaperSCurve<T> {
 
     /// Eq. 14 (s''), Eq. 15 (s') and Eq. 16 (s), segment by segment, as printed.
     fn sample(&self, t: T) -> ProfileSample<T> {
-        let t = match phase(t, self.period) {
-            Phase::Before => return rest(T::zero()),
-            Phase::After => return rest(T::one()),
-            Phase::Inside(t) => t,
+        let t = match inside(t, self.period) {
+            Ok(t) => t,
+            Err(end) => return end,
         };
         let a = self.jerk;
         let ta = self.jerk_time;
@@ -280,6 +279,7 @@ impl<T: Real> Profile<T> for PaperSCurve<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::profile::common::rest;
     use approx::assert_relative_eq;
 
     #[test]

@@ -3,34 +3,10 @@
 use crate::error::Error;
 use crate::scalar::{c, Real};
 
-use super::common::{period_fits, phase, positive, rest, Phase};
-use super::{Knots, Profile, ProfileSample};
-
-/// Shared serde plumbing for the two period-only polynomial profiles.
 #[cfg(feature = "serde")]
-#[derive(serde::Serialize, serde::Deserialize)]
-struct PeriodParams<T> {
-    period: T,
-}
-
-macro_rules! period_serde {
-    ($ty:ident) => {
-        #[cfg(feature = "serde")]
-        impl<T: Real> From<$ty<T>> for PeriodParams<T> {
-            fn from(p: $ty<T>) -> Self {
-                PeriodParams { period: p.period }
-            }
-        }
-
-        #[cfg(feature = "serde")]
-        impl<T: Real> TryFrom<PeriodParams<T>> for $ty<T> {
-            type Error = Error;
-            fn try_from(p: PeriodParams<T>) -> Result<Self, Error> {
-                $ty::new(p.period)
-            }
-        }
-    };
-}
+use super::common::PeriodParams;
+use super::common::{inside, period_fits, period_serde, positive};
+use super::{Knots, Profile, ProfileSample};
 
 /// `poly(x)` for x ≤ 1/2 and `1 − poly(1 − x)` above: both polynomials satisfy
 /// s(τ) + s(1 − τ) = 1, and the mirrored form avoids the cancellation of large coefficients
@@ -114,10 +90,9 @@ impl<T: Real> Profile<T> for Quintic<T> {
 
     /// Eq. 26 with its powers of t restored: s = 10τ³ − 15τ⁴ + 6τ⁵.
     fn sample(&self, t: T) -> ProfileSample<T> {
-        let t = match phase(t, self.period) {
-            Phase::Before => return rest(T::zero()),
-            Phase::After => return rest(T::one()),
-            Phase::Inside(t) => t,
+        let t = match inside(t, self.period) {
+            Ok(t) => t,
+            Err(end) => return end,
         };
         let tt = self.period;
         let x = t / tt;
@@ -221,10 +196,9 @@ impl<T: Real> Profile<T> for Septic<T> {
     }
 
     fn sample(&self, t: T) -> ProfileSample<T> {
-        let t = match phase(t, self.period) {
-            Phase::Before => return rest(T::zero()),
-            Phase::After => return rest(T::one()),
-            Phase::Inside(t) => t,
+        let t = match inside(t, self.period) {
+            Ok(t) => t,
+            Err(end) => return end,
         };
         let tt = self.period;
         let x = t / tt;
@@ -265,6 +239,7 @@ impl<T: Real> Profile<T> for Septic<T> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::profile::common::rest;
     use approx::assert_relative_eq;
 
     /// Central differences of position, velocity and acceleration match the next derivative.

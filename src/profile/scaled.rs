@@ -3,7 +3,7 @@
 use crate::error::{f64_of, Error};
 use crate::scalar::Real;
 
-use super::common::{phase, positive, representable, rest, Phase};
+use super::common::{inside, positive, representable};
 use super::{Knots, Profile, ProfileSample};
 
 /// A profile stretched (or compressed) in time to a new period T′, keeping its shape:
@@ -135,10 +135,9 @@ impl<T: Real, P: Profile<T>> Profile<T> for Scaled<T, P> {
     }
 
     fn sample(&self, t: T) -> ProfileSample<T> {
-        let t = match phase(t, self.period) {
-            Phase::Before => return rest(T::zero()),
-            Phase::After => return rest(T::one()),
-            Phase::Inside(t) => t,
+        let t = match inside(t, self.period) {
+            Ok(t) => t,
+            Err(end) => return end,
         };
         let k = self.rate;
         let s = self.inner.sample(t * k);
@@ -188,6 +187,7 @@ impl<T: Real, P: Profile<T>> Profile<T> for Scaled<T, P> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::profile::common::rest;
     use crate::profile::{JerkLimited, JerkLimits, Quintic};
     use approx::assert_relative_eq;
 

@@ -2,7 +2,7 @@
 //! jerk. [`PostureController::abort`](crate::control::PostureController::abort) uses it.
 
 use crate::error::{f64_of, Error};
-use crate::profile::ProfileSample;
+use crate::profile::{rest, ProfileSample};
 use crate::scalar::{c, Real};
 
 /// A stop of the path parameter s from velocity ṡ₀ ≥ 0 and acceleration s̈₀ to rest
@@ -251,12 +251,7 @@ impl<T: Real> JerkLimitedStop<T> {
             };
         }
         if t >= self.duration() {
-            return ProfileSample {
-                position: self.distance,
-                velocity: T::zero(),
-                acceleration: T::zero(),
-                jerk: T::zero(),
-            };
+            return rest(self.distance);
         }
         if t < self.d1 {
             cubic(T::zero(), self.v0, self.a0, -self.j1, t)
