@@ -6,7 +6,7 @@ use crate::scalar::{c, Real};
 
 #[cfg(feature = "serde")]
 use super::common::PeriodParams;
-use super::common::{infinity, inside, period_fits, period_serde, positive};
+use super::common::{infinity, inside, period_serde, positive, with_period};
 use super::{Knots, Profile, ProfileSample};
 
 /// A trapezoidal velocity profile: constant acceleration for `f·T`, cruise, constant
@@ -236,14 +236,10 @@ impl<T: Real> Linear<T> {
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(period: T) -> Result<Self, Error> {
-        let p = Linear {
-            period: positive("period T", period)?,
-        };
-        let peak = p.peak_velocity();
-        period_fits(
-            p,
-            peak,
+        with_period(
             period,
+            |period| Linear { period },
+            Self::peak_velocity,
             "too small for the scalar type (the velocity overflows)",
         )
     }

@@ -52,16 +52,18 @@ pub(crate) fn representable<T: Real>(peak: T, scale: T, power: u32) -> bool {
     !peak.is_finite() || x.is_finite()
 }
 
-/// `Ok(profile)` of a fixed-period profile when `peak`, its highest derivative that must stay
-/// finite, is representable; a period so short that `peak` overflows (1/T, 1/T³ of a subnormal
-/// T, found by fuzzing) is [`Error::InvalidParameter`] naming `what` overflowed.
-pub(crate) fn period_fits<T: Real, P>(
-    profile: P,
-    peak: T,
+/// A profile whose only parameter is its period: `build(period)` once `period` is finite and
+/// positive and the profile's `peak`, its highest derivative that must stay finite, is
+/// representable. A period so short that the peak overflows (1/T, 1/T³ of a subnormal T, found
+/// by fuzzing) is [`Error::InvalidParameter`] with `reason`.
+pub(crate) fn with_period<T: Real, P>(
     period: T,
+    build: impl FnOnce(T) -> P,
+    peak: impl FnOnce(&P) -> T,
     reason: &'static str,
 ) -> Result<P, Error> {
-    if peak.is_finite() {
+    let profile = build(positive("period T", period)?);
+    if peak(&profile).is_finite() {
         Ok(profile)
     } else {
         Err(Error::InvalidParameter {

@@ -5,7 +5,7 @@ use crate::scalar::{c, Real};
 
 #[cfg(feature = "serde")]
 use super::common::PeriodParams;
-use super::common::{inside, period_fits, period_serde, positive};
+use super::common::{inside, period_serde, with_period};
 use super::{Knots, Profile, ProfileSample};
 
 /// `poly(x)` for x ≤ 1/2 and `1 − poly(1 − x)` above: both polynomials satisfy
@@ -64,15 +64,10 @@ impl<T: Real> Quintic<T> {
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(period: T) -> Result<Self, Error> {
-        let p = Quintic {
-            period: positive("period T", period)?,
-        };
-        // T³ must not underflow, or the samples divide zero by zero.
-        let peak = p.peak_jerk();
-        period_fits(
-            p,
-            peak,
+        with_period(
             period,
+            |period| Quintic { period },
+            Self::peak_jerk,
             "too small for the scalar type (the jerk overflows)",
         )
     }
@@ -171,15 +166,10 @@ impl<T: Real> Septic<T> {
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(period: T) -> Result<Self, Error> {
-        let p = Septic {
-            period: positive("period T", period)?,
-        };
-        // T³ must not underflow, or the samples divide zero by zero.
-        let peak = p.peak_jerk();
-        period_fits(
-            p,
-            peak,
+        with_period(
             period,
+            |period| Septic { period },
+            Self::peak_jerk,
             "too small for the scalar type (the jerk overflows)",
         )
     }
