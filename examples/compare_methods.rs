@@ -28,9 +28,8 @@ use std::fmt::Write as _;
 use std::process::ExitCode;
 
 use hexapose::control::ControllerConfig;
-use hexapose::planner::Method;
 use hexapose::sim::{run, Experiment, Run, SimConfig};
-use hexapose::{PeriodChoice, PlanRequest, PlannerConfig, PosturePlanner};
+use hexapose::{AnyProfile, PeriodChoice, PlanRequest, PlannerConfig, PosturePlanner};
 
 struct Args {
     csv: Option<String>,
@@ -108,16 +107,16 @@ fn compare(args: &Args) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     let period = smooth.period();
     let methods = [
-        ("linear", Method::Linear { period }, PeriodChoice::Natural),
+        ("linear", AnyProfile::linear(period), PeriodChoice::Natural),
         (
             "trapezoidal",
-            Method::trapezoidal(period),
+            AnyProfile::trapezoidal(period),
             PeriodChoice::Natural,
         ),
-        ("smooth", Method::paper(), PeriodChoice::Natural),
+        ("smooth", Ok(AnyProfile::paper()), PeriodChoice::Natural),
         (
             "jerk-limited",
-            Method::jerk_limited(),
+            AnyProfile::jerk_limited(1.0, 4.0, 20.0),
             PeriodChoice::Fixed(period),
         ),
     ];
@@ -140,9 +139,9 @@ fn compare(args: &Args) -> Result<(), String> {
         "method", "axis", "t (s)", "n (°/s)", "m (°/s)", "m-n (°/s)", "λ (%)", "λ_peak %"
     );
     let mut runs: Vec<(&str, Run)> = Vec::new();
-    for (name, method, period_choice) in methods {
+    for (name, profile, period_choice) in methods {
         let config = PlannerConfig {
-            method,
+            profile: profile.map_err(|e| format!("{name}: {e}"))?,
             period: period_choice,
             ..PlannerConfig::default()
         };

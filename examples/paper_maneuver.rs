@@ -27,11 +27,10 @@
 use std::fmt::Write as _;
 use std::process::ExitCode;
 
-use hexapose::planner::Method;
 use hexapose::profile::AnyProfile;
+use hexapose::robot::PAPER_TABLE2_RATE_LIMITS_DEG_S;
 use hexapose::{
     Attitude, PeriodChoice, PlanRequest, PlannerConfig, PosturePlan, PosturePlanner, Profile,
-    PAPER_TABLE2_RATE_LIMITS_DEG_S,
 };
 use nalgebra::Vector3;
 
@@ -162,19 +161,15 @@ type Plan = PosturePlan<f64, 6, AnyProfile<f64>>;
 
 fn plan(args: &Args) -> Result<Plan, String> {
     // The baselines compare on the paper's own period unless one is given.
-    let paper_period = Method::<f64>::paper()
-        .profile()
-        .map_err(|e| e.to_string())?
-        .duration();
+    let paper_period = AnyProfile::<f64>::paper().duration();
     let shape_period = args.period.unwrap_or(paper_period);
-    let method = match args.method.as_str() {
-        "smooth" => Method::paper(),
-        "jerk-limited" => Method::jerk_limited(),
-        "trapezoidal" => Method::trapezoidal(shape_period),
-        _ => Method::Linear {
-            period: shape_period,
-        },
-    };
+    let profile = match args.method.as_str() {
+        "smooth" => Ok(AnyProfile::paper()),
+        "jerk-limited" => AnyProfile::jerk_limited(1.0, 4.0, 20.0),
+        "trapezoidal" => AnyProfile::trapezoidal(shape_period),
+        _ => AnyProfile::linear(shape_period),
+    }
+    .map_err(|e| e.to_string())?;
     let period = if args.shortest {
         PeriodChoice::Shortest
     } else if let Some(p) = args.period {
@@ -185,7 +180,7 @@ fn plan(args: &Args) -> Result<Plan, String> {
         PeriodChoice::Natural
     };
     let config = PlannerConfig {
-        method,
+        profile,
         period,
         ..PlannerConfig::default()
     };

@@ -34,13 +34,13 @@ use std::iter::once;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use hexapose::planner::Method;
 use hexapose::profile::AnyProfile;
+use hexapose::robot::PAPER_TABLE2_RATE_LIMITS_DEG_S;
 use hexapose::sim::{self, Experiment};
+use hexapose::stability::{pressure_centre, BodyMotion};
 use hexapose::{
-    pressure_centre, Attitude, AttitudeTrajectory, BodyMotion, LegRole, Linear, PaperSCurve,
-    PeriodChoice, PlanRequest, PlanSample, PlannerConfig, PosturePlan, PosturePlanner, Profile,
-    SwingShape, Trapezoidal, PAPER_TABLE2_RATE_LIMITS_DEG_S,
+    Attitude, AttitudeTrajectory, LegRole, Linear, PaperSCurve, PeriodChoice, PlanRequest,
+    PlanSample, PlannerConfig, PosturePlan, PosturePlanner, Profile, SwingShape, Trapezoidal,
 };
 use nalgebra::Vector3;
 use plotters::coord::Shift;
@@ -137,24 +137,22 @@ struct Data {
 
 impl Data {
     fn new(points: usize) -> Result<Self, String> {
-        let period = Method::<f64>::paper()
-            .profile()
-            .map_err(|e| e.to_string())?
-            .duration();
+        let period = AnyProfile::<f64>::paper().duration();
         let request = PlanRequest::paper_section5();
         let config = PlannerConfig::default();
-        let plan = |method: Method<f64>| {
-            PosturePlanner::new(PlannerConfig { method, ..config })
+        let plan = |profile: Result<AnyProfile<f64>, hexapose::Error>| {
+            let profile = profile.map_err(|e| e.to_string())?;
+            PosturePlanner::new(PlannerConfig { profile, ..config })
                 .plan(&request)
-                .map_err(|e| format!("cannot plan the {} method: {e}", method.name()))
+                .map_err(|e| format!("cannot plan the {} method: {e}", profile.name()))
         };
         Ok(Data {
             period,
             request,
             config,
-            smooth: plan(Method::paper())?,
-            trapezoidal: plan(Method::trapezoidal(period))?,
-            linear: plan(Method::Linear { period })?,
+            smooth: plan(Ok(AnyProfile::paper()))?,
+            trapezoidal: plan(AnyProfile::trapezoidal(period))?,
+            linear: plan(AnyProfile::linear(period))?,
             points,
         })
     }
@@ -538,7 +536,7 @@ fn attitude_figures(data: &Data, rate_path: &Path, acc_path: &Path) -> Res {
     let ts_trap = knots(&|| trap.profile().knots().as_slice().to_vec());
     let ts_lin = knots(&|| linear.profile().knots().as_slice().to_vec());
 
-    type Pick = fn(&hexapose::AttitudeSample<f64>) -> Attitude<f64>;
+    type Pick = fn(&hexapose::profile::AttitudeSample<f64>) -> Attitude<f64>;
     let curves = |ts: &[f64], f: &dyn Fn(f64) -> Attitude<f64>, dash: Dash| -> Vec<Curve> {
         (0..3)
             .map(|axis| {
@@ -1118,29 +1116,29 @@ fn polygon_figure(data: &Data, path: &Path) -> Res {
 fn closed_loop_figure(data: &Data, path: &Path) -> Res {
     let t = data.period;
     let methods = [
+        ("linear", AnyProfile::linear(t)?, PeriodChoice::Natural),
         (
-            "linear",
-            Method::Linear { period: t },
+            "trapezoidal",
+            AnyProfile::trapezoidal(t)?,
             PeriodChoice::Natural,
         ),
-        ("trapezoidal", Method::trapezoidal(t), PeriodChoice::Natural),
         (
             "smooth (paper S-curve)",
-            Method::paper(),
+            AnyProfile::paper(),
             PeriodChoice::Natural,
         ),
         (
             "jerk-limited",
-            Method::jerk_limited(),
+            AnyProfile::jerk_limited(1.0, 4.0, 20.0)?,
             PeriodChoice::Fixed(t),
         ),
     ];
     let experiment = Experiment::default();
     let mut panels = Vec::new();
     let mut all = Vec::new();
-    for (name, method, period) in methods {
+    for (name, profile, period) in methods {
         let plan = PosturePlanner::new(PlannerConfig {
-            method,
+            profile,
             period,
             ..data.config
         })

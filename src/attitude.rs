@@ -47,7 +47,7 @@ impl<T: Real> Attitude<T> {
     /// # Example
     /// ```
     /// let e = hexapose::Attitude::<f64>::from_degrees([5.0, 18.0, 10.0]);
-    /// approx::assert_relative_eq!(e.roll, 10f64.to_radians());
+    /// hexapose::approx::assert_relative_eq!(e.roll, 10f64.to_radians());
     /// ```
     pub fn from_degrees(deg: [f64; 3]) -> Self {
         let d = |x: f64| -> T { nalgebra::convert(x.to_radians()) };
@@ -91,8 +91,8 @@ impl<T: Real> Attitude<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use nalgebra::{Rotation3, Vector3};
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::{Rotation3, Vector3};
     /// let e = hexapose::Attitude::new(0.3, -0.2, 0.5);
     /// let r = Rotation3::from_axis_angle(&Vector3::z_axis(), 0.3)
     ///     * Rotation3::from_axis_angle(&Vector3::x_axis(), -0.2)
@@ -112,7 +112,7 @@ impl<T: Real> Attitude<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// let e = hexapose::Attitude::new(0.3, -0.2, 0.5);
     /// let back = hexapose::Attitude::from_quaternion(&e.quaternion());
     /// assert_relative_eq!(back.to_vector(), e.to_vector(), epsilon = 1e-12);
@@ -126,7 +126,7 @@ impl<T: Real> Attitude<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// let e = hexapose::Attitude::new(-1.0, 0.4, 2.0);
     /// let back = hexapose::Attitude::from_rotation(&e.rotation());
     /// assert_relative_eq!(back.to_vector(), e.to_vector(), epsilon = 1e-12);
@@ -161,7 +161,7 @@ impl<T: Real> Attitude<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::Attitude;
     /// let e = Attitude::new(0.3, -0.2, 0.5);
     /// let rates = Attitude::new(0.1, 0.2, -0.3);
@@ -189,7 +189,7 @@ impl<T: Real> Attitude<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::Attitude;
     /// let (e, rates, acc) = (Attitude::new(0.3, -0.2, 0.5), Attitude::new(0.1, 0.2, -0.3), Attitude::new(1.0, -2.0, 0.5));
     /// let h = 1e-6;
@@ -214,7 +214,7 @@ impl<T: Real> Attitude<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::Attitude;
     /// let (e, r, a) = (Attitude::new(0.3, -0.2, 0.5), Attitude::new(0.1, 0.2, -0.3), Attitude::new(1.0, -2.0, 0.5));
     /// let (m, w, wd) = e.motion(&r, &a);

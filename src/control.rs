@@ -225,7 +225,7 @@ struct StopState<T> {
 /// assert_eq!(hw.written, 1001);
 /// // At the end the command is the plan's final pose.
 /// let end = plan.sample(plan.period())?;
-/// approx::assert_relative_eq!(ctl.last_command()[2].joints, end.legs[2].joints, epsilon = 1e-9);
+/// hexapose::approx::assert_relative_eq!(ctl.last_command()[2].joints, end.legs[2].joints, epsilon = 1e-9);
 /// # Ok::<(), hexapose::Error>(())
 /// ```
 #[derive(Clone, Debug)]
@@ -261,7 +261,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
     /// let ctl = PostureController::new(plan, ControllerConfig::default())?;
     /// assert_eq!(ctl.phase(), Phase::Ready);
     /// let start = plan.sample(0.0)?;
-    /// approx::assert_relative_eq!(ctl.last_command()[1].joints, start.legs[1].joints);
+    /// hexapose::approx::assert_relative_eq!(ctl.last_command()[1].joints, start.legs[1].joints);
     /// let bad = ControllerConfig { integral_gain: f64::NAN, ..Default::default() };
     /// assert!(PostureController::new(plan, bad).is_err());
     /// # Ok::<(), hexapose::Error>(())
@@ -410,10 +410,8 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         }
 
         // 4. Map the corrected attitude with the feet fixed.
-        let (from, to) = self.plan.attitudes();
-        let delta = to - from;
-        let target = from + delta * path.position;
-        let target_rates = delta * path.velocity;
+        let on_path = self.plan.trajectory().path().sample(path);
+        let (target, target_rates) = (on_path.attitude, on_path.rate);
         let corrected = target + Attitude::from_vector(&self.correction);
         let (follower_time, follower_scale) = self.follower_timing(t, &path, start);
         let mut fallback = false;
@@ -505,18 +503,9 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         Ok(stop)
     }
 
-    /// The plan's path state at plan time `tau` (s, clamped to `[0, T]`).
+    /// The plan's path state at plan time `tau` (s), from the plan's time law.
     fn plan_path(&self, tau: T) -> ProfileSample<T> {
-        let period = self.plan.period();
-        let k = self.plan.profile().duration() / period;
-        let u = tau.clamp(T::zero(), period) * k;
-        let ps = self.plan.profile().sample(u);
-        ProfileSample {
-            position: ps.position,
-            velocity: ps.velocity * k,
-            acceleration: ps.acceleration * k * k,
-            jerk: ps.jerk * k * k * k,
-        }
+        self.plan.path_at(tau).path
     }
 
     /// The path state at controller time `t`.
@@ -711,7 +700,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
 /// use hexapose::control::measure_request;
 /// use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointSensors};
 /// use hexapose::{Attitude, DriverFault};
-/// use nalgebra::Vector3;
+/// use hexapose::nalgebra::Vector3;
 ///
 /// struct Standing;
 /// impl ErrorType for Standing { type Error = DriverFault; }

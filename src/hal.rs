@@ -22,7 +22,7 @@
 //! ```
 //! use hexapose::hal::{self, AttitudeSensor, ErrorType, ImuReading, JointActuators, JointSensors};
 //! use hexapose::{Attitude, DriverFault, LegMotion};
-//! use nalgebra::Vector3;
+//! use hexapose::nalgebra::Vector3;
 //!
 //! /// A pretend servo board and IMU that remember what they were told.
 //! struct Toy {
@@ -198,7 +198,7 @@ impl<T: Real> ImuReading<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{hal::ImuReading, Attitude};
     /// let e = Attitude::new(0.1, 0.3, -0.2);
     /// let rates = Attitude::new(0.05, -0.4, 0.2);

@@ -51,8 +51,8 @@ impl<T: Real> Leg<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use nalgebra::Vector3;
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
     /// let robot = hexapose::paper_prototype::<f64>();
     /// // Leg 2 with every joint at zero points straight right, fully stretched.
     /// let p = robot.legs()[1].forward(&Vector3::zeros());
@@ -89,7 +89,7 @@ impl<T: Real> Leg<T> {
     /// # Example
     /// ```
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let q = nalgebra::Vector3::new(f64::NAN, 0.0, 0.0);
+    /// let q = hexapose::nalgebra::Vector3::new(f64::NAN, 0.0, 0.0);
     /// assert!(robot.legs()[0].try_forward(&q).is_err());
     /// ```
     pub fn try_forward(&self, q: &Vector3<T>) -> Result<Vector3<T>, Error> {
@@ -106,10 +106,10 @@ impl<T: Real> Leg<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// let robot = hexapose::paper_prototype::<f64>();
     /// let leg = &robot.legs()[1];
-    /// let q = nalgebra::Vector3::new(0.1, 0.2, -1.0);
+    /// let q = hexapose::nalgebra::Vector3::new(0.1, 0.2, -1.0);
     /// assert_relative_eq!(leg.foot_in_body(&q), leg.mount() + leg.forward(&q));
     /// ```
     pub fn foot_in_body(&self, q: &Vector3<T>) -> Vector3<T> {
@@ -141,8 +141,8 @@ impl<T: Real> Leg<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use nalgebra::Vector3;
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
     /// let robot = hexapose::paper_prototype::<f64>();
     /// let leg = &robot.legs()[0];
     /// let q = Vector3::new(19.4f64, -5.0, -54.2).map(f64::to_radians);
@@ -161,10 +161,10 @@ impl<T: Real> Leg<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// let robot = hexapose::paper_prototype::<f64>();
     /// let leg = &robot.legs()[2];
-    /// let q = nalgebra::Vector3::new(0.0, 10f64.to_radians(), -100f64.to_radians());
+    /// let q = hexapose::nalgebra::Vector3::new(0.0, 10f64.to_radians(), -100f64.to_radians());
     /// let sol = leg.solve(&leg.forward(&q))?;
     /// assert_relative_eq!(sol.jacobian(leg), leg.jacobian(&q), epsilon = 1e-12);
     /// # Ok::<(), hexapose::Error>(())
@@ -295,7 +295,7 @@ impl<T: Real> Leg<T> {
     /// ```
     /// use hexapose::{Error, Joint};
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let q = nalgebra::Vector3::new(0.0, 0.0, 0.5); // knee bent the wrong way
+    /// let q = hexapose::nalgebra::Vector3::new(0.0, 0.0, 0.5); // knee bent the wrong way
     /// match robot.legs()[0].check_limits(&q) {
     ///     Err(Error::JointLimit { joint: Joint::Tibia, bound, .. }) => assert_eq!(bound, 0.0),
     ///     other => panic!("{other:?}"),
@@ -341,8 +341,8 @@ impl<T: Real> Leg<T> {
     /// # Example
     /// ```
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let q = nalgebra::Vector3::new(0.0, 0.0, -1.0);
-    /// approx::assert_relative_eq!(robot.legs()[0].limit_clearance(&q), 30f64.to_radians());
+    /// let q = hexapose::nalgebra::Vector3::new(0.0, 0.0, -1.0);
+    /// hexapose::approx::assert_relative_eq!(robot.legs()[0].limit_clearance(&q), 30f64.to_radians());
     /// ```
     pub fn limit_clearance(&self, q: &Vector3<T>) -> T {
         Joint::ALL
@@ -359,8 +359,8 @@ impl<T: Real> Leg<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use nalgebra::Vector3;
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
     /// let robot = hexapose::paper_prototype::<f64>();
     /// let leg = &robot.legs()[0];
     /// let q = Vector3::new(0.2, 0.3, -1.2);
@@ -382,8 +382,8 @@ impl<T: Real> Leg<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use nalgebra::Vector3;
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
     /// let robot = hexapose::paper_prototype::<f64>();
     /// let leg = &robot.legs()[1];
     /// let q = Vector3::new(0.1, 0.3, -1.5);
@@ -417,8 +417,8 @@ impl<T: Real> Leg<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use nalgebra::Vector3;
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
     /// let robot = hexapose::paper_prototype::<f64>();
     /// let leg = &robot.legs()[5];
     /// let q = Vector3::new(-10f64, 2.0, -92.0).map(f64::to_radians);

@@ -6,7 +6,7 @@
 //!
 //! The crate is `no_std` (enable `libm` instead of `std`), allocation-free in its planning and
 //! sampling paths, and generic over the scalar (`f32` or `f64`, anything
-//! `nalgebra::RealField + Copy`).
+//! `hexapose::nalgebra::RealField + Copy`).
 //!
 //! ## Conventions
 //!
@@ -55,9 +55,9 @@
 //!
 //! ## Example
 //! ```
-//! use approx::assert_relative_eq;
+//! use hexapose::approx::assert_relative_eq;
 //! use hexapose::{paper_prototype, Attitude, BodyPose, Stance};
-//! use nalgebra::Vector3;
+//! use hexapose::nalgebra::Vector3;
 //!
 //! let robot = paper_prototype::<f64>();
 //! // Table 3's measured angles of leg 2, at the start attitude E_f = [0, 5, 0]°.
@@ -93,44 +93,51 @@ pub mod control;
 mod error;
 pub mod hal;
 pub mod kinematics;
-mod mapping;
+pub mod mapping;
+pub mod model;
 pub mod planner;
 pub mod profile;
-mod robot;
+pub mod robot;
 mod scalar;
 #[cfg(feature = "serde")]
 mod serde_array;
 #[cfg(feature = "sim")]
+#[cfg_attr(docsrs, doc(cfg(feature = "sim")))]
 pub mod sim;
-mod stability;
+pub mod stability;
 
-pub use attitude::Attitude;
-pub use control::{ControllerConfig, PostureController};
-pub use error::{DriverFault, Error, Joint, LimitKind};
-pub use hal::{AttitudeSensor, ImuReading, JointActuators, JointSensors};
-pub use kinematics::LegSolution;
-pub use mapping::{BodyPose, BodyRates, LegMotion, Stance};
-pub use planner::{
-    FootState, Ground, HexapodPlanner, LegRole, PeriodChoice, PlanRequest, PlanSample,
-    PlannerConfig, PosturePlan, PosturePlanner, Samples, SwingShape, ValidationReport,
-};
-pub use profile::JerkLimitedStop;
-pub use profile::{
-    shortest_period, AnyProfile, AttitudeSample, AttitudeTrajectory, JerkLimited, JerkLimits,
-    Knots, Linear, PaperSCurve, PeakAtReference, Profile, ProfileSample, Quintic, Scaled, Septic,
-    Trapezoidal,
-};
+/// The approximate-comparison crate (`assert_relative_eq!`) of the version nalgebra implements,
+/// so the examples here compile with `hexapose` as the only dependency.
+pub use approx;
+/// The linear-algebra crate of this crate's API (`Vector3`, `Matrix3`, `Rotation3`, ...), so
+/// that `hexapose` is the only dependency a user needs: `use hexapose::nalgebra::Vector3`.
+pub use nalgebra;
+
+// The main flow, in the order data flows: robot → attitude and pose → planner and plan →
+// profiles → controller; and the error. Everything else is reached through its module.
 pub use robot::{
     corner_hexapod, paper_prototype, quadruped, Hexapod, JointLimits, Leg, LegLimits, LegSpec,
-    LinkLengths, Problem, ProblemPath, Problems, Robot, RobotReport, RobotSpec, Side,
-    CHECKS_PER_LEG, MAX_LENGTH, PAPER_TABLE2_RATE_LIMITS_DEG_S, PRESET_SERVO_RATE_DEG_S,
+    LinkLengths, Robot, RobotSpec, Side,
 };
-#[cfg(any(feature = "json", feature = "toml"))]
-pub use robot::{LoadError, ShapeProblem};
+
+pub use attitude::Attitude;
+pub use mapping::{BodyPose, BodyRates, LegMotion, Stance};
+
+pub use planner::{
+    Ground, HexapodPlanner, LegRole, PeriodChoice, PlanRequest, PlanSample, PlannerConfig,
+    PosturePlan, PosturePlanner, SwingShape, ValidationReport,
+};
+pub use stability::{MassProperties, Plane};
+
+pub use profile::{
+    AnyProfile, AttitudePath, AttitudeTrajectory, JerkLimited, JerkLimits, Linear, PaperSCurve,
+    Profile, Quintic, Scaled, Septic, Trapezoidal,
+};
+
+pub use control::{ControllerConfig, Phase, PostureController, StepReport};
+
+pub use error::{DriverFault, Error, Joint, LimitKind};
 pub use scalar::Real;
-pub use stability::{
-    pressure_centre, support_margin, BodyMotion, MassProperties, Plane, SupportPolygon,
-};
 
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]

@@ -36,7 +36,7 @@ impl<T: Real> BodyPose<T> {
     /// # Example
     /// ```
     /// let pose = hexapose::BodyPose::from_attitude(hexapose::Attitude::new(0.0, 0.1, 0.0));
-    /// assert_eq!(pose.position, nalgebra::Vector3::zeros());
+    /// assert_eq!(pose.position, hexapose::nalgebra::Vector3::zeros());
     /// ```
     pub fn from_attitude(attitude: Attitude<T>) -> Self {
         BodyPose {
@@ -128,10 +128,10 @@ impl<T: Real, const N: usize> Stance<T, N> {
     /// ```
     /// use hexapose::{Attitude, BodyPose, Stance};
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let q = hexapose::nalgebra::Vector3::new(0.0, 0.2, -1.6);
     /// let pose = BodyPose::from_attitude(Attitude::new(0.0, 0.05, 0.0));
     /// let stance = Stance::measure(&robot, &[q; 6], [true; 6], &pose)?;
-    /// approx::assert_relative_eq!(
+    /// hexapose::approx::assert_relative_eq!(
     ///     stance.feet[2],
     ///     pose.attitude.matrix() * robot.legs()[2].foot_in_body(&q),
     /// );
@@ -237,8 +237,8 @@ impl<T: Real, const N: usize> Robot<T, N> {
     /// ```
     /// use hexapose::{Attitude, BodyPose};
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let feet = robot.feet_in_world(&[nalgebra::Vector3::zeros(); 6], &BodyPose::default());
-    /// approx::assert_relative_eq!(feet[1].x, 0.02 + 0.26);
+    /// let feet = robot.feet_in_world(&[hexapose::nalgebra::Vector3::zeros(); 6], &BodyPose::default());
+    /// hexapose::approx::assert_relative_eq!(feet[1].x, 0.02 + 0.26);
     /// ```
     pub fn feet_in_world(&self, joints: &[Vector3<T>; N], pose: &BodyPose<T>) -> [Vector3<T>; N] {
         let r = pose.attitude.matrix();
@@ -258,15 +258,15 @@ impl<T: Real, const N: usize> Robot<T, N> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{Attitude, BodyPose};
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let q = nalgebra::Vector3::new(10f64, 20.0, -108.0).map(f64::to_radians);
+    /// let q = hexapose::nalgebra::Vector3::new(10f64, 20.0, -108.0).map(f64::to_radians);
     /// let start = BodyPose::from_attitude(Attitude::from_degrees([0.0, 5.0, 0.0]));
     /// let foot = robot.feet_in_world(&[q; 6], &start)[1];
     /// let target = BodyPose::from_attitude(Attitude::from_degrees([5.0, 18.0, 10.0]));
     /// let at_target = robot.leg_joints_at(1, &foot, &target)?;
-    /// let want = nalgebra::Vector3::new(-6.155, 23.510, -97.645);
+    /// let want = hexapose::nalgebra::Vector3::new(-6.155, 23.510, -97.645);
     /// assert_relative_eq!(at_target.map(f64::to_degrees), want, epsilon = 1e-3);
     /// # Ok::<(), hexapose::Error>(())
     /// ```
@@ -296,7 +296,7 @@ impl<T: Real, const N: usize> Robot<T, N> {
         i: usize,
         foot_world: &Vector3<T>,
         pose: &BodyPose<T>,
-    ) -> Result<crate::LegSolution<T>, Error> {
+    ) -> Result<crate::kinematics::LegSolution<T>, Error> {
         let leg = self.checked_leg(i, pose)?;
         let frame = PoseFrame::new(pose, &BodyRates::default());
         let (p, _) = frame.foot_in_heel(leg.mount(), foot_world);
@@ -311,10 +311,10 @@ impl<T: Real, const N: usize> Robot<T, N> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{Attitude, BodyPose, BodyRates};
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let q = hexapose::nalgebra::Vector3::new(0.0, 0.2, -1.6);
     /// let foot = robot.feet_in_world(&[q; 6], &BodyPose::default())[2];
     /// let pose = |t: f64| BodyPose::from_attitude(Attitude::new(0.1 * t, 0.2 * t, -0.1 * t));
     /// let rates = BodyRates::from_attitude_rates(Attitude::new(0.1, 0.2, -0.1));
@@ -353,9 +353,9 @@ impl<T: Real, const N: usize> Robot<T, N> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{BodyPose, BodyRates};
-    /// use nalgebra::Vector3;
+    /// use hexapose::nalgebra::Vector3;
     /// let robot = hexapose::paper_prototype::<f64>();
     /// let q = Vector3::new(0.0, 0.2, -1.6);
     /// let foot = robot.feet_in_world(&[q; 6], &BodyPose::default())[0];
@@ -397,7 +397,7 @@ impl<T: Real, const N: usize> Robot<T, N> {
     /// ```
     /// use hexapose::{Attitude, BodyPose, BodyRates, LegMotion, Stance};
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let q = hexapose::nalgebra::Vector3::new(0.0, 0.2, -1.6);
     /// let stance = Stance::measure(&robot, &[q; 6], [true; 6], &BodyPose::default())?;
     /// let mut out = [LegMotion::default(); 6];
     /// let pose = BodyPose::from_attitude(Attitude::new(0.0, 0.05, 0.02));
@@ -436,10 +436,10 @@ impl<T: Real, const N: usize> Robot<T, N> {
     /// ```
     /// use hexapose::{BodyPose, Stance};
     /// let robot = hexapose::paper_prototype::<f64>();
-    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let q = hexapose::nalgebra::Vector3::new(0.0, 0.2, -1.6);
     /// let stance = Stance::measure(&robot, &[q; 6], [true; 6], &BodyPose::default())?;
     /// let joints = robot.joints_at(&stance, &BodyPose::default())?;
-    /// approx::assert_relative_eq!(joints[4], q, epsilon = 1e-12);
+    /// hexapose::approx::assert_relative_eq!(joints[4], q, epsilon = 1e-12);
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn joints_at(

@@ -92,7 +92,7 @@ impl<T: Real> JointLimits<T> {
     /// # Example
     /// ```
     /// let l = hexapose::JointLimits::<f64>::from_degrees(-30.0, 30.0, 300.0);
-    /// approx::assert_relative_eq!(l.max, 30f64.to_radians());
+    /// hexapose::approx::assert_relative_eq!(l.max, 30f64.to_radians());
     /// assert!(l.max_acceleration.is_none());
     /// ```
     pub fn from_degrees(min_deg: f64, max_deg: f64, max_rate_deg_s: f64) -> Self {
@@ -209,7 +209,7 @@ impl<T: Real> Leg<T> {
     /// Validates a leg description.
     ///
     /// Rejects non-finite values, mount coordinates or link lengths beyond
-    /// [`MAX_LENGTH`](crate::MAX_LENGTH) (1000 m), non-positive link lengths, `min > max` limits, non-positive
+    /// [`MAX_LENGTH`](crate::robot::MAX_LENGTH) (1000 m), non-positive link lengths, `min > max` limits, non-positive
     /// rate or acceleration limits, and a mount yaw outside `[-2π, 2π]`, each with
     /// [`Error::InvalidRobot`] naming the field.
     ///

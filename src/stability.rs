@@ -35,7 +35,7 @@ impl<T: Real> Plane<T> {
     ///
     /// # Example
     /// ```
-    /// use nalgebra::Vector3;
+    /// use hexapose::nalgebra::Vector3;
     /// let ground = hexapose::Plane::new(Vector3::new(0.0, 0.0, -2.0), Vector3::new(0.0, 0.0, -0.1))?;
     /// assert_eq!(ground.normal, Vector3::z());
     /// # Ok::<(), hexapose::Error>(())
@@ -82,8 +82,8 @@ impl<T: Real> Plane<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use nalgebra::Vector3;
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
     /// let pts = [Vector3::new(0.0, 0.0, -0.1), Vector3::new(1.0, 0.0, -0.1), Vector3::new(0.0, 1.0, -0.1)];
     /// let p = hexapose::Plane::through_points(&pts)?;
     /// assert_relative_eq!(p.normal, Vector3::z(), epsilon = 1e-12);
@@ -191,7 +191,7 @@ impl<T: Real> MassProperties<T> {
     /// # Example
     /// ```
     /// let m = hexapose::MassProperties::<f64>::uniform_box(1.2, [0.1, 0.2, 0.05]);
-    /// approx::assert_relative_eq!(m.inertia[(2, 2)], 1.2 / 12.0 * (0.01 + 0.04));
+    /// hexapose::approx::assert_relative_eq!(m.inertia[(2, 2)], 1.2 / 12.0 * (0.01 + 0.04));
     /// ```
     pub fn uniform_box(mass: T, size: [T; 3]) -> Self {
         let k = mass / c(12.0);
@@ -280,9 +280,10 @@ impl<T: Real> BodyMotion<T> {
 ///
 /// # Example
 /// ```
-/// use approx::assert_relative_eq;
-/// use hexapose::{pressure_centre, BodyMotion, MassProperties, Plane};
-/// use nalgebra::{Matrix3, Vector3};
+/// use hexapose::approx::assert_relative_eq;
+/// use hexapose::{MassProperties, Plane};
+/// use hexapose::stability::{pressure_centre, BodyMotion};
+/// use hexapose::nalgebra::{Matrix3, Vector3};
 /// let mass = MassProperties::<f64>::paper_default();
 /// let ground = Plane::horizontal(-0.1);
 /// let p = pressure_centre(&ground, &mass, &BodyMotion::at_rest(Matrix3::identity()), 9.81)?;
@@ -325,9 +326,10 @@ pub fn pressure_centre<T: Real>(
 ///
 /// # Example
 /// ```
-/// use approx::assert_relative_eq;
-/// use hexapose::{support_margin, Plane};
-/// use nalgebra::Vector3;
+/// use hexapose::approx::assert_relative_eq;
+/// use hexapose::Plane;
+/// use hexapose::stability::support_margin;
+/// use hexapose::nalgebra::Vector3;
 /// let feet = [Vector3::new(-1.0, -1.0, 0.0), Vector3::new(1.0, -1.0, 0.0), Vector3::new(0.0, 1.0, 0.0)];
 /// let m = support_margin(&Plane::horizontal(0.0), &feet, &[true; 3], &Vector3::new(0.0, -0.5, 0.0))?;
 /// assert_relative_eq!(m, 0.5, epsilon = 1e-12);
@@ -368,8 +370,9 @@ impl<T: Real, const N: usize> SupportPolygon<T, N> {
     ///
     /// # Example
     /// ```
-    /// use hexapose::{Plane, SupportPolygon};
-    /// use nalgebra::Vector3;
+    /// use hexapose::Plane;
+    /// use hexapose::stability::SupportPolygon;
+    /// use hexapose::nalgebra::Vector3;
     /// let feet = [Vector3::new(-1.0, -1.0, 0.0), Vector3::new(1.0, -1.0, 0.0), Vector3::new(0.0, 1.0, 0.0)];
     /// let poly = SupportPolygon::new(&Plane::horizontal(0.0), &feet, &[true; 3])?;
     /// assert_eq!(poly.vertices().len(), 3);

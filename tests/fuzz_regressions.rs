@@ -1,11 +1,10 @@
 //! Regression tests for what `cargo fuzz` found (issue 8, `fuzz/run.sh`). Each case is the
 //! crashing input's values, decoded; the comment says what went wrong before the fix.
 
-use hexapose::planner::Method;
 use hexapose::{
-    paper_prototype, Attitude, AttitudeTrajectory, DriverFault, Error, JerkLimited, JerkLimits,
-    Joint, Leg, LimitKind, Linear, PaperSCurve, PeriodChoice, PlanRequest, PlannerConfig,
-    PosturePlanner, Profile, Quintic, Scaled, Septic,
+    paper_prototype, AnyProfile, Attitude, AttitudeTrajectory, DriverFault, Error, JerkLimited,
+    JerkLimits, Joint, Leg, LimitKind, Linear, PaperSCurve, PeriodChoice, PlanRequest,
+    PlannerConfig, PosturePlanner, Profile, Quintic, Scaled, Septic,
 };
 use nalgebra::Vector3;
 
@@ -149,11 +148,7 @@ fn planner_refuses_a_period_whose_time_scaling_overflows() {
         to: Attitude::zero(),
     };
     let config = PlannerConfig {
-        method: Method::JerkLimited {
-            max_velocity: 4.9921494,
-            max_acceleration: 20.0,
-            max_jerk: 50.226067,
-        },
+        profile: AnyProfile::jerk_limited(4.9921494, 20.0, 50.226067).expect("valid limits"),
         period: PeriodChoice::Fixed(1.0126513e-32),
         ..PlannerConfig::new(paper_prototype::<f32>())
     };
@@ -185,13 +180,14 @@ fn planner_report_has_no_nan_accelerations() {
         from: Attitude::zero(),
         to: Attitude::zero(),
     };
-    let config = PlannerConfig {
-        method: Method::Linear {
-            period: 3.8501545e-34,
-        },
-        ..PlannerConfig::new(paper_prototype::<f32>())
-    };
-    match PosturePlanner::new(config).plan(&req) {
+    let planned = AnyProfile::linear(3.8501545e-34f32).and_then(|profile| {
+        let config = PlannerConfig {
+            profile,
+            ..PlannerConfig::new(paper_prototype::<f32>())
+        };
+        PosturePlanner::new(config).plan(&req)
+    });
+    match planned {
         Ok(plan) => {
             for row in plan.report().peak_accelerations {
                 assert!(row.iter().all(|a| !a.is_nan()), "{row:?}");
@@ -200,7 +196,7 @@ fn planner_report_has_no_nan_accelerations() {
         Err(e) => assert!(!e.to_string().is_empty()),
     }
     let config = PlannerConfig {
-        method: Method::Linear { period: 2.0 },
+        profile: AnyProfile::linear(2.0).expect("valid period"),
         period: PeriodChoice::Shortest,
         ..PlannerConfig::default()
     };

@@ -2,10 +2,8 @@
 //! feet of legs 2, 3 and 6, which is about 10° from horizontal.
 
 use approx::assert_relative_eq;
-use hexapose::{
-    paper_prototype, pressure_centre, support_margin, Attitude, BodyMotion, BodyPose,
-    MassProperties, PlanRequest, Plane, Stance,
-};
+use hexapose::stability::{pressure_centre, support_margin, BodyMotion};
+use hexapose::{paper_prototype, Attitude, BodyPose, MassProperties, PlanRequest, Plane, Stance};
 use nalgebra::Vector3;
 
 fn stance() -> Stance<f64, 6> {

@@ -1,9 +1,10 @@
 //! The paper's Section 5 case through the whole planner (MODEL §6-§9), as a regression test.
 
 use approx::assert_relative_eq;
+use hexapose::robot::PAPER_TABLE2_RATE_LIMITS_DEG_S;
 use hexapose::{
     Attitude, Error, Ground, HexapodPlanner, Joint, LegRole, LimitKind, PeriodChoice, PlanRequest,
-    Plane, PlannerConfig, PosturePlanner, PAPER_TABLE2_RATE_LIMITS_DEG_S,
+    Plane, PlannerConfig, PosturePlanner,
 };
 use nalgebra::Vector3;
 

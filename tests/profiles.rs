@@ -2,10 +2,10 @@
 //! the baselines, error handling, and the jerk-limited profile against `rsruckig`.
 
 use approx::assert_relative_eq;
+use hexapose::profile::{shortest_period, PeakAtReference, ProfileSample};
 use hexapose::{
-    shortest_period, AnyProfile, Attitude, AttitudeTrajectory, Error, JerkLimited, JerkLimits,
-    Linear, PaperSCurve, PeakAtReference, Profile, ProfileSample, Quintic, Real, Septic,
-    Trapezoidal,
+    AnyProfile, Attitude, AttitudeTrajectory, Error, JerkLimited, JerkLimits, Linear, PaperSCurve,
+    Profile, Quintic, Real, Septic, Trapezoidal,
 };
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;

@@ -149,7 +149,7 @@ fn shape_errors_come_from_the_parser() {
 #[cfg(all(feature = "json", feature = "toml"))]
 mod loaders {
     use super::*;
-    use hexapose::LoadError;
+    use hexapose::robot::LoadError;
 
     fn repo(path: &str) -> std::path::PathBuf {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path)

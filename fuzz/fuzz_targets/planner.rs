@@ -5,10 +5,9 @@
 //! that one run stays around a millisecond.
 #![no_main]
 
-use hexapose::planner::Method;
 use hexapose::{
-    corner_hexapod, paper_prototype, Attitude, Ground, MassProperties, PeriodChoice, PlanRequest,
-    Plane, PlannerConfig, PosturePlanner, Profile, Robot, SwingShape,
+    corner_hexapod, paper_prototype, AnyProfile, Attitude, Ground, MassProperties, PeriodChoice, PlanRequest,
+    Plane, PlannerConfig, PosturePlanner, PaperSCurve, Profile, Robot, SwingShape, Trapezoidal,
 };
 use hexapose_fuzz::{finite, finite3, note, oracle, printable, within_limits, Float, Input};
 use libfuzzer_sys::fuzz_target;
@@ -31,39 +30,27 @@ fn attitude<T: Float>(u: &mut Input<'_>, deg: f64) -> Attitude<T> {
     Attitude::new(u.value(-r, r), u.value(-r, r), u.value(-r, r))
 }
 
-fn method<T: Float>(u: &mut Input<'_>) -> Method<T> {
-    match u.byte() % 7 {
-        0 => Method::PaperSCurve {
-            jerk: u.value(0.5, 50.0),
-            jerk_time: u.value(0.01, 0.6),
-        },
-        1 => Method::JerkLimited {
-            max_velocity: u.value(0.1, 5.0),
-            max_acceleration: u.value(0.1, 20.0),
-            max_jerk: u.value(0.1, 100.0),
-        },
-        2 => Method::Trapezoidal {
-            period: u.value(0.1, 5.0),
-            acceleration_fraction: u.value(0.0, 0.6),
-        },
-        3 => Method::Linear {
-            period: u.value(0.1, 5.0),
-        },
-        4 => Method::Quintic {
-            period: u.value(0.1, 5.0),
-        },
-        5 => Method::Septic {
-            period: u.value(0.1, 5.0),
-        },
-        _ => Method::paper(),
-    }
+/// A profile from the input; `Err` for parameters its constructor refuses (the profiles
+/// target checks those refusals).
+fn profile<T: Float>(u: &mut Input<'_>) -> Result<AnyProfile<T>, hexapose::Error> {
+    Ok(match u.byte() % 7 {
+        0 => PaperSCurve::new(u.value(0.5, 50.0), u.value(0.01, 0.6))?.into(),
+        1 => AnyProfile::jerk_limited(u.value(0.1, 5.0), u.value(0.1, 20.0), u.value(0.1, 100.0))?,
+        2 => Trapezoidal::new(u.value(0.1, 5.0), u.value(0.0, 0.6))?.into(),
+        3 => AnyProfile::linear(u.value(0.1, 5.0))?,
+        4 => AnyProfile::quintic(u.value(0.1, 5.0))?,
+        5 => AnyProfile::septic(u.value(0.1, 5.0))?,
+        _ => AnyProfile::paper(),
+    })
 }
 
 fn config<T: Float>(u: &mut Input<'_>, robot: Robot<T, 6>) -> PlannerConfig<T, 6> {
     let mut c = PlannerConfig::new(robot);
     let flags = u.byte();
     if flags & 1 != 0 {
-        c.method = method(u);
+        if let Ok(p) = profile(u) {
+            c.profile = p;
+        }
     }
     if flags & 2 != 0 {
         c.period = match u.byte() % 3 {

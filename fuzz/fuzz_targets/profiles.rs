@@ -4,10 +4,8 @@
 //! and the validating deserialisation of `AnyProfile`.
 #![no_main]
 
-use hexapose::{
-    shortest_period, AnyProfile, Attitude, AttitudeTrajectory, Error, JerkLimited, JerkLimits,
-    Linear, PaperSCurve, PeakAtReference, Profile, Quintic, Septic, Trapezoidal,
-};
+use hexapose::{AnyProfile, Attitude, AttitudeTrajectory, Error, JerkLimited, JerkLimits, Linear, PaperSCurve, Profile, Quintic, Septic, Trapezoidal};
+use hexapose::profile::{shortest_period, PeakAtReference};
 use hexapose_fuzz::{finite, note, oracle, printable, Float, Input};
 use libfuzzer_sys::fuzz_target;
 

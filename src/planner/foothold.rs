@@ -52,10 +52,10 @@ impl<T: Real> Swing<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::planner::foothold::Swing;
     /// use hexapose::SwingShape;
-    /// use nalgebra::Vector3;
+    /// use hexapose::nalgebra::Vector3;
     /// let s = Swing { from: Vector3::zeros(), to: Vector3::x(), up: Vector3::z(), height: 0.03, shape: SwingShape::Quintic };
     /// let (p, v, a) = s.at(0.5);
     /// assert_relative_eq!(p, Vector3::new(0.5, 0.0, 0.03), epsilon = 1e-15);

@@ -20,14 +20,14 @@ use crate::robot::{paper_prototype, Robot};
 use crate::scalar::{all_finite, c, is_finite, Real};
 use crate::stability::{MassProperties, Plane};
 
+mod build;
 mod extrema;
 pub mod foothold;
-mod method;
 mod plan;
 pub mod roles;
 pub mod timing;
+mod validate;
 
-pub use method::Method;
 pub use plan::{FootState, PlanSample, PosturePlan, Samples, ValidationReport, LIMIT_SLACK};
 
 /// What a grounded or airborne leg does during the adjustment.
@@ -99,8 +99,9 @@ pub enum SwingShape {
 pub struct PlannerConfig<T: Real, const N: usize> {
     /// The robot: the single source of geometry and limits.
     pub robot: Robot<T, N>,
-    /// The attitude time law.
-    pub method: Method<T>,
+    /// The profile that shapes s(t), at its own (natural) duration; [`PlannerConfig::period`]
+    /// then keeps that duration or rescales the shape. Default [`AnyProfile::paper`].
+    pub profile: AnyProfile<T>,
     /// How the period is chosen.
     pub period: PeriodChoice<T>,
     /// The smallest stability margin allowed at any instant (m). Default 0.01 m.
@@ -136,7 +137,7 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
     pub fn new(robot: Robot<T, N>) -> Self {
         PlannerConfig {
             robot,
-            method: Method::paper(),
+            profile: AnyProfile::paper(),
             period: PeriodChoice::Natural,
             stability_threshold: c(0.01),
             mass: MassProperties::paper_default(),
@@ -286,7 +287,7 @@ impl<T: Real, const N: usize> PosturePlanner<T, N> {
     /// let planner = PosturePlanner::new(PlannerConfig::default());
     /// let plan = planner.plan(&PlanRequest::<f64, 6>::paper_section5())?;
     /// assert_eq!(plan.roles()[0], LegRole::Follower);
-    /// approx::assert_relative_eq!(plan.period(), 1.98889, epsilon = 1e-5);
+    /// hexapose::approx::assert_relative_eq!(plan.period(), 1.98889, epsilon = 1e-5);
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(config: PlannerConfig<T, N>) -> Self {
@@ -298,7 +299,7 @@ impl<T: Real, const N: usize> PosturePlanner<T, N> {
         &self.config
     }
 
-    /// Plans with the configured [`Method`].
+    /// Plans with the configured [`PlannerConfig::profile`].
     ///
     /// # Errors
     /// Invalid configuration or input ([`Error::InvalidParameter`], [`Error::NonFinite`]), and
@@ -307,8 +308,7 @@ impl<T: Real, const N: usize> PosturePlanner<T, N> {
         &self,
         request: &PlanRequest<T, N>,
     ) -> Result<PosturePlan<T, N, AnyProfile<T>>, Error> {
-        let profile = self.config.method.profile()?;
-        self.plan_with_profile(request, profile)
+        self.plan_with_profile(request, self.config.profile)
     }
 
     /// Plans with any profile: `profile` gives the shape of `s(t)`, and its own duration is the
@@ -337,7 +337,7 @@ impl<T: Real, const N: usize> PosturePlanner<T, N> {
                 value: f64_of(natural),
             });
         }
-        plan::build(&self.config, request, profile)
+        build::build(&self.config, request, profile)
     }
 }
 

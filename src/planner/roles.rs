@@ -13,11 +13,11 @@
 
 use nalgebra::Vector3;
 
-use crate::attitude::Attitude;
 use crate::error::Error;
 use crate::mapping::{BodyPose, BodyRates, LegMotion, Stance};
 use crate::planner::extrema::Troughs;
 use crate::planner::LegRole;
+use crate::profile::AttitudePath;
 use crate::robot::Robot;
 use crate::scalar::{c, Real};
 
@@ -37,22 +37,17 @@ pub struct LegJudgement<T> {
     pub reason: Option<Error>,
 }
 
-/// The attitude at path parameter `s`.
-pub(crate) fn attitude_at<T: Real>(from: &Attitude<T>, to: &Attitude<T>, s: T) -> Attitude<T> {
-    *from + (*to - *from) * s
-}
-
 /// Judges every leg (Algorithm 1 along the whole path). Legs not in `stance.grounded` are
 /// [`LegRole::Air`].
 ///
 /// # Example
 /// ```
-/// use hexapose::{paper_prototype, Attitude, BodyPose, LegRole, PlanRequest, Stance};
+/// use hexapose::{paper_prototype, AttitudePath, BodyPose, LegRole, PlanRequest, Stance};
 /// use hexapose::planner::roles::judge;
 /// let robot = paper_prototype::<f64>();
 /// let req = PlanRequest::<f64, 6>::paper_section5();
 /// let stance = Stance::measure(&robot, &req.joints, req.grounded, &BodyPose::from_attitude(req.from))?;
-/// let j = judge(&robot, &stance, &req.from, &req.to, 256);
+/// let j = judge(&robot, &stance, &AttitudePath::new(req.from, req.to)?, 256);
 /// let roles = j.map(|l| l.role);
 /// assert_eq!(roles, [LegRole::Follower, LegRole::Support, LegRole::Support,
 ///                    LegRole::Air, LegRole::Air, LegRole::Support]);
@@ -61,8 +56,7 @@ pub(crate) fn attitude_at<T: Real>(from: &Attitude<T>, to: &Attitude<T>, s: T) -
 pub fn judge<T: Real, const N: usize>(
     robot: &Robot<T, N>,
     stance: &Stance<T, N>,
-    from: &Attitude<T>,
-    to: &Attitude<T>,
+    path: &AttitudePath<T>,
     samples: usize,
 ) -> [LegJudgement<T>; N] {
     let mut out = [LegJudgement {
@@ -80,28 +74,26 @@ pub fn judge<T: Real, const N: usize>(
             robot,
             i,
             foot: &stance.feet[i],
-            from,
-            to,
+            path,
         };
         *o = judge_leg(&leg, samples);
     }
     out
 }
 
-/// One grounded leg with its foot held, along the path from `from` to `to`.
+/// One grounded leg with its foot held, along the path.
 struct HeldLeg<'a, T: Real, const N: usize> {
     robot: &'a Robot<T, N>,
     i: usize,
     foot: &'a Vector3<T>,
-    from: &'a Attitude<T>,
-    to: &'a Attitude<T>,
+    path: &'a AttitudePath<T>,
 }
 
 impl<T: Real, const N: usize> HeldLeg<'_, T, N> {
     /// The leg's joints and rates (for ṡ = 1) at `s`.
     fn motion_at(&self, s: T) -> Result<LegMotion<T>, Error> {
-        let pose = BodyPose::from_attitude(attitude_at(self.from, self.to, s));
-        let rates = BodyRates::from_attitude_rates(*self.to - *self.from);
+        let pose = BodyPose::from_attitude(self.path.at(s));
+        let rates = BodyRates::from_attitude_rates(self.path.delta());
         // The rates matter only through the Jacobian: a singular one makes the leg unusable
         // for support.
         self.robot.leg_motion_at(self.i, self.foot, &pose, &rates)

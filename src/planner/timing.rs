@@ -31,7 +31,8 @@ pub struct Bottleneck<T> {
     pub acceleration: bool,
 }
 
-/// The shortest period for per-joint peaks in normalised time and their limits.
+/// The joint that sets the shortest period, for per-joint peaks in normalised time and their
+/// limits (the period itself is [`Bottleneck::period`]).
 ///
 /// `rate_peaks[i][j]` is `max_τ |dq_ij/dτ|` (rad), `acc_peaks[i][j]` is `max_τ |d²q_ij/dτ²|`
 /// (rad); `rate_limits[i][j]` (rad/s) and `acc_limits[i][j]` (rad/s², `None` for no limit). Legs
@@ -40,13 +41,13 @@ pub struct Bottleneck<T> {
 ///
 /// # Example
 /// ```
-/// use hexapose::planner::timing::shortest_period;
+/// use hexapose::planner::timing::bottleneck;
 /// // One leg whose hip moves 2 rad per unit of normalised time at its peak, limit 1 rad/s.
-/// let b = shortest_period(&[[0.5, 2.0, 1.0]], &[[0.0; 3]], &[[1.0; 3]], &[[None; 3]], &[true]).unwrap();
+/// let b = bottleneck(&[[0.5, 2.0, 1.0]], &[[0.0; 3]], &[[1.0; 3]], &[[None; 3]], &[true]).unwrap();
 /// assert_eq!(b.period, 2.0);
 /// assert_eq!(b.joint, hexapose::Joint::Femur);
 /// ```
-pub fn shortest_period<T: Real, const N: usize>(
+pub fn bottleneck<T: Real, const N: usize>(
     rate_peaks: &[[T; 3]; N],
     acc_peaks: &[[T; 3]; N],
     rate_limits: &[[T; 3]; N],

@@ -3,18 +3,22 @@
 use crate::error::Error;
 use crate::scalar::Real;
 
+use crate::scalar::c;
+
 use super::{
-    JerkLimited, Knots, Linear, PaperSCurve, Profile, ProfileSample, Quintic, Scaled, Septic,
+    JerkLimited, JerkLimits, Knots, Linear, PaperSCurve, Profile, ProfileSample, Quintic, Septic,
     Trapezoidal,
 };
 
-/// Any of the crate's profiles, plain or stretched by [`Scaled`]; it implements [`Profile`] by
-/// dispatch.
+/// Any of the crate's six profiles; it implements [`Profile`] by dispatch. It is the profile
+/// choice of a [`PlannerConfig`](crate::PlannerConfig).
 ///
-/// Build it with `From` (`AnyProfile::from(PaperSCurve::new(8.0, 0.3)?)`) or `.into()`, and
-/// restretch it with [`AnyProfile::scaled_to`], which never nests scalings. With the `serde`
-/// feature it serialises as an externally tagged enum of each profile's parameters, and
-/// deserialising validates them through the profile's constructor.
+/// Build it with the named constructors ([`AnyProfile::paper`], [`AnyProfile::jerk_limited`],
+/// [`AnyProfile::trapezoidal`], ...), with `From` (`AnyProfile::from(PaperSCurve::new(8.0,
+/// 0.3)?)`) or `.into()`. Stretch it to another period with [`Profile::scaled_to`], which gives
+/// a [`Scaled`](crate::Scaled)`<T, AnyProfile<T>>`. With the `serde` feature it serialises as an
+/// externally tagged enum of each profile's parameters, and deserialising validates them through
+/// the profile's constructor.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",
@@ -41,18 +45,6 @@ pub enum AnyProfile<T> {
     Quintic(Quintic<T>),
     /// The septic 35τ⁴ − 84τ⁵ + 70τ⁶ − 20τ⁷.
     Septic(Septic<T>),
-    /// A paper S-curve stretched to another period.
-    ScaledPaperSCurve(Scaled<T, PaperSCurve<T>>),
-    /// A jerk-limited profile stretched to another period.
-    ScaledJerkLimited(Scaled<T, JerkLimited<T>>),
-    /// A trapezoidal profile stretched to another period.
-    ScaledTrapezoidal(Scaled<T, Trapezoidal<T>>),
-    /// A linear profile stretched to another period.
-    ScaledLinear(Scaled<T, Linear<T>>),
-    /// A quintic stretched to another period.
-    ScaledQuintic(Scaled<T, Quintic<T>>),
-    /// A septic stretched to another period.
-    ScaledSeptic(Scaled<T, Septic<T>>),
 }
 
 /// Evaluates `$e` with `$p` bound to the profile inside whichever variant `$self` is.
@@ -65,87 +57,116 @@ macro_rules! dispatch {
             AnyProfile::Linear($p) => $e,
             AnyProfile::Quintic($p) => $e,
             AnyProfile::Septic($p) => $e,
-            AnyProfile::ScaledPaperSCurve($p) => $e,
-            AnyProfile::ScaledJerkLimited($p) => $e,
-            AnyProfile::ScaledTrapezoidal($p) => $e,
-            AnyProfile::ScaledLinear($p) => $e,
-            AnyProfile::ScaledQuintic($p) => $e,
-            AnyProfile::ScaledSeptic($p) => $e,
         }
     };
 }
 
 macro_rules! from_impls {
-    ($($plain:ident, $scaled:ident);* $(;)?) => {
+    ($($plain:ident),* $(,)?) => {
         $(
             impl<T: Real> From<$plain<T>> for AnyProfile<T> {
                 fn from(p: $plain<T>) -> Self {
                     AnyProfile::$plain(p)
                 }
             }
-            impl<T: Real> From<Scaled<T, $plain<T>>> for AnyProfile<T> {
-                fn from(p: Scaled<T, $plain<T>>) -> Self {
-                    AnyProfile::$scaled(p)
-                }
-            }
         )*
     };
 }
 
-from_impls! {
-    PaperSCurve, ScaledPaperSCurve;
-    JerkLimited, ScaledJerkLimited;
-    Trapezoidal, ScaledTrapezoidal;
-    Linear, ScaledLinear;
-    Quintic, ScaledQuintic;
-    Septic, ScaledSeptic;
-}
+from_impls!(
+    PaperSCurve,
+    JerkLimited,
+    Trapezoidal,
+    Linear,
+    Quintic,
+    Septic
+);
 
 impl<T: Real> AnyProfile<T> {
-    /// The same shape stretched to `period` (s). A plain profile becomes its `Scaled*`
-    /// variant; a scaled one is rescaled from its unscaled inner profile (no nesting).
-    ///
-    /// # Errors
-    /// As [`Scaled::new`].
+    /// The paper's Section 5 S-curve: A = 8 s⁻³, T_a = 0.3 s (T = 1.98889 s); see
+    /// [`PaperSCurve::paper`].
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use hexapose::{AnyProfile, PaperSCurve, Profile};
-    /// let p: AnyProfile<f64> = PaperSCurve::new(8.0, 0.3)?.into();
-    /// let slow = p.scaled_to(4.0)?.scaled_to(6.0)?;
-    /// assert!(matches!(slow, AnyProfile::ScaledPaperSCurve(_)));
-    /// assert_relative_eq!(slow.duration(), 6.0);
-    /// assert_relative_eq!(slow.peak_velocity(), p.peak_velocity() * p.duration() / 6.0, epsilon = 1e-12);
+    /// use hexapose::{AnyProfile, Profile};
+    /// let p = AnyProfile::<f64>::paper();
+    /// hexapose::approx::assert_relative_eq!(p.duration(), 1.988888888888889, epsilon = 1e-12);
+    /// assert_eq!(p.name(), "smooth");
     /// # Ok::<(), hexapose::Error>(())
     /// ```
-    pub fn scaled_to(self, period: T) -> Result<Self, Error> {
-        Ok(match self {
-            AnyProfile::PaperSCurve(p) => Scaled::new(p, period)?.into(),
-            AnyProfile::JerkLimited(p) => Scaled::new(p, period)?.into(),
-            AnyProfile::Trapezoidal(p) => Scaled::new(p, period)?.into(),
-            AnyProfile::Linear(p) => Scaled::new(p, period)?.into(),
-            AnyProfile::Quintic(p) => Scaled::new(p, period)?.into(),
-            AnyProfile::Septic(p) => Scaled::new(p, period)?.into(),
-            AnyProfile::ScaledPaperSCurve(p) => p.with_period(period)?.into(),
-            AnyProfile::ScaledJerkLimited(p) => p.with_period(period)?.into(),
-            AnyProfile::ScaledTrapezoidal(p) => p.with_period(period)?.into(),
-            AnyProfile::ScaledLinear(p) => p.with_period(period)?.into(),
-            AnyProfile::ScaledQuintic(p) => p.with_period(period)?.into(),
-            AnyProfile::ScaledSeptic(p) => p.with_period(period)?.into(),
-        })
+    pub fn paper() -> Self {
+        AnyProfile::PaperSCurve(PaperSCurve::paper())
+    }
+
+    /// The time-optimal seven-segment profile of unit displacement whose limits on s are
+    /// ṡ ≤ `max_velocity` (1/s), s̈ ≤ `max_acceleration` (1/s²), s⃛ ≤ `max_jerk` (1/s³).
+    ///
+    /// # Errors
+    /// As [`JerkLimits::new`] and [`JerkLimited::new`].
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{AnyProfile, Profile};
+    /// let p = AnyProfile::<f64>::jerk_limited(1.0, 4.0, 20.0)?;
+    /// assert!((p.duration() - 1.45).abs() < 0.01);
+    /// assert!(AnyProfile::<f64>::jerk_limited(1.0, -4.0, 20.0).is_err());
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn jerk_limited(max_velocity: T, max_acceleration: T, max_jerk: T) -> Result<Self, Error> {
+        let limits = JerkLimits::new(max_velocity, max_acceleration, max_jerk)?;
+        Ok(JerkLimited::new(T::one(), limits)?.into())
+    }
+
+    /// The trapezoidal-velocity baseline of `period` (s) with a quarter of the period
+    /// accelerating at each end ([`Trapezoidal::new`] takes any fraction).
+    ///
+    /// # Errors
+    /// As [`Trapezoidal::new`].
+    pub fn trapezoidal(period: T) -> Result<Self, Error> {
+        Ok(Trapezoidal::new(period, c(0.25))?.into())
+    }
+
+    /// The linear baseline of `period` (s): constant ṡ = 1/T, a velocity step at each end.
+    ///
+    /// # Errors
+    /// As [`Linear::new`].
+    pub fn linear(period: T) -> Result<Self, Error> {
+        Ok(Linear::new(period)?.into())
+    }
+
+    /// The minimum-jerk quintic of `period` (s).
+    ///
+    /// # Errors
+    /// As [`Quintic::new`].
+    pub fn quintic(period: T) -> Result<Self, Error> {
+        Ok(Quintic::new(period)?.into())
+    }
+
+    /// The septic of `period` (s), with zero jerk at both ends too.
+    ///
+    /// # Errors
+    /// As [`Septic::new`].
+    pub fn septic(period: T) -> Result<Self, Error> {
+        Ok(Septic::new(period)?.into())
+    }
+
+    /// A short name: `smooth` (the paper's S-curve, the paper's own word), `jerk-limited`,
+    /// `trapezoidal`, `linear`, `quintic` or `septic`.
+    pub const fn name(&self) -> &'static str {
+        match self {
+            AnyProfile::PaperSCurve(_) => "smooth",
+            AnyProfile::JerkLimited(_) => "jerk-limited",
+            AnyProfile::Trapezoidal(_) => "trapezoidal",
+            AnyProfile::Linear(_) => "linear",
+            AnyProfile::Quintic(_) => "quintic",
+            AnyProfile::Septic(_) => "septic",
+        }
     }
 
     /// `true` when s' and s'' are continuous and zero at both ends (Eq. 10): every profile but
     /// the two baselines.
     pub fn satisfies_eq10(&self) -> bool {
-        !matches!(
-            self,
-            AnyProfile::Trapezoidal(_)
-                | AnyProfile::Linear(_)
-                | AnyProfile::ScaledTrapezoidal(_)
-                | AnyProfile::ScaledLinear(_)
-        )
+        !matches!(self, AnyProfile::Trapezoidal(_) | AnyProfile::Linear(_))
     }
 }
 
@@ -194,6 +215,46 @@ mod tests {
     }
 
     #[test]
+    fn named_constructors_build_their_variant() {
+        assert_eq!(
+            AnyProfile::<f64>::paper(),
+            PaperSCurve::new(8.0, 0.3).unwrap().into()
+        );
+        let names = [
+            AnyProfile::<f64>::paper().name(),
+            AnyProfile::<f64>::jerk_limited(1.0, 4.0, 20.0)
+                .unwrap()
+                .name(),
+            AnyProfile::<f64>::trapezoidal(2.0).unwrap().name(),
+            AnyProfile::<f64>::linear(2.0).unwrap().name(),
+            AnyProfile::<f64>::quintic(2.0).unwrap().name(),
+            AnyProfile::<f64>::septic(2.0).unwrap().name(),
+        ];
+        let expected = [
+            "smooth",
+            "jerk-limited",
+            "trapezoidal",
+            "linear",
+            "quintic",
+            "septic",
+        ];
+        assert_eq!(names, expected);
+        assert_eq!(all().map(|p| p.name()), expected);
+        assert_eq!(
+            all().map(|p| p.satisfies_eq10()),
+            [true, true, false, false, true, true]
+        );
+        assert_eq!(
+            AnyProfile::<f64>::trapezoidal(2.0).unwrap(),
+            Trapezoidal::new(2.0, 0.25).unwrap().into()
+        );
+        assert!(AnyProfile::<f64>::linear(-1.0).is_err());
+        assert!(AnyProfile::<f64>::quintic(f64::NAN).is_err());
+        assert!(AnyProfile::<f64>::septic(0.0).is_err());
+        assert!(AnyProfile::<f64>::trapezoidal(0.0).is_err());
+    }
+
+    #[test]
     fn dispatch_matches_the_inner_profile() {
         let p = PaperSCurve::new(8.0, 0.3).unwrap();
         let a = AnyProfile::from(p);
@@ -204,7 +265,7 @@ mod tests {
             let s = a.scaled_to(3.0).unwrap();
             assert_eq!(s.duration(), 3.0);
             assert_eq!(s.sample(3.0).position, 1.0);
-            assert_eq!(s.satisfies_eq10(), a.satisfies_eq10());
+            assert_eq!(s.inner(), &a);
             let k = a.duration() / 3.0;
             let (x, y) = (a.sample(a.duration() * 0.3), s.sample(0.9));
             assert!((x.velocity * k - y.velocity).abs() < 1e-12);
@@ -215,12 +276,14 @@ mod tests {
     #[test]
     fn serde_round_trips_and_validates() {
         for a in all() {
+            let json = serde_json::to_string(&a).unwrap();
+            let back: AnyProfile<f64> = serde_json::from_str(&json).unwrap();
+            assert_eq!(back, a, "{json}");
             let s = a.scaled_to(2.5).unwrap();
-            for p in [a, s] {
-                let json = serde_json::to_string(&p).unwrap();
-                let back: AnyProfile<f64> = serde_json::from_str(&json).unwrap();
-                assert_eq!(back, p, "{json}");
-            }
+            let json = serde_json::to_string(&s).unwrap();
+            let back: crate::profile::Scaled<f64, AnyProfile<f64>> =
+                serde_json::from_str(&json).unwrap();
+            assert_eq!(back, s, "{json}");
         }
         let json = r#"{"paper_s_curve":{"jerk":8.0,"jerk_time":0.3}}"#;
         let p: AnyProfile<f64> = serde_json::from_str(json).unwrap();
@@ -231,7 +294,6 @@ mod tests {
             r#"{"quintic":{"period":-1.0}}"#,
             r#"{"trapezoidal":{"period":1.0,"acceleration_fraction":0.7}}"#,
             r#"{"jerk_limited":{"displacement":0.0,"limits":{"velocity":1.0,"acceleration":1.0,"jerk":1.0}}}"#,
-            r#"{"scaled_linear":{"profile":{"period":1.0},"period":0.0}}"#,
         ] {
             assert!(
                 serde_json::from_str::<AnyProfile<f64>>(bad).is_err(),

@@ -75,7 +75,7 @@ impl<T: Real> Trapezoidal<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{Profile, Trapezoidal};
     /// let p = Trapezoidal::new(2.0_f64, 0.25)?;
     /// // v = 1/((1 − f)·T) and a = 1/(f·(1 − f)·T²).
@@ -227,7 +227,7 @@ impl<T: Real> Linear<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{Linear, Profile};
     /// let p = Linear::new(2.0_f64)?;
     /// assert_relative_eq!(p.sample(0.5).position, 0.25);

@@ -31,7 +31,7 @@ impl<T: Real> JerkLimits<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// let lim = hexapose::JerkLimits::new(1.0, 2.0, 10.0)?;
     /// // 3 units at these limits take 3/1 + 1/2 + 2/10 = 3.7 s at best.
     /// assert_relative_eq!(lim.min_duration(3.0)?, 3.7, epsilon = 1e-12);
@@ -163,7 +163,7 @@ impl<T: Real> JerkLimited<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{JerkLimited, JerkLimits, Profile};
     /// let p = JerkLimited::new(-3.0, JerkLimits::new(1.0, 2.0, 10.0)?)?;
     /// // Both limits reached: T = d/v + v/a + a/j.
@@ -217,7 +217,7 @@ impl<T: Real> JerkLimited<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{JerkLimited, JerkLimits, Profile};
     /// let lim = JerkLimits::new(1.0, 2.0, 10.0)?;
     /// let d = [3.0, -1.5, 0.0];

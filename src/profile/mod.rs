@@ -20,14 +20,14 @@ mod trajectory;
 
 pub use any::AnyProfile;
 pub use baselines::{Linear, Trapezoidal};
-pub(crate) use common::{representable, rest};
+pub(crate) use common::rest;
 pub use jerk_limited::{JerkLimited, JerkLimits};
 pub use paper_scurve::PaperSCurve;
 pub use period::{shortest_period, PeakAtReference};
 pub use polynomial::{Quintic, Septic};
 pub use scaled::Scaled;
 pub use stop::JerkLimitedStop;
-pub use trajectory::{AttitudeSample, AttitudeTrajectory};
+pub use trajectory::{AttitudePath, AttitudeSample, AttitudeTrajectory};
 
 /// One sample of a normalised profile: position and its first three time derivatives.
 #[derive(Clone, Copy, Debug, PartialEq)]

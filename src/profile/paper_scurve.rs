@@ -80,7 +80,7 @@ impl<T: Real> PaperSCurve<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{PaperSCurve, Profile};
     /// // The paper's parameters: A = 8 s⁻³, T_a = 0.3 s.
     /// let s = PaperSCurve::new(8.0, 0.3)?;
@@ -116,6 +116,26 @@ impl<T: Real> PaperSCurve<T> {
         })
     }
 
+    /// The paper's Section 5 curve: A = 8 s⁻³ and T_a = 0.3 s, so T = 1.98889 s (Eq. 13).
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{PaperSCurve, Profile};
+    /// assert_eq!(PaperSCurve::<f64>::paper(), PaperSCurve::new(8.0, 0.3)?);
+    /// hexapose::approx::assert_relative_eq!(PaperSCurve::<f32>::paper().duration(), 1.988_889, epsilon = 1e-5);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn paper() -> Self {
+        let (a, t_a): (T, T) = (c(8.0), c(0.3));
+        // Valid by construction: 2·A·T_a³ = 0.432 ≤ 1, so no check of `new` can fail here.
+        let two_l = c::<T>(2.0) * a * t_a * t_a * t_a;
+        PaperSCurve {
+            jerk: a,
+            jerk_time: t_a,
+            period: c::<T>(4.0) * t_a + (T::one() - two_l) / (a * t_a * t_a),
+        }
+    }
+
     /// The S-curve of period `period` (s) whose jerk phases each last
     /// `T_a = jerk_fraction·period`, for time scaling: A = 1/(T_a²·(T − 2·T_a)), which is
     /// Eq. 13 solved for A.
@@ -130,7 +150,7 @@ impl<T: Real> PaperSCurve<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{PaperSCurve, Profile};
     /// let paper = PaperSCurve::new(8.0, 0.3)?;
     /// let same = PaperSCurve::from_period(paper.duration(), 0.3 / paper.duration())?;

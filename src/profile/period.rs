@@ -29,8 +29,8 @@ impl<T: Real> PeakAtReference<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
-    /// use hexapose::{shortest_period, PeakAtReference};
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::profile::{shortest_period, PeakAtReference};
     /// // At T0 = 2 s one joint peaks at 0.6 rad/s (limit 0.3), another at 0.2 rad/s
     /// // (limit 1) and 2 rad/s² (limit 0.5).
     /// let joints = [
@@ -92,8 +92,9 @@ fn magnitude<T: Real>(name: &'static str, x: T) -> Result<T, Error> {
 ///
 /// # Example
 /// ```
-/// use approx::assert_relative_eq;
-/// use hexapose::{shortest_period, PaperSCurve, PeakAtReference, Profile};
+/// use hexapose::approx::assert_relative_eq;
+/// use hexapose::{PaperSCurve, Profile};
+/// use hexapose::profile::{shortest_period, PeakAtReference};
 /// // A joint that moves 0.5 rad along the paper's S-curve (T0 = 1.98889 s) peaks at
 /// // 0.5·A·T_a² = 0.36 rad/s. With a 0.18 rad/s limit the move must take twice as long.
 /// let s = PaperSCurve::new(8.0, 0.3)?;

@@ -56,7 +56,7 @@ impl<T: Real> Quintic<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{Profile, Quintic};
     /// let p = Quintic::new(2.0)?;
     /// assert_relative_eq!(p.sample(1.0).position, 0.5);
@@ -156,7 +156,7 @@ impl<T: Real> Septic<T> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{Profile, Septic};
     /// let p = Septic::new(2.0)?;
     /// assert_relative_eq!(p.sample(1.0).position, 0.5);

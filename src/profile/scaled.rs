@@ -69,7 +69,7 @@ impl<T: Real, P: Profile<T>> Scaled<T, P> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{PaperSCurve, Profile, Scaled};
     /// let paper = PaperSCurve::new(8.0, 0.3)?;
     /// let slow = Scaled::new(paper, 2.0 * paper.duration())?;

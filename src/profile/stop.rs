@@ -20,7 +20,7 @@ use crate::scalar::{c, Real};
 ///
 /// # Example
 /// ```
-/// use approx::assert_relative_eq;
+/// use hexapose::approx::assert_relative_eq;
 /// use hexapose::profile::JerkLimitedStop;
 /// // Moving at 0.5 /s and still accelerating at 1 /s², stopped with jerk 8 /s³.
 /// let stop = JerkLimitedStop::new(0.5, 1.0, 8.0)?;

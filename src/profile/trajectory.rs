@@ -1,17 +1,20 @@
-//! The attitude trajectory E(t) = E_f + (E_a − E_f)·s(t) (Eq. 12, MODEL §6).
+//! The attitude path E(s) = E_f + (E_a − E_f)·s and the time law E(t) = E(s(t)) (Eq. 12).
 
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error};
 use crate::scalar::Real;
 
 use super::common::representable;
-use super::Profile;
+use super::{Profile, ProfileSample, Scaled};
 
-/// One sample of an [`AttitudeTrajectory`]: the attitude and its first three time derivatives
-/// (Euler rates, not an angular velocity; see [`Attitude::angular_velocity`]).
+/// One sample of an [`AttitudeTrajectory`]: the path parameter and the attitude, each with its
+/// first three time derivatives (Euler rates, not an angular velocity; see
+/// [`Attitude::angular_velocity`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AttitudeSample<T> {
+    /// The path parameter s(t) ∈ [0, 1] with ṡ, s̈ and s⃛: the profile's sample.
+    pub path: ProfileSample<T>,
     /// E(t) (rad).
     pub attitude: Attitude<T>,
     /// Ė(t), the Euler rates (rad/s).
@@ -22,18 +25,182 @@ pub struct AttitudeSample<T> {
     pub jerk: Attitude<T>,
 }
 
-/// A straight-line attitude change driven by a profile: E(t) = E_f + (E_a − E_f)·s(t)
-/// (Eq. 12, first line), Ė = (E_a − E_f)·s'(t), Ë = (E_a − E_f)·s''(t).
+/// The straight path from E_f to E_a in Euler space, as a function of the path parameter
+/// s ∈ [0, 1]: E(s) = E_f + (E_a − E_f)·s.
 ///
-/// `s` runs in real time (MODEL §6), so Eq. 12's 1/T and 1/T² factors are already inside s'
-/// and s''. All three axes share one s, so they start and finish together and the path is the
-/// straight segment from E_f to E_a in Euler space whatever the profile (MODEL §7).
+/// Every profile moves the body along this same path; a profile only decides s(t) (see the
+/// [model](crate::model#support-leg-judgement)). So reachability and joint limits are properties
+/// of s alone, and [`AttitudeTrajectory`] is this path joined with a profile.
+///
+/// # Example
+/// ```
+/// use hexapose::{Attitude, AttitudePath};
+/// let e_f = Attitude::from_degrees([0.0, 5.0, 0.0]);
+/// let e_a = Attitude::from_degrees([5.0, 18.0, 10.0]);
+/// let path = AttitudePath::new(e_f, e_a)?;
+/// assert_eq!(path.at(0.0), e_f);
+/// assert_eq!(path.at(1.0), e_a);
+/// hexapose::approx::assert_relative_eq!(path.at(0.5).to_degrees()[1], 11.5, epsilon = 1e-12);
+/// # Ok::<(), hexapose::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AttitudeTrajectory<T, P> {
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "PathParams<T>",
+        into = "PathParams<T>",
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
+pub struct AttitudePath<T> {
     start: Attitude<T>,
     target: Attitude<T>,
     delta: Attitude<T>,
+}
+
+/// The serialised form of an [`AttitudePath`]: its two ends, rebuilt through
+/// [`AttitudePath::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+struct PathParams<T> {
+    start: Attitude<T>,
+    target: Attitude<T>,
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real> From<AttitudePath<T>> for PathParams<T> {
+    fn from(p: AttitudePath<T>) -> Self {
+        PathParams {
+            start: p.start,
+            target: p.target,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real> TryFrom<PathParams<T>> for AttitudePath<T> {
+    type Error = Error;
+    fn try_from(p: PathParams<T>) -> Result<Self, Error> {
+        AttitudePath::new(p.start, p.target)
+    }
+}
+
+impl<T: Real> AttitudePath<T> {
+    /// The path from `start` (E_f) to `target` (E_a).
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] when either attitude, or their difference, has a NaN or infinite
+    /// component.
+    pub fn new(start: Attitude<T>, target: Attitude<T>) -> Result<Self, Error> {
+        let start = start.check_finite("start attitude")?;
+        let target = target.check_finite("target attitude")?;
+        let delta = (target - start).check_finite("attitude change")?;
+        Ok(AttitudePath {
+            start,
+            target,
+            delta,
+        })
+    }
+
+    /// E_f, the attitude at s = 0.
+    pub fn start(&self) -> Attitude<T> {
+        self.start
+    }
+
+    /// E_a, the attitude at s = 1.
+    pub fn target(&self) -> Attitude<T> {
+        self.target
+    }
+
+    /// E_a − E_f: dE/ds, the same everywhere on the path (rad).
+    pub fn delta(&self) -> Attitude<T> {
+        self.delta
+    }
+
+    /// E(s) = E_f + (E_a − E_f)·s; exactly E_a at s = 1.
+    pub fn at(&self, s: T) -> Attitude<T> {
+        if s == T::one() {
+            self.target
+        } else {
+            self.start + self.delta * s
+        }
+    }
+
+    /// The attitude and its time derivatives when the path parameter moves as `s` (Eq. 12):
+    /// E(s), Ė = ΔE·ṡ, Ë = ΔE·s̈, E⃛ = ΔE·s⃛.
+    pub fn sample(&self, s: ProfileSample<T>) -> AttitudeSample<T> {
+        AttitudeSample {
+            path: s,
+            attitude: self.at(s.position),
+            rate: self.delta * s.velocity,
+            acceleration: self.delta * s.acceleration,
+            jerk: self.delta * s.jerk,
+        }
+    }
+}
+
+/// A straight-line attitude change driven by a profile: E(t) = E_f + (E_a − E_f)·s(t)
+/// (Eq. 12, first line), Ė = (E_a − E_f)·s'(t), Ë = (E_a − E_f)·s''(t): an [`AttitudePath`]
+/// joined with a [`Profile`].
+///
+/// This is the crate's one time law: a [`PosturePlan`](crate::PosturePlan) owns one (its
+/// profile stretched to the plan's period by [`Scaled`]), and the controller and the simulator
+/// read it from the plan.
+///
+/// `s` runs in real time (see the [model](crate::model#profiles)), so Eq. 12's 1/T and 1/T²
+/// factors are already inside s' and s''. All three axes share one s, so they start and finish
+/// together and the path is the straight segment from E_f to E_a in Euler space whatever the
+/// profile.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "TrajectoryParams<T, P>",
+        into = "TrajectoryParams<T, P>",
+        bound(
+            serialize = "T: Real + serde::Serialize, P: Profile<T> + Clone + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>, P: Profile<T> + serde::Deserialize<'de>"
+        )
+    )
+)]
+pub struct AttitudeTrajectory<T, P> {
+    path: AttitudePath<T>,
     profile: P,
+}
+
+/// The serialised form of an [`AttitudeTrajectory`], rebuilt through its checks.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(bound(
+    serialize = "T: Real + serde::Serialize, P: serde::Serialize",
+    deserialize = "T: Real + serde::Deserialize<'de>, P: serde::Deserialize<'de>"
+))]
+struct TrajectoryParams<T, P> {
+    path: AttitudePath<T>,
+    profile: P,
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real, P: Profile<T>> From<AttitudeTrajectory<T, P>> for TrajectoryParams<T, P> {
+    fn from(t: AttitudeTrajectory<T, P>) -> Self {
+        TrajectoryParams {
+            path: t.path,
+            profile: t.profile,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real, P: Profile<T>> TryFrom<TrajectoryParams<T, P>> for AttitudeTrajectory<T, P> {
+    type Error = Error;
+    fn try_from(p: TrajectoryParams<T, P>) -> Result<Self, Error> {
+        AttitudeTrajectory::along(p.path, p.profile)
+    }
 }
 
 impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, P> {
@@ -45,7 +212,7 @@ impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, P> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::{Attitude, AttitudeTrajectory, PaperSCurve, Profile};
     /// // The paper's case: E_f = [0, 5, 0]° to E_a = [5, 18, 10]° with A = 8, T_a = 0.3.
     /// let e_f = Attitude::from_degrees([0.0, 5.0, 0.0]);
@@ -59,12 +226,19 @@ impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, P> {
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(start: Attitude<T>, target: Attitude<T>, profile: P) -> Result<Self, Error> {
-        let start = start.check_finite("start attitude")?;
-        let target = target.check_finite("target attitude")?;
-        let delta = (target - start).check_finite("attitude change")?;
+        AttitudeTrajectory::along(AttitudePath::new(start, target)?, profile)
+    }
+
+    /// `path` driven by `profile`.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] when the change is so large that its rates, accelerations or
+    /// jerk overflow the scalar type.
+    pub fn along(path: AttitudePath<T>, profile: P) -> Result<Self, Error> {
         // The rates, accelerations and jerk (the change times the profile's peaks) must be
         // representable too (found by fuzzing: a 1e306 rad change gave an infinite jerk).
-        let m = delta.yaw.abs().max(delta.pitch.abs()).max(delta.roll.abs());
+        let d = path.delta;
+        let m = d.yaw.abs().max(d.pitch.abs()).max(d.roll.abs());
         if !(representable(profile.peak_velocity(), m, 1)
             && representable(profile.peak_acceleration(), m, 1)
             && representable(profile.peak_jerk(), m, 1))
@@ -75,22 +249,46 @@ impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, P> {
                 value: f64_of(m),
             });
         }
-        Ok(AttitudeTrajectory {
-            start,
-            target,
-            delta,
-            profile,
-        })
+        Ok(AttitudeTrajectory { path, profile })
+    }
+
+    /// The same path and profile shape stretched to last `period` (s): every rate scales by
+    /// T0/T, every acceleration by (T0/T)², the jerk by (T0/T)³ (see [`Scaled`]).
+    ///
+    /// # Errors
+    /// As [`Scaled::new`] and [`AttitudeTrajectory::along`].
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::{Attitude, AttitudeTrajectory, Quintic};
+    /// let pitch = Attitude::new(0.0, 0.2, 0.0);
+    /// let fast = AttitudeTrajectory::new(Attitude::zero(), pitch, Quintic::new(1.0)?)?;
+    /// let slow = fast.scaled_to(2.0)?;
+    /// assert_relative_eq!(slow.peak_rates().pitch, fast.peak_rates().pitch / 2.0, epsilon = 1e-15);
+    /// assert_eq!(slow.sample(2.0).attitude, fast.sample(1.0).attitude);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn scaled_to(&self, period: T) -> Result<AttitudeTrajectory<T, Scaled<T, P>>, Error>
+    where
+        P: Clone,
+    {
+        AttitudeTrajectory::along(self.path, Scaled::new(self.profile.clone(), period)?)
+    }
+
+    /// The path E(s) the trajectory follows.
+    pub fn path(&self) -> &AttitudePath<T> {
+        &self.path
     }
 
     /// E_f, the attitude at t ≤ 0.
     pub fn start(&self) -> Attitude<T> {
-        self.start
+        self.path.start
     }
 
     /// E_a, the attitude at t ≥ T.
     pub fn target(&self) -> Attitude<T> {
-        self.target
+        self.path.target
     }
 
     /// The profile s(t).
@@ -103,21 +301,10 @@ impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, P> {
         self.profile.duration()
     }
 
-    /// E(t) and its derivatives at `t` (s). Before the start (and at NaN) this is E_f at rest;
-    /// from T on it is exactly E_a at rest.
+    /// s(t), E(t) and their derivatives at `t` (s). Before the start (and at NaN) this is E_f at
+    /// rest; from T on it is exactly E_a at rest.
     pub fn sample(&self, t: T) -> AttitudeSample<T> {
-        let s = self.profile.sample(t);
-        let attitude = if s.position == T::one() {
-            self.target
-        } else {
-            self.start + self.delta * s.position
-        };
-        AttitudeSample {
-            attitude,
-            rate: self.delta * s.velocity,
-            acceleration: self.delta * s.acceleration,
-            jerk: self.delta * s.jerk,
-        }
+        self.path.sample(self.profile.sample(t))
     }
 
     /// E(t) (rad).
@@ -127,17 +314,40 @@ impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, P> {
 
     /// The largest |Ė| of each axis over the move: |E_a − E_f|·max|s'| (rad/s).
     pub fn peak_rates(&self) -> Attitude<T> {
-        abs(self.delta) * self.profile.peak_velocity()
+        abs(self.path.delta) * self.profile.peak_velocity()
     }
 
     /// The largest |Ë| of each axis over the move: |E_a − E_f|·max|s''| (rad/s²); infinite
     /// on a moving axis when s' jumps.
     pub fn peak_accelerations(&self) -> Attitude<T> {
-        let a = self.profile.peak_acceleration();
-        let d = abs(self.delta);
-        // 0·∞ would be NaN: an axis that does not move has no acceleration.
-        let f = |x: T| if x == T::zero() { x } else { x * a };
+        self.peak_times(self.profile.peak_acceleration())
+    }
+
+    /// The largest |E⃛| of each axis over the move: |E_a − E_f|·max|s'''| (rad/s³); infinite
+    /// on a moving axis when s'' jumps.
+    pub fn peak_jerks(&self) -> Attitude<T> {
+        self.peak_times(self.profile.peak_jerk())
+    }
+
+    /// |ΔE|·`peak` per axis; an axis that does not move stays zero (0·∞ would be NaN).
+    fn peak_times(&self, peak: T) -> Attitude<T> {
+        let d = abs(self.path.delta);
+        let f = |x: T| if x == T::zero() { x } else { x * peak };
         Attitude::new(f(d.yaw), f(d.pitch), f(d.roll))
+    }
+}
+
+impl<T: Real, P: Profile<T>> AttitudeTrajectory<T, Scaled<T, P>> {
+    /// The same stretched trajectory at another period (rescaled from the unscaled profile, not
+    /// a scaling of a scaling).
+    ///
+    /// # Errors
+    /// As [`Scaled::with_period`].
+    pub fn with_period(&self, period: T) -> Result<Self, Error>
+    where
+        P: Clone,
+    {
+        AttitudeTrajectory::along(self.path, self.profile.clone().with_period(period)?)
     }
 }
 

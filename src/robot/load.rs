@@ -118,7 +118,8 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     ///
     /// # Example
     /// ```
-    /// use hexapose::{paper_prototype, Hexapod, LoadError};
+    /// use hexapose::{paper_prototype, Hexapod};
+    /// use hexapose::robot::LoadError;
     /// let json = serde_json::to_string(&paper_prototype::<f64>()).unwrap();
     /// assert_eq!(Hexapod::<f64>::from_json_str(&json)?, paper_prototype());
     ///

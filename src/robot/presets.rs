@@ -59,7 +59,7 @@ fn preset<T: Real, const N: usize>(specs: [LegSpec<T>; N]) -> Robot<T, N> {
 ///
 /// # Example
 /// ```
-/// use approx::assert_relative_eq;
+/// use hexapose::approx::assert_relative_eq;
 /// let robot = hexapose::paper_prototype::<f64>();
 /// let leg2 = &robot.legs()[1];
 /// assert_relative_eq!(leg2.mount().x, 0.02);
@@ -100,7 +100,7 @@ pub fn paper_prototype<T: Real>() -> Hexapod<T> {
 ///
 /// # Example
 /// ```
-/// use approx::assert_relative_eq;
+/// use hexapose::approx::assert_relative_eq;
 /// let robot = hexapose::corner_hexapod::<f64>();
 /// // Leg 2 (front-right) points 45° from +x.
 /// assert_relative_eq!(robot.legs()[1].spec().mount_yaw, 45f64.to_radians());

@@ -52,7 +52,7 @@ pub struct TracePoint {
     pub imu_target_rates: Attitude<f64>,
     /// The IMU's attitude.
     pub imu_attitude: Attitude<f64>,
-    /// The Euler rates from the IMU's gyro ([`ImuReading::attitude_rates`](crate::ImuReading::attitude_rates)).
+    /// The Euler rates from the IMU's gyro ([`ImuReading::attitude_rates`](crate::hal::ImuReading::attitude_rates)).
     pub imu_rates: Attitude<f64>,
     /// The body's true attitude.
     pub body_attitude: Attitude<f64>,
@@ -165,13 +165,7 @@ pub fn run<P: Profile<f64> + Clone, const N: usize>(
         });
     }
     let period = plan.period();
-    let (from, to) = plan.attitudes();
-    let delta = to - from;
-    let k_time = plan.profile().duration() / period;
-    let rates_at = |t: f64| {
-        let u = t.clamp(0.0, period) * k_time;
-        delta * (plan.profile().sample(u).velocity * k_time)
-    };
+    let rates_at = |t: f64| plan.path_at(t.clamp(0.0, period)).rate;
 
     let mut sim = SimRobot::from_plan(plan, experiment.sim)?;
     let mut ctl = PostureController::new(plan.clone(), experiment.controller)?;
@@ -226,12 +220,10 @@ fn summarise<P: Profile<f64>, const N: usize>(
     trace: &[TracePoint],
 ) -> RunSummary {
     let period = plan.period();
-    let (from, to) = plan.attitudes();
-    let delta = (to - from).to_vector();
-    let k = plan.profile().duration() / period;
-    let peak_s_rate = plan.profile().peak_velocity() * k;
-    let peak_target_rates = [0, 1, 2].map(|a| delta[a].abs() * peak_s_rate);
-    let planned_peak_jerk = delta.abs().max() * plan.profile().peak_jerk() * k * k * k;
+    let law = plan.trajectory();
+    let peak_rates = law.peak_rates().to_vector();
+    let peak_target_rates = [0, 1, 2].map(|a| peak_rates[a]);
+    let planned_peak_jerk = law.peak_jerks().to_vector().max();
 
     let mut deviations = [AxisDeviation {
         time: 0.0,

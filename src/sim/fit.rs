@@ -11,9 +11,9 @@ use nalgebra::{Matrix3, Matrix6, Rotation3, Vector3, Vector6};
 ///
 /// # Example
 /// ```
-/// use approx::assert_relative_eq;
+/// use hexapose::approx::assert_relative_eq;
 /// use hexapose::{sim::rigid_fit, Attitude};
-/// use nalgebra::Vector3;
+/// use hexapose::nalgebra::Vector3;
 /// let r = Attitude::new(0.1, 0.2, -0.3).rotation();
 /// let c = Vector3::new(0.01, -0.02, 0.03);
 /// let body = [Vector3::new(0.2, 0.3, -0.1), Vector3::new(-0.2, 0.0, -0.12), Vector3::new(0.25, -0.3, -0.09)];

@@ -29,7 +29,7 @@
 //!
 //! # Example
 //! ```
-//! use approx::assert_relative_eq;
+//! use hexapose::approx::assert_relative_eq;
 //! use hexapose::hal::{AttitudeSensor, JointActuators};
 //! use hexapose::sim::{SimConfig, SimRobot};
 //! use hexapose::{HexapodPlanner, PlanRequest};
@@ -419,10 +419,10 @@ impl<const N: usize> SimRobot<N> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::sim::{SimConfig, SimRobot};
     /// use hexapose::{paper_prototype, Attitude};
-    /// let q = nalgebra::Vector3::new(0.0, 0.2, -1.6);
+    /// let q = hexapose::nalgebra::Vector3::new(0.0, 0.2, -1.6);
     /// let start = Attitude::new(0.0, 0.05, 0.0);
     /// let sim = SimRobot::new(paper_prototype(), SimConfig::default(), [q; 6], [true; 6], start)?;
     /// // Standing still, the body is where the legs put it.
@@ -524,7 +524,7 @@ impl<const N: usize> SimRobot<N> {
     ///
     /// # Example
     /// ```
-    /// use approx::assert_relative_eq;
+    /// use hexapose::approx::assert_relative_eq;
     /// use hexapose::sim::{SimConfig, SimRobot};
     /// use hexapose::{HexapodPlanner, PlanRequest};
     /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;

@@ -6,7 +6,6 @@
 use std::sync::OnceLock;
 
 use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators};
-use hexapose::planner::Method;
 use hexapose::profile::AnyProfile;
 use hexapose::{
     DriverFault, LegMotion, PeriodChoice, PlanRequest, PlannerConfig, PosturePlan, PosturePlanner,
@@ -24,22 +23,26 @@ pub(crate) fn plans() -> &'static [Plan; 4] {
     static PLANS: OnceLock<[Plan; 4]> = OnceLock::new();
     PLANS.get_or_init(|| {
         let request = PlanRequest::<f64, 6>::paper_section5();
-        let plan = |method, period| {
+        let plan = |profile, period| {
             PosturePlanner::new(PlannerConfig {
-                method,
+                profile,
                 period,
                 ..PlannerConfig::default()
             })
             .plan(&request)
             .expect("the Section 5 maneuver plans")
         };
-        let smooth = plan(Method::paper(), PeriodChoice::Natural);
+        let smooth = plan(AnyProfile::paper(), PeriodChoice::Natural);
         let t = smooth.period();
+        let jerk_limited = AnyProfile::jerk_limited(1.0, 4.0, 20.0).expect("valid limits");
         [
-            plan(Method::Linear { period: t }, PeriodChoice::Natural),
-            plan(Method::trapezoidal(t), PeriodChoice::Natural),
+            plan(AnyProfile::linear(t).expect("valid"), PeriodChoice::Natural),
+            plan(
+                AnyProfile::trapezoidal(t).expect("valid"),
+                PeriodChoice::Natural,
+            ),
             smooth,
-            plan(Method::jerk_limited(), PeriodChoice::Fixed(t)),
+            plan(jerk_limited, PeriodChoice::Fixed(t)),
         ]
     })
 }

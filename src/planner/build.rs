@@ -1,0 +1,391 @@
+//! Building a plan: the planner's steps 1-4 (Algorithm 1 along the path, the ground and the
+//! support polygon, follower footholds, peaks in normalised time and the period), ending in
+//! [`validate`](super::validate::validate).
+
+use nalgebra::Vector3;
+
+use crate::error::{f64_of, Error, Joint, LimitKind};
+use crate::mapping::{BodyPose, Stance};
+use crate::planner::extrema::Troughs;
+use crate::planner::foothold::{footholds, Swing};
+use crate::planner::plan::{PosturePlan, ValidationReport, LIMIT_SLACK};
+use crate::planner::roles::judge;
+use crate::planner::timing::bottleneck;
+use crate::planner::validate::validate;
+use crate::planner::{Ground, LegRole, PeriodChoice, PlanRequest, PlannerConfig};
+use crate::profile::{AttitudePath, AttitudeTrajectory, Profile, Scaled};
+use crate::scalar::{c, Real};
+use crate::stability::{Plane, SupportPolygon};
+
+/// How many local extrema of each sampled quantity are refined between samples.
+pub(super) const TROUGHS: usize = 4;
+
+/// Builds and validates a plan (the planner's steps 1-4).
+pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
+    config: &PlannerConfig<T, N>,
+    request: &PlanRequest<T, N>,
+    profile: P,
+) -> Result<PosturePlan<T, N, P>, Error> {
+    let robot = &config.robot;
+    let start = BodyPose::from_attitude(request.from);
+    let stance = Stance::measure(robot, &request.joints, request.grounded, &start)?;
+
+    // Legs in the air hold their joints: those must be inside the limits.
+    for (i, leg) in robot.legs().iter().enumerate() {
+        if !request.grounded[i] {
+            leg.check_limits(&request.joints[i])
+                .map_err(|e| e.with_leg(i + 1).at_time(0.0))?;
+        }
+    }
+
+    // Step 1: Algorithm 1 along the whole path.
+    let path = AttitudePath::new(request.from, request.to)?;
+    let judgement = judge(robot, &stance, &path, config.path_samples);
+    let roles = judgement.map(|j| j.role);
+    let support = roles.map(|r| r == LegRole::Support);
+    let count = support.iter().filter(|&&s| s).count();
+    if count < 3 {
+        return Err(Error::TooFewSupportLegs { count, required: 3 });
+    }
+
+    // The ground plane and the support polygon.
+    let plane = match config.ground {
+        Ground::Given(p) => Plane::new(p.normal, p.point)?,
+        Ground::Fitted => {
+            let mut pts = [Vector3::zeros(); N];
+            let mut n = 0;
+            for (i, &s) in support.iter().enumerate() {
+                if s {
+                    pts[n] = stance.feet[i];
+                    n += 1;
+                }
+            }
+            Plane::through_points(&pts[..n])?
+        }
+    };
+    let polygon = SupportPolygon::new(&plane, &stance.feet, &support)?;
+
+    let natural = profile.duration();
+    let trajectory = AttitudeTrajectory::along(path, Scaled::new(profile, natural)?)?;
+    let mut plan = PosturePlan {
+        robot: *robot,
+        stance,
+        roles,
+        swings: [None; N],
+        held_feet: {
+            let mut f = [Vector3::zeros(); N];
+            for (i, leg) in robot.legs().iter().enumerate() {
+                f[i] = leg.foot_in_body(&stance.held[i]);
+            }
+            f
+        },
+        trajectory,
+        polygon,
+        mass: config.mass,
+        gravity: config.gravity,
+        threshold: config.stability_threshold,
+        rate_peaks: [[T::zero(); 3]; N],
+        rate_peak_taus: [[T::zero(); 3]; N],
+        acc_peaks: [[T::zero(); 3]; N],
+        report: ValidationReport {
+            static_margin: T::zero(),
+            min_margin: T::zero(),
+            min_margin_time: T::zero(),
+            min_clearance: T::zero(),
+            min_clearance_leg: 0,
+            min_clearance_joint: Joint::Coxa,
+            min_clearance_time: T::zero(),
+            peak_rates: [[T::zero(); 3]; N],
+            peak_rate_times: [[T::zero(); 3]; N],
+            rate_limits: robot.legs().map(|l| {
+                let lim = l.limits();
+                [lim.coxa.max_rate, lim.femur.max_rate, lim.tibia.max_rate]
+            }),
+            peak_accelerations: [[T::zero(); 3]; N],
+            shortest_period: T::zero(),
+            checked_instants: 0,
+        },
+    };
+
+    // The analysis runs in normalised time τ = t/T: the same path at period 1.
+    let unit = plan.trajectory.with_period(T::one())?;
+
+    // Step 3: follower footholds and swings, each checked along the normalised path.
+    for i in 0..N {
+        if roles[i] != LegRole::Follower {
+            continue;
+        }
+        let leg = &robot.legs()[i];
+        let (cands, n) = footholds(leg, i + 1, &plane, &request.to)?;
+        let mut chosen = None;
+        for &(target, _) in cands.iter().take(n) {
+            plan.swings[i] = Some(Swing {
+                from: stance.feet[i],
+                to: target,
+                up: plane.normal,
+                height: config.swing_height,
+                shape: config.swing_shape,
+            });
+            if follower_fits(&plan, &unit, i, config.path_samples) {
+                chosen = plan.swings[i];
+                break;
+            }
+        }
+        if chosen.is_none() {
+            return Err(Error::NoFoothold { leg: i + 1 });
+        }
+    }
+
+    // Step 4: peaks in normalised time, then the period.
+    analyse_peaks(&mut plan, &unit, config.path_samples)?;
+    let acc_limits = robot.legs().map(|l| {
+        let lim = l.limits();
+        [
+            lim.coxa.max_acceleration,
+            lim.femur.max_acceleration,
+            lim.tibia.max_acceleration,
+        ]
+    });
+    let moving = roles.map(|r| r != LegRole::Air);
+    let slack = T::one() + c::<T>(LIMIT_SLACK);
+    let bottleneck = bottleneck(
+        &plan.rate_peaks,
+        &plan.acc_peaks,
+        &plan.report.rate_limits,
+        &acc_limits,
+        &moving,
+    );
+    if let Some(b) = bottleneck {
+        if !b.period.is_finite() {
+            // Only an acceleration that the profile makes infinite (a velocity step) gets here.
+            return Err(Error::JointLimit {
+                leg: Some(b.leg),
+                joint: b.joint,
+                kind: LimitKind::Acceleration,
+                value: f64::INFINITY,
+                bound: acc_limits[b.leg - 1][b.joint.index()].map_or(f64::NAN, f64_of),
+                time: Some(0.0),
+            });
+        }
+    }
+    let t_min = bottleneck.map_or(T::zero(), |b| b.period * slack);
+    plan.report.shortest_period = t_min;
+    let mut period = match config.period {
+        PeriodChoice::Natural => natural,
+        PeriodChoice::Fixed(p) => p,
+        PeriodChoice::Shortest => {
+            if t_min > T::zero() {
+                t_min
+            } else {
+                natural
+            }
+        }
+    };
+    // The time scaling k = T0/T must keep the profile's rates representable (found by fuzzing:
+    // a 1e-32 s period in f32 gave NaN accelerations in the samples).
+    let at_period = |plan: &PosturePlan<T, N, P>, period: T| {
+        plan.trajectory
+            .with_period(period)
+            .map_err(|_| Error::InvalidParameter {
+                name: "period",
+                reason: "too far from the profile's own duration for the scalar type",
+                value: f64_of(period),
+            })
+    };
+    at_period(&plan, period)?;
+    if let (Some(b), false) = (bottleneck, matches!(config.period, PeriodChoice::Shortest)) {
+        if period * slack < b.period {
+            return Err(limit_refusal(
+                &plan,
+                &unit,
+                b.leg - 1,
+                b.joint,
+                b.acceleration,
+                period,
+            ));
+        }
+    }
+
+    // Validation, lengthening the shortest period while only the inertial term breaks the margin.
+    let mut attempts = 0;
+    loop {
+        plan.trajectory = at_period(&plan, period)?;
+        match validate(&mut plan, config.validation_samples) {
+            Ok(()) => break,
+            Err(Error::Unstable {
+                time,
+                margin,
+                threshold,
+            }) => {
+                let e = plan.trajectory.attitude(c(time));
+                let static_ok = plan.static_margin(&e).is_ok_and(|m| m >= plan.threshold);
+                if matches!(config.period, PeriodChoice::Shortest) && static_ok && attempts < 16 {
+                    period *= c(1.25);
+                    attempts += 1;
+                    continue;
+                }
+                return Err(Error::Unstable {
+                    time,
+                    margin,
+                    threshold,
+                });
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Ok(plan)
+}
+
+/// `true` when follower `i`'s swing stays reachable and inside the limits along the whole
+/// normalised path (period 1).
+fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
+    plan: &PosturePlan<T, N, P>,
+    unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+    i: usize,
+    samples: usize,
+) -> bool {
+    let leg = &plan.robot.legs()[i];
+    let clearance = |tau: T| match plan.eval(unit, tau) {
+        Ok(s) => leg.limit_clearance(&s.legs[i].joints),
+        Err(_) => -T::one(),
+    };
+    let mut troughs = Troughs::<T, TROUGHS>::new();
+    let n: T = c(samples as f64);
+    for k in 0..=samples {
+        let tau = c::<T>(k as f64) / n;
+        let cl = clearance(tau);
+        if cl < T::zero() {
+            return false;
+        }
+        troughs.push(tau, cl);
+    }
+    troughs
+        .refine(clearance, 40)
+        .is_some_and(|(_, cl)| cl >= T::zero())
+}
+
+/// Fills `rate_peaks` (max |dq/dτ|) and `acc_peaks` (max |d²q/dτ²|) for every support and
+/// follower joint.
+fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
+    plan: &mut PosturePlan<T, N, P>,
+    unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+    samples: usize,
+) -> Result<(), Error> {
+    // Peaks of |dq/dτ| are the troughs of −|dq/dτ|.
+    let mut troughs = [[Troughs::<T, TROUGHS>::new(); 3]; N];
+    let mut rate_peaks = [[T::zero(); 3]; N];
+    let mut acc_peaks = [[T::zero(); 3]; N];
+    let h: T = c(1e-5);
+    let mut failure = None;
+    plan.analysis_instants(samples, |tau| {
+        if failure.is_some() {
+            return;
+        }
+        let mid = match plan.eval(unit, tau) {
+            Ok(s) => s,
+            Err(e) => {
+                failure = Some(e);
+                return;
+            }
+        };
+        // d²q/dτ² by a central difference of dq/dτ (one-sided at the ends).
+        let lo = (tau - h).max(T::zero());
+        let hi = (tau + h).min(T::one());
+        let (a, b) = (plan.eval(unit, lo), plan.eval(unit, hi));
+        for i in 0..N {
+            if plan.roles[i] == LegRole::Air {
+                continue;
+            }
+            let r = mid.legs[i].rates;
+            for j in 0..3 {
+                troughs[i][j].push(tau, -r[j].abs());
+            }
+            if let (Ok(a), Ok(b)) = (&a, &b) {
+                let acc = (b.legs[i].rates - a.legs[i].rates) / (hi - lo);
+                for j in 0..3 {
+                    acc_peaks[i][j] = acc_peaks[i][j].max(acc[j].abs());
+                }
+            }
+        }
+    });
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    // Refine every local peak between its neighbouring instants.
+    for i in 0..N {
+        if plan.roles[i] == LegRole::Air {
+            continue;
+        }
+        for j in 0..3 {
+            let f = |tau: T| match plan.eval(unit, tau) {
+                Ok(s) => -s.legs[i].rates[j].abs(),
+                Err(_) => T::zero(),
+            };
+            if let Some((tau, neg)) = troughs[i][j].refine(f, 40) {
+                rate_peaks[i][j] = -neg;
+                plan.rate_peak_taus[i][j] = tau;
+            }
+        }
+    }
+    // A profile whose velocity steps has infinite acceleration at the steps.
+    if !unit.profile().peak_acceleration().is_finite() {
+        for i in 0..N {
+            for j in 0..3 {
+                if rate_peaks[i][j] > T::zero() {
+                    acc_peaks[i][j] = T::max_value().unwrap_or(T::one()) * c::<T>(2.0);
+                }
+            }
+        }
+    }
+    plan.rate_peaks = rate_peaks;
+    plan.acc_peaks = acc_peaks;
+    Ok(())
+}
+
+/// The refusal for a period that breaks joint `(i, joint)`'s rate or acceleration limit.
+fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
+    plan: &PosturePlan<T, N, P>,
+    unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+    i: usize,
+    joint: Joint,
+    acceleration: bool,
+    period: T,
+) -> Error {
+    let j = joint.index();
+    let lim = plan.robot.legs()[i].limits().get(joint);
+    let (value, bound, kind) = if acceleration {
+        (
+            plan.acc_peaks[i][j] / period / period,
+            lim.max_acceleration.unwrap_or(T::zero()),
+            LimitKind::Acceleration,
+        )
+    } else {
+        (
+            plan.rate_peaks[i][j] / period,
+            lim.max_rate,
+            LimitKind::Rate,
+        )
+    };
+    // When does the peak happen? Search the normalised grid once more for this joint.
+    let mut when = T::zero();
+    let mut best = T::zero();
+    let n = 512usize;
+    for k in 0..=n {
+        let tau = c::<T>(k as f64) / c::<T>(n as f64);
+        if let Ok(s) = plan.eval(unit, tau) {
+            let r = s.legs[i].rates[j].abs();
+            if r > best {
+                best = r;
+                when = tau;
+            }
+        }
+    }
+    Error::JointLimit {
+        leg: Some(i + 1),
+        joint,
+        kind,
+        value: f64_of(value),
+        bound: f64_of(bound),
+        time: Some(f64_of(when * period)),
+    }
+}
