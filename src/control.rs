@@ -21,7 +21,7 @@
 //! Whatever the sensors say, no command leaves the joint limits, moves a joint faster than its
 //! rate limit, or (where a joint has one) changes its commanded velocity faster than its
 //! acceleration limit. On any error the step writes nothing, so the servos hold the last safe
-//! command, and the error is returned: [`Error::Driver`] (naming `"imu"` or `"actuators"`, with
+//! command, and the error is returned: [`Error::Driver`] (naming the [`Device`](hal::Device), with
 //! the driver's [`kind`](crate::hal::Error::kind)) for a driver failure, [`Error::NonFinite`] or
 //! [`Error::StaleSensor`] for a reading that was rejected.
 //!
@@ -352,11 +352,11 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
     /// Nothing is written on an error, so the last safe command holds:
     /// - [`Error::NonFinite`] or [`Error::InvalidParameter`] for a `t` that is NaN or does not
     ///   increase from step to step;
-    /// - [`Error::Driver`] with device `"imu"` when the IMU read fails (not while stopping);
+    /// - [`Error::Driver`] naming the attitude sensor when the IMU read fails (not while stopping);
     /// - [`Error::NonFinite`] for a reading with a NaN or infinite field, and
     ///   [`Error::StaleSensor`] for a reading older than [`ControllerConfig::max_imu_age`], from
     ///   the future, or older than the last accepted one (not while stopping);
-    /// - [`Error::Driver`] with device `"actuators"` when the write fails.
+    /// - [`Error::Driver`] naming the joint actuators when the write fails.
     pub fn step<H>(&mut self, t: T, hw: &mut H) -> Result<StepReport<T, N>, Error>
     where
         H: JointActuators<T, N> + AttitudeSensor<T> + ?Sized,
@@ -389,7 +389,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         let reading = match hw.read_attitude() {
             Ok(r) => self.check_reading(&r, t).map(|()| r),
             Err(e) => Err(Error::Driver {
-                device: "imu",
+                device: hal::Device::AttitudeSensor,
                 fault: hal::Error::kind(&e),
             }),
         };
@@ -437,7 +437,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         self.phase = phase;
         self.path = path;
         hw.write_joints(&command).map_err(|e| Error::Driver {
-            device: "actuators",
+            device: hal::Device::JointActuators,
             fault: hal::Error::kind(&e),
         })?;
         self.last_command = command;
@@ -703,7 +703,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
 /// as E_f, with the legs that touch the ground and the target attitude E_a.
 ///
 /// # Errors
-/// [`Error::Driver`] (`"joint sensors"` or `"imu"`) for a failed read, [`Error::NonFinite`]
+/// [`Error::Driver`] (naming the [`Device`](hal::Device)) for a failed read, [`Error::NonFinite`]
 /// for a non-finite joint angle (naming the leg) or attitude.
 ///
 /// # Example
@@ -738,7 +738,7 @@ where
     H: JointSensors<T, N> + AttitudeSensor<T> + ?Sized,
 {
     let joints = hw.read_joints().map_err(|e| Error::Driver {
-        device: "joint sensors",
+        device: hal::Device::JointSensors,
         fault: hal::Error::kind(&e),
     })?;
     for (i, q) in joints.iter().enumerate() {
@@ -750,7 +750,7 @@ where
         }
     }
     let reading = hw.read_attitude().map_err(|e| Error::Driver {
-        device: "imu",
+        device: hal::Device::AttitudeSensor,
         fault: hal::Error::kind(&e),
     })?;
     let from = reading.attitude.check_finite("measured attitude")?;

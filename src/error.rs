@@ -7,6 +7,8 @@
 
 use core::fmt;
 
+use crate::hal::Device;
+
 /// One joint of a three-joint leg.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -213,8 +215,8 @@ pub enum Error {
     },
     /// A hardware driver failed.
     Driver {
-        /// Which driver: `"actuators"`, `"joint sensors"` or `"imu"`.
-        device: &'static str,
+        /// Which hal device failed.
+        device: Device,
         /// The driver's own classification of the failure.
         fault: DriverFault,
     },
@@ -400,6 +402,30 @@ mod tests {
         for (e, t) in cases.iter().zip(texts) {
             let s = std::format!("{e}");
             assert!(s.starts_with(t), "{s:?} should start with {t:?}");
+        }
+    }
+
+    #[test]
+    fn a_driver_error_names_the_device_and_the_fault() {
+        let cases = [
+            (
+                Device::JointActuators,
+                DriverFault::Communication,
+                "joint actuators driver: communication failure",
+            ),
+            (
+                Device::JointSensors,
+                DriverFault::Timeout,
+                "joint sensors driver: timeout",
+            ),
+            (
+                Device::AttitudeSensor,
+                DriverFault::Device,
+                "attitude sensor driver: device failure",
+            ),
+        ];
+        for (device, fault, text) in cases {
+            assert_eq!(std::format!("{}", Error::Driver { device, fault }), text);
         }
     }
 

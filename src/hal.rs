@@ -130,6 +130,37 @@ impl<D: ErrorType + ?Sized> ErrorType for &mut D {
     type Error = D::Error;
 }
 
+/// Which hal device failed: the `device` of [`Error::Driver`](crate::Error::Driver), one
+/// variant for each hal trait.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Device {
+    /// The joint servos, written through [`JointActuators::write_joints`].
+    JointActuators,
+    /// The joint angle sensors, read through [`JointSensors::read_joints`].
+    JointSensors,
+    /// The IMU, read through [`AttitudeSensor::read_attitude`].
+    AttitudeSensor,
+}
+
+impl Device {
+    /// The lower-case name used in messages: `joint actuators`, `joint sensors`,
+    /// `attitude sensor`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Device::JointActuators => "joint actuators",
+            Device::JointSensors => "joint sensors",
+            Device::AttitudeSensor => "attitude sensor",
+        }
+    }
+}
+
+impl core::fmt::Display for Device {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// The joint servos of all `N` legs, written in one synchronised command.
 ///
 /// Each leg's target is a [`LegMotion`]: the joint angles (rad) to go to and the joint rates

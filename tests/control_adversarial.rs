@@ -9,7 +9,7 @@ mod hal_support;
 
 use hal_support::{accel_limited_plan, check_acceleration, check_command, plans, Plan, Scripted};
 use hexapose::control::{ControllerConfig, PostureController};
-use hexapose::hal::ImuReading;
+use hexapose::hal::{Device, ImuReading};
 use hexapose::{Attitude, DriverFault, Error};
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -176,7 +176,10 @@ fn run(
                         e,
                         Error::NonFinite { .. }
                             | Error::StaleSensor { .. }
-                            | Error::Driver { device: "imu", .. }
+                            | Error::Driver {
+                                device: Device::AttitudeSensor,
+                                ..
+                            }
                     ),
                     "unexpected error {:?}",
                     e

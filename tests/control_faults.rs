@@ -9,8 +9,8 @@ mod hal_support;
 
 use hal_support::{check_command, smooth, Scripted};
 use hexapose::control::{measure_request, ControllerConfig, Phase, PostureController};
-use hexapose::hal::{self, AttitudeSensor, ErrorType, ImuReading, JointActuators, Rig};
-use hexapose::sim::{SimConfig, SimDevice, SimRobot};
+use hexapose::hal::{self, AttitudeSensor, Device, ErrorType, ImuReading, JointActuators, Rig};
+use hexapose::sim::{SimConfig, SimRobot};
 use hexapose::{Attitude, DriverFault, Error, LegMotion, PlanRequest};
 
 const DT: f64 = 0.002;
@@ -32,14 +32,14 @@ fn actuator_failure_mid_plan_holds_the_last_command_and_is_returned() {
     let held_time = ctl.last_command_time().unwrap();
     let received = sim.commands_received();
     let in_sim = *sim.command();
-    sim.inject_fault(SimDevice::Actuators, DriverFault::Timeout, 25);
+    sim.inject_fault(Device::JointActuators, DriverFault::Timeout, 25);
     for _ in 0..25 {
         sim.advance_to(t).unwrap();
         let r = ctl.step(t, &mut sim);
         assert_eq!(
             r,
             Err(Error::Driver {
-                device: "actuators",
+                device: Device::JointActuators,
                 fault: DriverFault::Timeout
             })
         );
@@ -83,14 +83,14 @@ fn imu_failure_mid_plan_writes_nothing_and_is_returned() {
     }
     let held = *ctl.last_command();
     let received = sim.commands_received();
-    sim.inject_fault(SimDevice::Imu, DriverFault::Communication, 3);
+    sim.inject_fault(Device::AttitudeSensor, DriverFault::Communication, 3);
     for k in 300..303 {
         let t = k as f64 * DT;
         sim.advance_to(t).unwrap();
         assert_eq!(
             ctl.step(t, &mut sim),
             Err(Error::Driver {
-                device: "imu",
+                device: Device::AttitudeSensor,
                 fault: DriverFault::Communication
             })
         );
@@ -117,7 +117,7 @@ fn an_abort_goes_on_without_the_imu() {
         t = k as f64 * DT;
     }
     // The IMU dies; the caller aborts.
-    sim.inject_fault(SimDevice::Imu, DriverFault::Timeout, u32::MAX);
+    sim.inject_fault(Device::AttitudeSensor, DriverFault::Timeout, u32::MAX);
     sim.advance_to(t).unwrap();
     assert!(ctl.step(t, &mut sim).is_err());
     let stop = ctl.abort().unwrap();
@@ -132,7 +132,10 @@ fn an_abort_goes_on_without_the_imu() {
         let rep = ctl.step(t, &mut sim).unwrap();
         assert!(matches!(
             rep.imu_error,
-            Some(Error::Driver { device: "imu", .. })
+            Some(Error::Driver {
+                device: Device::AttitudeSensor,
+                ..
+            })
         ));
         assert!(rep.measured.is_none());
         assert_eq!(rep.correction, correction, "the correction is frozen");
@@ -202,7 +205,7 @@ fn separate_drivers_in_a_rig_report_their_own_kind() {
     assert_eq!(
         ctl.step(0.002, &mut rig),
         Err(Error::Driver {
-            device: "actuators",
+            device: Device::JointActuators,
             fault: DriverFault::Device
         })
     );
@@ -229,17 +232,20 @@ fn a_plan_request_comes_from_the_sensors() {
     for i in 0..6 {
         assert!((got.joints[i] - req.joints[i]).abs().max() < 1e-15);
     }
-    sim.inject_fault(SimDevice::JointSensors, DriverFault::Timeout, 1);
+    sim.inject_fault(Device::JointSensors, DriverFault::Timeout, 1);
     assert_eq!(
         measure_request(&mut sim, req.grounded, req.to),
         Err(Error::Driver {
-            device: "joint sensors",
+            device: Device::JointSensors,
             fault: DriverFault::Timeout
         })
     );
-    sim.inject_fault(SimDevice::Imu, DriverFault::Other, 1);
+    sim.inject_fault(Device::AttitudeSensor, DriverFault::Other, 1);
     assert!(matches!(
         measure_request(&mut sim, req.grounded, Attitude::zero()),
-        Err(Error::Driver { device: "imu", .. })
+        Err(Error::Driver {
+            device: Device::AttitudeSensor,
+            ..
+        })
     ));
 }

@@ -167,7 +167,7 @@ fn custom_driver_runs_the_plan_through_the_controller() {
     let (ok, out, err) = run("custom_driver", &["--fail-at", "30"]);
     assert!(ok, "{err}");
     assert!(
-        out.contains("driver error: actuators driver: communication failure"),
+        out.contains("driver error: joint actuators driver: communication failure"),
         "{out}"
     );
     assert!(out.contains("abort: a jerk-limited stop"), "{out}");

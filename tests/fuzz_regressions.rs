@@ -1,6 +1,7 @@
 //! Regression tests for what `cargo fuzz` found (issue 8, `fuzz/run.sh`). Each case is the
 //! crashing input's values, decoded; the comment says what went wrong before the fix.
 
+use hexapose::hal::Device;
 use hexapose::planner::Method;
 use hexapose::{
     paper_prototype, Attitude, AttitudeTrajectory, DriverFault, Error, JerkLimited, JerkLimits,
@@ -278,7 +279,7 @@ fn every_error_variant_prints_with_extreme_values() {
             Error::NoFoothold { leg: 0 },
             Error::StaleSensor { age: v, max_age: v },
             Error::Driver {
-                device: "imu",
+                device: Device::AttitudeSensor,
                 fault: DriverFault::Timeout,
             },
         ];

@@ -60,4 +60,4 @@ pub use config::{ComplianceConfig, ContactConfig, ImuConfig, ServoConfig, SimCon
 pub use experiment::{run, AxisDeviation, Experiment, Run, RunSummary, TracePoint};
 pub use fit::{rigid_fit, rigid_twist};
 pub use rng::Rng;
-pub use robot::{SimDevice, SimRobot};
+pub use robot::SimRobot;

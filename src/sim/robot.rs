@@ -10,23 +10,12 @@ use super::rng::Rng;
 use super::servo::{apply_backlash, Servo};
 use crate::attitude::Attitude;
 use crate::error::{DriverFault, Error};
-use crate::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators, JointSensors};
+use crate::hal::{AttitudeSensor, Device, ErrorType, ImuReading, JointActuators, JointSensors};
 use crate::mapping::{BodyPose, LegMotion};
 use crate::planner::PosturePlan;
 use crate::profile::Profile;
 use crate::robot::Robot;
 use crate::stability::Plane;
-
-/// One of the simulated drivers, for [`SimRobot::inject_fault`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum SimDevice {
-    /// [`JointActuators::write_joints`].
-    Actuators,
-    /// [`JointSensors::read_joints`].
-    JointSensors,
-    /// [`AttitudeSensor::read_attitude`].
-    Imu,
-}
 
 /// The simulated robot; see the [module docs](crate::sim).
 ///
@@ -203,13 +192,15 @@ impl<const N: usize> SimRobot<N> {
         self
     }
 
-    /// Makes the next `count` calls to `device` fail with `fault`.
-    pub fn inject_fault(&mut self, device: SimDevice, fault: DriverFault, count: u32) {
-        self.faults[device as usize] = (Some(fault), count);
+    /// Makes the next `count` calls to `device` fail with `fault`: its hal method
+    /// ([`JointActuators::write_joints`], [`JointSensors::read_joints`] or
+    /// [`AttitudeSensor::read_attitude`]) returns the fault and does nothing else.
+    pub fn inject_fault(&mut self, device: Device, fault: DriverFault, count: u32) {
+        self.faults[fault_slot(device)] = (Some(fault), count);
     }
 
-    fn take_fault(&mut self, device: SimDevice) -> Result<(), DriverFault> {
-        let f = &mut self.faults[device as usize];
+    fn take_fault(&mut self, device: Device) -> Result<(), DriverFault> {
+        let f = &mut self.faults[fault_slot(device)];
         match f.0 {
             Some(fault) if f.1 > 0 => {
                 f.1 -= 1;
@@ -333,13 +324,22 @@ impl<const N: usize> SimRobot<N> {
     }
 }
 
+/// Where `device`'s injected fault is kept in [`SimRobot`]'s `faults`.
+fn fault_slot(device: Device) -> usize {
+    match device {
+        Device::JointActuators => 0,
+        Device::JointSensors => 1,
+        Device::AttitudeSensor => 2,
+    }
+}
+
 impl<const N: usize> ErrorType for SimRobot<N> {
     type Error = DriverFault;
 }
 
 impl<const N: usize> JointActuators<f64, N> for SimRobot<N> {
     fn write_joints(&mut self, targets: &[LegMotion<f64>; N]) -> Result<(), DriverFault> {
-        self.take_fault(SimDevice::Actuators)?;
+        self.take_fault(Device::JointActuators)?;
         let finite = targets
             .iter()
             .all(|m| m.joints.iter().chain(m.rates.iter()).all(|x| x.is_finite()));
@@ -384,14 +384,14 @@ impl<const N: usize> JointActuators<f64, N> for SimRobot<N> {
 
 impl<const N: usize> JointSensors<f64, N> for SimRobot<N> {
     fn read_joints(&mut self) -> Result<[Vector3<f64>; N], DriverFault> {
-        self.take_fault(SimDevice::JointSensors)?;
+        self.take_fault(Device::JointSensors)?;
         Ok(self.joint_angles())
     }
 }
 
 impl<const N: usize> AttitudeSensor<f64> for SimRobot<N> {
     fn read_attitude(&mut self) -> Result<ImuReading<f64>, DriverFault> {
-        self.take_fault(SimDevice::Imu)?;
+        self.take_fault(Device::AttitudeSensor)?;
         Ok(self.imu_read())
     }
 }
@@ -428,7 +428,7 @@ mod tests {
         let mut cmd = *sim.command();
         cmd[2].rates.x = f64::NAN;
         assert_eq!(sim.write_joints(&cmd), Err(DriverFault::Device));
-        sim.inject_fault(SimDevice::Imu, DriverFault::Timeout, 2);
+        sim.inject_fault(Device::AttitudeSensor, DriverFault::Timeout, 2);
         assert!(sim.read_attitude().is_err());
         assert!(sim.read_attitude().is_err());
         assert!(sim.read_attitude().is_ok());
