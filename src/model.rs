@@ -1,1 +1,1 @@
-//! The model placeholder.
+#![doc = include_str!("../docs/model.md")]
