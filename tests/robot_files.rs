@@ -1,13 +1,15 @@
 //! The shipped robot files load, equal the presets, and a broken file reports every problem at
-//! once with its path (issue 8).
+//! once with its path; angles load from degrees as well as radians.
 //!
 //! The parts that go through `RobotSpec` and a parser (dev-dependencies) run in every
 //! `cargo test`; the convenience loaders (`Robot::from_json_str`, `from_toml_str`, `load`) need
 //! `--features json,toml`.
 
 use hexapose::{corner_hexapod, paper_prototype, Hexapod, LegSpec, Robot, RobotSpec};
+use proptest::prelude::*;
 
 const PAPER_TOML: &str = include_str!("../robots/paper_prototype.toml");
+const PAPER_DEG_TOML: &str = include_str!("../robots/paper_prototype_deg.toml");
 const CORNER_JSON: &str = include_str!("../robots/corner_hexapod.json");
 const BROKEN_TOML: &str = include_str!("data/broken_paper.toml");
 const BROKEN_JSON: &str = include_str!("data/broken_corner.json");
@@ -146,6 +148,139 @@ fn shape_errors_come_from_the_parser() {
     assert!(!err.is_empty());
 }
 
+#[test]
+fn degree_file_is_the_paper_preset() {
+    let spec: RobotSpec<f64, 6> = toml::from_str(PAPER_DEG_TOML).expect("parses");
+    let robot = spec.into_robot().expect("valid");
+    // To the last bit: the preset is built from the same degrees with `f64::to_radians`.
+    assert_eq!(robot, paper_prototype());
+    // And within 1e-15 rad of its radian twin, the hand-written file.
+    let twin: RobotSpec<f64, 6> = toml::from_str(PAPER_TOML).expect("radians");
+    for (i, (a, b)) in robot.specs().iter().zip(&twin.legs).enumerate() {
+        assert_leg_close(a, b, 1e-15, &format!("degree twin legs[{i}]"));
+    }
+    let spec: RobotSpec<f32, 6> = toml::from_str(PAPER_DEG_TOML).expect("parses as f32");
+    assert_eq!(
+        spec.into_robot().expect("valid f32"),
+        paper_prototype::<f32>()
+    );
+    // The same description as JSON (any serde format reads the degree names).
+    let value: toml::Value = toml::from_str(PAPER_DEG_TOML).expect("value");
+    let json = serde_json::to_string(&value).expect("json");
+    assert!(json.contains("\"min_deg\":-30"), "{json}");
+    let spec: RobotSpec<f64, 6> = serde_json::from_str(&json).expect("json parses");
+    assert_eq!(spec.into_robot().expect("valid"), paper_prototype());
+}
+
+/// The corner preset's JSON with the `remove` keys taken out of leg 0's limits of `joint` (of
+/// leg 0 itself when `joint` is empty) and the fields of the object `insert` put in.
+fn corner_with(joint: &str, remove: &[&str], insert: serde_json::Value) -> String {
+    let mut value: serde_json::Value = serde_json::from_str(CORNER_JSON).expect("json");
+    let leg = &mut value["legs"][0];
+    let table = if joint.is_empty() {
+        leg.as_object_mut().expect("leg")
+    } else {
+        leg["limits"][joint].as_object_mut().expect("joint")
+    };
+    for key in remove {
+        table.remove(*key);
+    }
+    for (k, v) in insert.as_object().expect("fields") {
+        table.insert(k.clone(), v.clone());
+    }
+    serde_json::to_string(&value).expect("json")
+}
+
+proptest! {
+    /// `x_deg` reads as exactly `x.to_radians()`, for every angle, in f64 and f32.
+    #[test]
+    fn degrees_convert_exactly(
+        x in prop_oneof![
+            -720.0f64..720.0,
+            Just(0.1 + 0.2),
+            Just(1e-7),
+            Just(-80.0),
+            Just(-1.3962634015954636),
+            Just(359.99999999999994),
+        ]
+    ) {
+        let fields = [
+            ("", "mount_yaw", "mount_yaw_deg"),
+            ("femur", "min", "min_deg"),
+            ("tibia", "max", "max_deg"),
+            ("coxa", "max_rate", "max_rate_deg_s"),
+            ("femur", "max_acceleration", "max_acceleration_deg_s2"),
+        ];
+        for (joint, rad, deg) in fields {
+            let text = corner_with(joint, &[rad], serde_json::json!({ deg: x }));
+            let spec: RobotSpec<f64, 6> = serde_json::from_str(&text).expect("reads");
+            let spec32: RobotSpec<f32, 6> = serde_json::from_str(&text).expect("reads f32");
+            let got = |s: &LegSpec<f64>| match rad {
+                "mount_yaw" => s.mount_yaw,
+                "min" => s.limits.femur.min,
+                "max" => s.limits.tibia.max,
+                "max_rate" => s.limits.coxa.max_rate,
+                _ => s.limits.femur.max_acceleration.expect("given"),
+            };
+            let s = &spec32.legs[0];
+            let got32 = match rad {
+                "mount_yaw" => s.mount_yaw,
+                "min" => s.limits.femur.min,
+                "max" => s.limits.tibia.max,
+                "max_rate" => s.limits.coxa.max_rate,
+                _ => s.limits.femur.max_acceleration.expect("given"),
+            };
+            prop_assert_eq!(got(&spec.legs[0]), x.to_radians(), "{}", deg);
+            prop_assert_eq!(got32, x.to_radians() as f32, "{} (f32)", deg);
+            // Every other leg and field is untouched.
+            let corner = RobotSpec::from(corner_hexapod::<f64>());
+            prop_assert_eq!(&spec.legs[1..], &corner.legs[1..]);
+        }
+    }
+}
+
+#[test]
+fn both_or_neither_form_is_refused_by_serde() {
+    let both = corner_with("coxa", &[], serde_json::json!({ "min_deg": -60 }));
+    let err = serde_json::from_str::<RobotSpec<f64, 6>>(&both)
+        .expect_err("both forms")
+        .to_string();
+    assert!(
+        err.contains("both `min` (radians) and `min_deg` (degrees) are given; keep one"),
+        "{err}"
+    );
+    let neither = corner_with("", &["mount_yaw"], serde_json::json!({}));
+    let err = serde_json::from_str::<RobotSpec<f64, 6>>(&neither)
+        .expect_err("neither form")
+        .to_string();
+    assert!(
+        err.contains("missing field `mount_yaw` (radians) or `mount_yaw_deg` (degrees)"),
+        "{err}"
+    );
+    // An optional angle given as null in one form and as a number in the other is given once.
+    let once = corner_with(
+        "tibia",
+        &[],
+        serde_json::json!({ "max_acceleration": null, "max_acceleration_deg_s2": 1000 }),
+    );
+    let spec: RobotSpec<f64, 6> = serde_json::from_str(&once).expect("given once");
+    assert_eq!(
+        spec.legs[0].limits.tibia.max_acceleration,
+        Some(1000f64.to_radians())
+    );
+    // A duplicate degree key is refused like any duplicate.
+    let dup = corner_with("coxa", &["min"], serde_json::json!({ "min_deg": -60 })).replacen(
+        "\"min_deg\"",
+        "\"min_deg\":1,\"min_deg\"",
+        1,
+    );
+    let err = serde_json::from_str::<RobotSpec<f64, 6>>(&dup).expect_err("duplicate");
+    assert!(
+        err.to_string().contains("duplicate field `min_deg`"),
+        "{err}"
+    );
+}
+
 #[cfg(all(feature = "json", feature = "toml"))]
 mod loaders {
     use super::*;
@@ -208,9 +343,9 @@ mod loaders {
 
     /// Every shape mistake in the file, in the schema's order (top level last).
     const MISSHAPEN_TOML_PROBLEMS: [&str; 6] = [
-        "legs[0].limits.coxa.max_acceleraton: unknown field; expected one of min, max, \
-         max_rate, max_acceleration",
-        "legs[1].mount_yaw: missing",
+        "legs[0].limits.coxa.max_acceleraton: unknown field; expected one of min, min_deg, max, \
+         max_deg, max_rate, max_rate_deg_s, max_acceleration, max_acceleration_deg_s2",
+        "legs[1].mount_yaw: missing; give `mount_yaw` in radians or `mount_yaw_deg` in degrees",
         "legs[2].side: expected \"left\" or \"right\", found \"up\"",
         "legs[3].mount: expected 3 numbers, found 2 items",
         "legs[4].links.femur: expected a number, found a string",
@@ -253,7 +388,8 @@ mod loaders {
             [
                 "legs: expected exactly 6 legs, found 5",
                 "legs[0].side: expected \"left\" or \"right\", found a boolean",
-                "legs[1].limits.tibia.max_rate: missing",
+                "legs[1].limits.tibia.max_rate: missing; give `max_rate` in radians or \
+                 `max_rate_deg_s` in degrees",
                 "legs[2].links: expected a table, or a list of 3 values (coxa, femur, tibia), \
                  found a list of 2",
             ]
@@ -331,5 +467,53 @@ mod loaders {
         assert!(Robot::<f64, 4>::from_json_str(&json).is_ok());
         let lines = shape_problems(Hexapod::<f64>::from_json_str(&json).expect_err("4 legs"));
         assert_eq!(lines, ["legs: expected exactly 6 legs, found 4"]);
+    }
+
+    /// Both forms of an angle, or neither, are shape problems naming the path and both keys,
+    /// reported together with the other shape problems, in TOML and in JSON.
+    #[test]
+    fn both_or_neither_form_is_a_shape_problem_with_its_path() {
+        let text = PAPER_DEG_TOML
+            .replacen(
+                "mount_yaw_deg = 180",
+                "mount_yaw_deg = 180\nmount_yaw = 3.14",
+                1,
+            )
+            .replacen("max_deg = 30,", "max_deg = 30, max = 0.5,", 2)
+            .replacen("min_deg = -150, ", "", 1)
+            .replacen("max_rate_deg_s = 300 }", "max_rate_deg_s = \"fast\" }", 1);
+        let expected = [
+            "legs[0].mount_yaw: given twice, as `mount_yaw` (radians) and `mount_yaw_deg` \
+             (degrees); keep one",
+            "legs[0].limits.coxa.max: given twice, as `max` (radians) and `max_deg` (degrees); \
+             keep one",
+            "legs[0].limits.coxa.max_rate_deg_s: expected a number, found a string",
+            "legs[0].limits.tibia.min: missing; give `min` in radians or `min_deg` in degrees",
+            "legs[1].limits.coxa.max: given twice, as `max` (radians) and `max_deg` (degrees); \
+             keep one",
+        ];
+        let err = Hexapod::<f64>::from_toml_str(&text).expect_err("misshapen");
+        assert_eq!(shape_problems(err), expected);
+
+        let value: toml::Value = toml::from_str(&text).expect("toml value");
+        let json = serde_json::to_string(&value).expect("json");
+        let err = Hexapod::<f64>::from_json_str(&json).expect_err("misshapen json");
+        assert_eq!(shape_problems(err), expected);
+
+        // The optional acceleration limit may be absent or null in both forms, but not given
+        // twice.
+        let text = PAPER_DEG_TOML.replacen(
+            "max_rate_deg_s = 300 }",
+            "max_rate_deg_s = 300, max_acceleration = 50.0, max_acceleration_deg_s2 = 3000 }",
+            1,
+        );
+        let err = Hexapod::<f64>::from_toml_str(&text).expect_err("twice");
+        assert_eq!(
+            shape_problems(err),
+            [
+                "legs[0].limits.coxa.max_acceleration: given twice, as `max_acceleration` \
+              (radians) and `max_acceleration_deg_s2` (degrees); keep one"
+            ]
+        );
     }
 }

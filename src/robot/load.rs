@@ -1,8 +1,18 @@
 //! Loading robot descriptions from JSON or TOML text and files (features `json` and `toml`).
 //!
-//! These need `std` for the parsers' error messages and for reading files; the checks
-//! themselves ([`RobotSpec::validate_all`]) are `no_std` and allocation-free, and any serde
-//! format can feed them.
+//! These need `std` for the parsers' error messages and for reading files; the
+//! checks themselves ([`RobotSpec::validate_all`]) are `no_std` and allocation-free, and any
+//! serde format can feed them.
+//!
+//! # Units
+//!
+//! Lengths (`mount`, `links`) are always metres. Angles are radians under their plain names
+//! (`mount_yaw`, and per joint `min`, `max`, `max_rate` in rad/s, `max_acceleration` in
+//! rad/s²), or degrees under the same name with the unit added: `mount_yaw_deg`, `min_deg`,
+//! `max_deg`, `max_rate_deg_s`, `max_acceleration_deg_s2`. Each angle is given once, in either
+//! form, and may use a different form than its neighbours; giving both forms, or neither, is a
+//! [`LoadError::Shape`] problem naming the path and both keys. A degree value `x` becomes
+//! exactly `x.to_radians()` (in `f64`, then converted to `T`).
 
 use std::io;
 use std::path::{Path, PathBuf};
@@ -21,7 +31,7 @@ use crate::scalar::Real;
 /// shape (a missing or unknown field, the wrong number of legs, a string where a number belongs)
 /// is a [`LoadError::Shape`] listing **every** such problem with its path; and a description of
 /// the right shape with invalid values is a [`LoadError::Invalid`] listing every invalid value
-/// with its path. What serde's derived form of [`RobotSpec`] accepts is exactly what loads.
+/// with its path. What the serde form of [`RobotSpec`] accepts is exactly what loads.
 #[derive(Debug)]
 #[non_exhaustive]
 pub enum LoadError<T, const N: usize> {
@@ -110,7 +120,9 @@ impl<T: Real, const N: usize> From<RobotReport<T, N>> for LoadError<T, N> {
 
 impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// A robot from a JSON description `{ "legs": [ ... ] }` (the form [`RobotSpec`] and
-    /// [`Robot`] serialise to), validated with every problem reported.
+    /// [`Robot`] serialise to), validated with every problem reported. Any angle may be given
+    /// in degrees instead of radians (`"min_deg": -30` for `"min": -0.5235987755982988`); see
+    /// the [units](self#units).
     ///
     /// # Errors
     /// [`LoadError::Parse`] for text that is not JSON, [`LoadError::Shape`] listing every
@@ -143,11 +155,42 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     }
 
     /// A robot from a TOML description: a `[[legs]]` table per leg, with the fields of
-    /// [`LegSpec`](crate::LegSpec); see `robots/paper_prototype.toml` in the repository.
+    /// [`LegSpec`](crate::LegSpec); see `robots/paper_prototype.toml` in the repository, and
+    /// `robots/paper_prototype_deg.toml` for the same robot with its angles in degrees
+    /// (`min_deg = -30`, `max_rate_deg_s = 300`, `mount_yaw_deg = 180`). Lengths are metres.
     /// TOML allows `nan` and `inf`, which are reported as invalid values like any other.
     ///
     /// # Errors
     /// As [`Robot::from_json_str`].
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Hexapod, JointLimits};
+    /// let leg = r#"
+    ///     mount = [0.02, 0.1, 0.0]
+    ///     mount_yaw_deg = 0
+    ///     side = "right"
+    ///     links = { coxa = 0.06, femur = 0.07, tibia = 0.13 }
+    ///     [legs.limits]
+    ///     coxa = { min_deg = -30, max_deg = 30, max_rate_deg_s = 300 }
+    ///     femur = { min_deg = -90, max_deg = 90, max_rate_deg_s = 300, max_acceleration_deg_s2 = 3000 }
+    ///     tibia = { min = -2.6179938779914944, max_deg = 0, max_rate_deg_s = 300 }
+    /// "#;
+    /// let text = format!("[[legs]]{leg}").repeat(6);
+    /// let robot = Hexapod::<f64>::from_toml_str(&text)?;
+    /// let limits = robot.legs()[0].limits();
+    /// assert_eq!(limits.coxa, JointLimits::from_degrees(-30.0, 30.0, 300.0));
+    /// assert_eq!(limits.femur.max_acceleration, Some(3000f64.to_radians()));
+    /// assert_eq!(limits.tibia.min, (-150f64).to_radians());
+    ///
+    /// // Both forms of one angle: a shape problem naming its path and both keys.
+    /// let both = text.replacen("max_deg = 30,", "max_deg = 30, max = 0.5,", 1);
+    /// let err = Hexapod::<f64>::from_toml_str(&both).unwrap_err().to_string();
+    /// assert!(err.contains(
+    ///     "legs[0].limits.coxa.max: given twice, as `max` (radians) and `max_deg` (degrees)"
+    /// ), "{err}");
+    /// # Ok::<(), hexapose::LoadError<f64, 6>>(())
+    /// ```
     #[cfg(feature = "toml")]
     pub fn from_toml_str(text: &str) -> Result<Self, LoadError<T, N>> {
         match toml::from_str::<RobotSpec<T, N>>(text) {
@@ -166,10 +209,7 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// [`Robot::from_json_str`].
     pub fn load(path: impl AsRef<Path>) -> Result<Self, LoadError<T, N>> {
         let path = path.as_ref();
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
+        let ext = extension(path);
         let read = || {
             std::fs::read_to_string(path).map_err(|source| LoadError::Read {
                 path: path.to_path_buf(),
@@ -186,6 +226,13 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
             }),
         }
     }
+}
+
+/// The extension of `path`, lower-cased, which picks the format.
+fn extension(path: &Path) -> Option<String> {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
 }
 
 fn parse<T, const N: usize>(format: &'static str, e: impl ToString) -> LoadError<T, N> {

@@ -10,7 +10,8 @@
 //! valid file or accept an invalid one.
 //!
 //! The schema mirrors the serde form of `RobotSpec` field for field, including serde's
-//! alternative forms; the tests check that every preset passes it in both formats.
+//! alternative forms and the degree-named twin of each angle (`min_deg` for `min`, exactly one
+//! of the two); the tests check that every preset passes it in both formats.
 
 use std::format;
 use std::string::String;
@@ -92,10 +93,12 @@ impl<'a> From<&'a toml::Table> for Node<'a> {
     }
 }
 
-/// A field of a table in the schema: its name, whether it must be there (an optional one may be
-/// absent or null), and its shape.
+/// A field of a table in the schema: its name, its degree-named twin for an angle (the file may
+/// give either, not both), whether it must be there (an optional one may be absent or null),
+/// and its shape.
 struct Field {
     name: &'static str,
+    deg: Option<&'static str>,
     required: bool,
     shape: Shape,
 }
@@ -114,17 +117,29 @@ enum Shape {
 const fn req(name: &'static str, shape: Shape) -> Field {
     Field {
         name,
+        deg: None,
         required: true,
         shape,
     }
 }
 
+/// A required angle: radians under `name`, or degrees under `deg`.
+const fn angle(name: &'static str, deg: &'static str) -> Field {
+    Field {
+        name,
+        deg: Some(deg),
+        required: true,
+        shape: Shape::Number,
+    }
+}
+
 const JOINT: &[Field] = &[
-    req("min", Shape::Number),
-    req("max", Shape::Number),
-    req("max_rate", Shape::Number),
+    angle("min", "min_deg"),
+    angle("max", "max_deg"),
+    angle("max_rate", "max_rate_deg_s"),
     Field {
         name: "max_acceleration",
+        deg: Some("max_acceleration_deg_s2"),
         required: false,
         shape: Shape::Number,
     },
@@ -144,7 +159,7 @@ const LINKS: &[Field] = &[
 
 const LEG: &[Field] = &[
     req("mount", Shape::Numbers(3)),
-    req("mount_yaw", Shape::Number),
+    angle("mount_yaw", "mount_yaw_deg"),
     req("side", Shape::OneOf(&["left", "right"])),
     req("links", Shape::Table(LINKS)),
     req("limits", Shape::Table(THREE_JOINTS)),
@@ -252,21 +267,18 @@ fn check(out: &mut Vec<ShapeProblem>, node: &Node<'_>, path: &str, shape: &Shape
         Shape::Table(schema) => match node {
             Node::Table(fields) => {
                 for f in schema.iter() {
-                    let here = child(path, f.name);
-                    match fields.iter().find(|(k, _)| *k == f.name) {
-                        // An optional field may also be written as null (JSON's form of `None`).
-                        Some((_, Node::Other("null"))) if !f.required => {}
-                        Some((_, v)) => check(out, v, &here, &f.shape, legs),
-                        None if f.required => report(out, &here, "missing".into()),
-                        None => {}
-                    }
+                    table_field(out, fields, path, f, legs);
                 }
                 for (key, _) in fields {
-                    if !schema.iter().any(|f| f.name == *key) {
+                    let known = |f: &Field| f.name == *key || f.deg == Some(*key);
+                    if !schema.iter().any(known) {
                         let message = match schema {
                             [only] => format!("unknown field; expected only `{}`", only.name),
                             _ => {
-                                let names: Vec<&str> = schema.iter().map(|f| f.name).collect();
+                                let names: Vec<&str> = schema
+                                    .iter()
+                                    .flat_map(|f| core::iter::once(f.name).chain(f.deg))
+                                    .collect();
                                 format!("unknown field; expected one of {}", names.join(", "))
                             }
                         };
@@ -306,5 +318,53 @@ fn check(out: &mut Vec<ShapeProblem>, node: &Node<'_>, path: &str, shape: &Shape
                 format!("expected a table, found {}", other.kind()),
             ),
         },
+    }
+}
+
+/// Checks field `f` of a table: present once (in radians or, for an angle, in degrees), or
+/// absent when optional, and of the right shape.
+fn table_field(
+    out: &mut Vec<ShapeProblem>,
+    fields: &[(&str, Node<'_>)],
+    path: &str,
+    f: &Field,
+    legs: usize,
+) {
+    // An optional field may also be written as null (JSON's form of `None`), which counts as
+    // not given.
+    let given = |name: &str| {
+        fields
+            .iter()
+            .find(|(k, _)| *k == name)
+            .map(|(_, v)| v)
+            .filter(|v| f.required || !matches!(v, Node::Other("null")))
+    };
+    let here = child(path, f.name);
+    let rad = given(f.name);
+    let deg = f.deg.and_then(|d| given(d).map(|v| (d, v)));
+    if let Some(v) = rad {
+        check(out, v, &here, &f.shape, legs);
+    }
+    if let Some((d, v)) = deg {
+        check(out, v, &child(path, d), &f.shape, legs);
+    }
+    match (rad, deg) {
+        (Some(_), Some((d, _))) => report(
+            out,
+            &here,
+            format!(
+                "given twice, as `{}` (radians) and `{d}` (degrees); keep one",
+                f.name
+            ),
+        ),
+        (None, None) if f.required => match f.deg {
+            Some(d) => report(
+                out,
+                &here,
+                format!("missing; give `{}` in radians or `{d}` in degrees", f.name),
+            ),
+            None => report(out, &here, "missing".into()),
+        },
+        _ => {}
     }
 }

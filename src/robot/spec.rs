@@ -8,7 +8,9 @@
 //! the paper's leg 4), as JSON-path tools and `jq` count; [`Problem::leg_number`] gives the
 //! paper's 1-based leg number that [`Error`] messages use. The part after `legs[i].` is the
 //! field's name in the file: `mount[0]`, `mount_yaw`, `links.femur`, `limits.tibia`,
-//! `limits.tibia.min`, `limits.tibia.max_rate`, `limits.tibia.max_acceleration`, and so on.
+//! `limits.tibia.min`, `limits.tibia.max_rate`, `limits.tibia.max_acceleration`, and so on; an
+//! angle given in degrees (`limits.tibia.min_deg`) is reported under its radian name, with its
+//! value in radians.
 //!
 //! Nothing here allocates: a [`RobotReport`] keeps a copy of the description and walks the checks
 //! again when it is read, so it works the same on a microcontroller. With the `serde` feature a
@@ -26,6 +28,9 @@ use core::fmt;
 use super::{Leg, LegSpec, Robot};
 use crate::error::{f64_of, Error, Joint};
 use crate::scalar::{c, is_finite, Real};
+
+#[cfg(feature = "serde")]
+pub(crate) mod file_form;
 
 /// How many checks [`RobotSpec::validate_all`] makes on each leg, so the largest number of
 /// problems one leg can have: 3 mount coordinates, the mount yaw, 3 link lengths and, for each of
@@ -270,6 +275,14 @@ impl fmt::Display for Problem {
 /// [`LegSpec`]; unknown fields are refused, so a misspelt optional field such as
 /// `max_acceleration` is not silently ignored. Deserialising does **not** validate the values.
 ///
+/// Lengths are metres. When deserialising, any angle may be given in degrees instead of
+/// radians, under its name with the unit added: `mount_yaw_deg`, and per joint `min_deg`,
+/// `max_deg`, `max_rate_deg_s` (°/s) and `max_acceleration_deg_s2` (°/s²). Each angle must be
+/// given exactly once, in one form or the other. A degree value `x` is read as `f64` and becomes
+/// `x.to_radians()`, converted to `T`. This works in any serde format and without `std`;
+/// serialising always writes radians. Values in a [`RobotReport`] are in radians, whichever form
+/// the file used.
+///
 /// # Example
 /// ```
 /// use hexapose::{paper_prototype, RobotSpec};
@@ -294,13 +307,19 @@ impl fmt::Display for Problem {
         deny_unknown_fields,
         bound(
             serialize = "T: serde::Serialize",
-            deserialize = "T: serde::Deserialize<'de> + Copy"
+            deserialize = "T: Real + serde::Deserialize<'de>"
         )
     )
 )]
 pub struct RobotSpec<T, const N: usize> {
     /// The legs, in the paper's order: `legs[0]` is leg 1 (front-left).
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    #[cfg_attr(
+        feature = "serde",
+        serde(
+            serialize_with = "crate::serde_array::serialize",
+            deserialize_with = "file_form::legs"
+        )
+    )]
     pub legs: [LegSpec<T>; N],
 }
 
