@@ -1,5 +1,5 @@
 //! The shipped robot files load, equal the presets, and a broken file reports every problem at
-//! once with its path; angles load from degrees as well as radians.
+//! once with its path; angles load from degrees as well as radians; saved robots load back equal.
 //!
 //! The parts that go through `RobotSpec` and a parser (dev-dependencies) run in every
 //! `cargo test`; the convenience loaders (`Robot::from_json_str`, `from_toml_str`, `load`) need
@@ -515,5 +515,186 @@ mod loaders {
               (radians) and `max_acceleration_deg_s2` (degrees); keep one"
             ]
         );
+    }
+
+    /// Awkward finite values that valid robots may hold, for the round trips.
+    const AWKWARD: [f64; 8] = [
+        0.1 + 0.2,
+        1e-7,
+        -1.3962634015954636,
+        5e-324,
+        2.2250738585072014e-308,
+        0.30000000000000004e-5,
+        1e300,
+        999.9999999999999,
+    ];
+
+    /// A valid robot from raw numbers in [0, 1) and picks of awkward values.
+    fn robot_from(raw: &[f64; 22], picks: &[usize; 22], awkward: &[bool; 22]) -> Hexapod<f64> {
+        let v = |k: usize, lo: f64, hi: f64| {
+            let a = AWKWARD[picks[k] % AWKWARD.len()];
+            if awkward[k] && (lo..=hi).contains(&a) {
+                a
+            } else {
+                lo + (hi - lo) * raw[k]
+            }
+        };
+        let mut specs = corner_hexapod::<f64>().specs();
+        for (i, s) in specs.iter_mut().enumerate() {
+            // Each leg draws its own values from the same numbers, shifted.
+            let k0 = |k: usize| (k + 3 * i) % 22;
+            s.mount = [
+                v(k0(0), -1e3, 1e3),
+                v(k0(1), -1.0, 1.0),
+                v(k0(2), -0.1, 0.1),
+            ];
+            s.mount_yaw = v(k0(3), -std::f64::consts::TAU, std::f64::consts::TAU);
+            s.links.coxa = v(k0(4), 0.0, 1.0);
+            s.links.femur = v(k0(5), 1e-300, 1.0);
+            s.links.tibia = v(k0(6), 1e-300, 1e3);
+            for (j, lim) in [&mut s.limits.coxa, &mut s.limits.femur, &mut s.limits.tibia]
+                .into_iter()
+                .enumerate()
+            {
+                let k = 7 + 5 * j;
+                lim.min = v(k0(k), -6.0, 0.0);
+                lim.max = v(k0(k + 1), 0.0, 6.0);
+                lim.max_rate = v(k0(k + 2), 1e-300, 1e300);
+                lim.max_acceleration = (raw[k0(k + 3)] < 0.5).then(|| v(k0(k + 4), 5e-324, 1e300));
+            }
+        }
+        Robot::new(specs).expect("valid by construction")
+    }
+
+    /// The robot, saved as JSON and as TOML, loads back equal to the last bit.
+    fn assert_round_trips<T, const N: usize>(robot: &Robot<T, N>, what: &str)
+    where
+        T: hexapose::Real + serde::Serialize + serde::de::DeserializeOwned,
+    {
+        let json = robot.to_json_string().expect("json");
+        let back = Robot::<T, N>::from_json_str(&json).expect("json loads");
+        assert_eq!(&back, robot, "{what}: JSON\n{json}");
+        let text = robot.to_toml_string().expect("toml");
+        let back = Robot::<T, N>::from_toml_str(&text).expect("toml loads");
+        assert_eq!(&back, robot, "{what}: TOML\n{text}");
+    }
+
+    #[test]
+    fn presets_round_trip_exactly_in_f64_and_f32() {
+        assert_round_trips(&paper_prototype::<f64>(), "paper f64");
+        assert_round_trips(&paper_prototype::<f32>(), "paper f32");
+        assert_round_trips(&corner_hexapod::<f64>(), "corner f64");
+        assert_round_trips(&corner_hexapod::<f32>(), "corner f32");
+        assert_round_trips(&hexapose::quadruped::<f64>(), "quadruped f64");
+        assert_round_trips(&hexapose::quadruped::<f32>(), "quadruped f32");
+        // With every awkward value where it is valid.
+        let robot = robot_from(&[0.5; 22], &core::array::from_fn(|k| k), &[true; 22]);
+        assert_round_trips(&robot, "awkward f64");
+        // Saved robots are in radians, the canonical form, with the units named.
+        let text = paper_prototype::<f64>().to_toml_string().expect("toml");
+        assert!(text.starts_with(
+            "# A hexapose robot description. Lengths in metres, angles \
+             in radians, rates in rad/s.\n"
+        ));
+        assert!(!text.contains("_deg"), "{text}");
+    }
+
+    proptest! {
+        #[test]
+        fn random_valid_robots_round_trip_exactly(
+            raw in prop::array::uniform22(0.0f64..1.0),
+            picks in prop::array::uniform22(0usize..8),
+            awkward in prop::array::uniform22(any::<bool>()),
+        ) {
+            let robot = robot_from(&raw, &picks, &awkward);
+            assert_round_trips(&robot, "random f64");
+            // The same robot in f32, when it is still valid there (tiny values become zero).
+            let specs = robot.specs().map(|s| LegSpec {
+                mount: s.mount.map(|x| x as f32),
+                mount_yaw: s.mount_yaw as f32,
+                side: s.side,
+                links: hexapose::LinkLengths {
+                    coxa: s.links.coxa as f32,
+                    femur: s.links.femur as f32,
+                    tibia: s.links.tibia as f32,
+                },
+                limits: hexapose::LegLimits {
+                    coxa: narrow(s.limits.coxa),
+                    femur: narrow(s.limits.femur),
+                    tibia: narrow(s.limits.tibia),
+                },
+            });
+            if let Ok(robot32) = Robot::<f32, 6>::new(specs) {
+                assert_round_trips(&robot32, "random f32");
+            }
+        }
+    }
+
+    fn narrow(l: hexapose::JointLimits<f64>) -> hexapose::JointLimits<f32> {
+        hexapose::JointLimits {
+            min: l.min as f32,
+            max: l.max as f32,
+            max_rate: l.max_rate as f32,
+            max_acceleration: l.max_acceleration.map(|a| a as f32),
+        }
+    }
+
+    /// A fresh directory under the system's temporary directory, removed on drop.
+    struct TempDir(std::path::PathBuf);
+
+    impl TempDir {
+        fn new(name: &str) -> Self {
+            let dir = std::env::temp_dir().join(format!("hexapose-{name}-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).expect("temp dir");
+            TempDir(dir)
+        }
+    }
+
+    impl Drop for TempDir {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
+    #[test]
+    fn save_then_load_through_a_temp_dir() {
+        let dir = TempDir::new("save");
+        let quad = hexapose::quadruped::<f32>();
+        for robot in [paper_prototype::<f64>(), corner_hexapod()] {
+            for name in ["robot.toml", "robot.json", "ROBOT.JSON"] {
+                let path = dir.0.join(name);
+                robot.save(&path).expect("saves");
+                assert_eq!(Hexapod::<f64>::load(&path).expect("loads"), robot, "{name}");
+            }
+        }
+        let path = dir.0.join("quadruped.toml");
+        quad.save(&path).expect("saves");
+        assert_eq!(Robot::<f32, 4>::load(&path).expect("loads"), quad);
+        // The degree file, loaded and saved, is the radian file's robot.
+        let path = dir.0.join("from_degrees.json");
+        let robot = Hexapod::<f64>::load(repo("robots/paper_prototype_deg.toml")).expect("deg");
+        robot.save(&path).expect("saves");
+        assert_eq!(
+            Hexapod::<f64>::load(&path).expect("loads"),
+            paper_prototype()
+        );
+
+        // Errors name the file and say what to do.
+        let err = quad.save(dir.0.join("robot.yaml")).expect_err("yaml");
+        let text = err.to_string();
+        assert!(
+            text.contains("robot.yaml") && text.contains("name the file .json"),
+            "{text}"
+        );
+        assert!(std::error::Error::source(&err).is_none());
+        let missing = dir.0.join("no such dir").join("robot.toml");
+        let err = quad.save(&missing).expect_err("no directory");
+        let text = err.to_string();
+        assert!(
+            text.starts_with(&format!("cannot write {}: ", missing.display())),
+            "{text}"
+        );
+        let source = std::error::Error::source(&err).expect("the io error");
+        assert!(source.downcast_ref::<std::io::Error>().is_some());
     }
 }

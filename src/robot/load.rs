@@ -1,6 +1,7 @@
-//! Loading robot descriptions from JSON or TOML text and files (features `json` and `toml`).
+//! Loading and saving robot descriptions as JSON or TOML text and files (features `json` and
+//! `toml`).
 //!
-//! These need `std` for the parsers' error messages and for reading files; the
+//! These need `std` for the parsers' error messages and for reading and writing files; the
 //! checks themselves ([`RobotSpec::validate_all`]) are `no_std` and allocation-free, and any
 //! serde format can feed them.
 //!
@@ -12,13 +13,16 @@
 //! `max_deg`, `max_rate_deg_s`, `max_acceleration_deg_s2`. Each angle is given once, in either
 //! form, and may use a different form than its neighbours; giving both forms, or neither, is a
 //! [`LoadError::Shape`] problem naming the path and both keys. A degree value `x` becomes
-//! exactly `x.to_radians()` (in `f64`, then converted to `T`).
+//! exactly `x.to_radians()` (in `f64`, then converted to `T`). Saved files use radians, the
+//! canonical form, and load back to an equal robot.
 
+use std::format;
 use std::io;
 use std::path::{Path, PathBuf};
 use std::string::{String, ToString};
 
 use serde::de::DeserializeOwned;
+use serde::Serialize;
 
 use super::shape::{shape_problems, Node, ShapeProblem};
 use super::{Robot, RobotReport, RobotSpec};
@@ -228,6 +232,161 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     }
 }
 
+/// Why a robot description could not be saved.
+#[derive(Debug)]
+#[non_exhaustive]
+pub enum SaveError {
+    /// The file could not be written.
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        source: io::Error,
+    },
+    /// The file's extension is neither `.json` nor `.toml`, or the matching feature is off.
+    UnknownFormat {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The serialiser refused the description (not expected for a validated robot): its
+    /// message.
+    Serialize {
+        /// `"JSON"` or `"TOML"`.
+        format: &'static str,
+        /// The serialiser's message.
+        message: String,
+    },
+}
+
+impl core::fmt::Display for SaveError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            SaveError::Write { path, source } => {
+                write!(f, "cannot write {}: {source}", path.display())
+            }
+            SaveError::UnknownFormat { path } => write!(
+                f,
+                "{}: cannot save a robot description there; name the file .json (feature \
+                 `json`) or .toml (feature `toml`)",
+                path.display()
+            ),
+            SaveError::Serialize { format, message } => {
+                write!(
+                    f,
+                    "cannot write the robot description as {format}: {message}"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for SaveError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            SaveError::Write { source, .. } => Some(source),
+            _ => None,
+        }
+    }
+}
+
+/// The first line of every TOML file [`Robot::to_toml_string`] writes.
+#[cfg(feature = "toml")]
+const TOML_HEADER: &str =
+    "# A hexapose robot description. Lengths in metres, angles in radians, rates in rad/s.\n";
+
+impl<T: Real + Serialize, const N: usize> Robot<T, N> {
+    /// The robot as a pretty-printed JSON description, which [`Robot::from_json_str`] loads
+    /// back to an equal robot (exactly: every float is written with as many digits as it
+    /// needs to be read back bit for bit). Angles are written in radians.
+    ///
+    /// # Errors
+    /// [`SaveError::Serialize`] if the serialiser refuses (not expected: a valid robot's
+    /// numbers are all finite).
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{paper_prototype, Hexapod};
+    /// let robot = paper_prototype::<f64>();
+    /// let json = robot.to_json_string()?;
+    /// assert!(json.contains("\"mount_yaw\": 3.141592653589793"));
+    /// assert_eq!(Hexapod::<f64>::from_json_str(&json)?, robot);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[cfg(feature = "json")]
+    pub fn to_json_string(&self) -> Result<String, SaveError> {
+        serde_json::to_string_pretty(self).map_err(|e| SaveError::Serialize {
+            format: "JSON",
+            message: e.to_string(),
+        })
+    }
+
+    /// The robot as a TOML description (a `[[legs]]` table per leg, after a comment line
+    /// naming the units), which [`Robot::from_toml_str`] loads back to an equal robot
+    /// (exactly, as [`Robot::to_json_string`]). Angles are written in radians.
+    ///
+    /// # Errors
+    /// [`SaveError::Serialize`] if the serialiser refuses (not expected for a valid robot).
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{corner_hexapod, Hexapod};
+    /// let robot = corner_hexapod::<f32>();
+    /// let text = robot.to_toml_string()?;
+    /// assert!(text.starts_with("# A hexapose robot description."));
+    /// assert_eq!(Hexapod::<f32>::from_toml_str(&text)?, robot);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[cfg(feature = "toml")]
+    pub fn to_toml_string(&self) -> Result<String, SaveError> {
+        let body = toml::to_string(self).map_err(|e| SaveError::Serialize {
+            format: "TOML",
+            message: e.to_string(),
+        })?;
+        Ok(format!("{TOML_HEADER}{body}"))
+    }
+
+    /// Writes the robot to a `.json` or `.toml` file, chosen by the extension as in
+    /// [`Robot::load`], replacing the file if it exists. [`Robot::load`] reads it back to an
+    /// equal robot.
+    ///
+    /// # Errors
+    /// [`SaveError::UnknownFormat`] for another extension (or when the matching feature is
+    /// off), [`SaveError::Write`] when the file cannot be written, and those of
+    /// [`Robot::to_json_string`] and [`Robot::to_toml_string`].
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{paper_prototype, Hexapod};
+    /// let path = std::env::temp_dir().join(format!("hexapose-doc-{}.toml", std::process::id()));
+    /// let robot = paper_prototype::<f64>();
+    /// robot.save(&path)?;
+    /// assert_eq!(Hexapod::<f64>::load(&path)?, robot);
+    /// std::fs::remove_file(&path)?;
+    ///
+    /// let err = robot.save("robot.yaml").unwrap_err();
+    /// assert!(err.to_string().starts_with("robot.yaml: cannot save"), "{err}");
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn save(&self, path: impl AsRef<Path>) -> Result<(), SaveError> {
+        let path = path.as_ref();
+        let text = match extension(path).as_deref() {
+            #[cfg(feature = "json")]
+            Some("json") => self.to_json_string()?,
+            #[cfg(feature = "toml")]
+            Some("toml") => self.to_toml_string()?,
+            _ => {
+                return Err(SaveError::UnknownFormat {
+                    path: path.to_path_buf(),
+                })
+            }
+        };
+        std::fs::write(path, text).map_err(|source| SaveError::Write {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+}
+
 /// The extension of `path`, lower-cased, which picks the format.
 fn extension(path: &Path) -> Option<String> {
     path.extension()
@@ -254,5 +413,29 @@ fn shape_or_parse<T, const N: usize>(
         parse(format, serde_error)
     } else {
         LoadError::Shape { format, problems }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::paper_prototype;
+
+    #[test]
+    fn save_errors_name_the_file() {
+        let robot = paper_prototype::<f64>();
+        match robot.save("robot.yml") {
+            Err(SaveError::UnknownFormat { path }) => assert_eq!(path, Path::new("robot.yml")),
+            other => panic!("{other:?}"),
+        }
+        let dir = std::env::temp_dir().join(format!("hexapose-unit-{}", std::process::id()));
+        let path = dir.join("missing").join("robot.json");
+        match robot.save(&path) {
+            Err(SaveError::Write { path: p, source }) => {
+                assert_eq!(p, path);
+                assert_eq!(source.kind(), io::ErrorKind::NotFound);
+            }
+            other => panic!("{other:?}"),
+        }
     }
 }
