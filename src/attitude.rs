@@ -1,6 +1,6 @@
 //! Body attitude E = [α, β, γ] (yaw, pitch, roll) and its rotation R = Rz(α)·Rx(β)·Ry(γ)
-//! (Eq. 5 as the paper states the composition, MODEL §3), and the world angular velocity from
-//! Euler rates (MODEL §5, replacing Eq. 19).
+//! (Eq. 5 as the paper states the composition, [model: attitude](crate::model#attitude)), and the world angular velocity from
+//! Euler rates ([model: joint rates](crate::model#joint-rates), replacing Eq. 19).
 
 use core::ops::{Add, Mul, Sub};
 
@@ -84,7 +84,7 @@ impl<T: Real> Attitude<T> {
         }
     }
 
-    /// The rotation matrix `W_R_B = Rz(α)·Rx(β)·Ry(γ)` (MODEL §3).
+    /// The rotation matrix `W_R_B = Rz(α)·Rx(β)·Ry(γ)` ([model: attitude](crate::model#attitude)).
     ///
     /// The matrix printed in the paper's Eq. 5 is the Z-Y-X matrix instead, which contradicts the
     /// composition stated on the same line; this is the stated composition.
@@ -154,7 +154,7 @@ impl<T: Real> Attitude<T> {
     }
 
     /// The world-frame angular velocity ω of the body for Euler rates `rates` at this attitude
-    /// (MODEL §5): `ω = α̇·ẑ + β̇·Rz(α)·x̂ + γ̇·Rz(α)·Rx(β)·ŷ`.
+    /// ([model: joint rates](crate::model#joint-rates)): `ω = α̇·ẑ + β̇·Rz(α)·x̂ + γ̇·Rz(α)·Rx(β)·ŷ`.
     ///
     /// The paper's Eq. 19 puts the Euler rates straight into the skew matrix, which is only right
     /// at zero attitude.
@@ -373,7 +373,7 @@ mod tests {
 
     #[test]
     fn printed_eq5_matrix_is_zyx_not_the_stated_composition() {
-        // MODEL §3: the printed matrix has -sβ at (3,1), the Z-Y-X form; ours has sβ at (3,2).
+        // docs/model.md#attitude: the printed matrix has -sβ at (3,1), the Z-Y-X form; ours has sβ at (3,2).
         let e = Attitude::new(0.0, 0.3, 0.0);
         let m = e.matrix();
         assert_relative_eq!(m[(2, 1)], 0.3f64.sin());

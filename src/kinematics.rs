@@ -1,4 +1,4 @@
-//! One leg: forward kinematics (Eq. 1), exact inverse kinematics (MODEL §2, replacing the printed
+//! One leg: forward kinematics (Eq. 1), exact inverse kinematics ([model: one leg](crate::model#one-leg), replacing the printed
 //! Eq. 2), the Jacobian (Eq. 4, with row 1's side sign corrected) and joint rates (Eq. 3).
 //!
 //! Everything here is in the leg's heel frame G_i: origin at the heel (coxa) joint, axes parallel
@@ -33,7 +33,7 @@ pub struct LegSolution<T: Real> {
     s3: T,
 }
 
-/// Which of the two inverse-kinematics families a solution belongs to (MODEL §2).
+/// Which of the two inverse-kinematics families a solution belongs to ([model: one leg](crate::model#one-leg)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Family {
     /// r ≥ 0: the foot is in front of the coxa axis, the usual case.
@@ -126,10 +126,10 @@ impl<T: Real> Leg<T> {
         )
     }
 
-    /// Exact inverse kinematics (MODEL §2): the joint angles that put the foot at `p` in the heel
+    /// Exact inverse kinematics ([model: one leg](crate::model#one-leg)): the joint angles that put the foot at `p` in the heel
     /// frame, on the knee-down branch (θ3 ≤ 0), inside the joint limits.
     ///
-    /// Both families of MODEL §2 are tried: the foot ahead of the coxa axis (r ≥ 0) first, then
+    /// Both families of [model: one leg](crate::model#one-leg) are tried: the foot ahead of the coxa axis (r ≥ 0) first, then
     /// behind it (θ1 + π), and the first inside the limits is returned.
     ///
     /// # Errors
@@ -354,7 +354,7 @@ impl<T: Real> Leg<T> {
             )
     }
 
-    /// The Jacobian `∂G_P/∂θ` (Eq. 4 with row 1 multiplied by σ, MODEL §2, and generalised to a
+    /// The Jacobian `∂G_P/∂θ` (Eq. 4 with row 1 multiplied by σ, [model: one leg](crate::model#one-leg), and generalised to a
     /// mount yaw).
     ///
     /// # Example
@@ -558,7 +558,7 @@ mod tests {
 
     #[test]
     fn printed_eq2_gets_leg1_sign_wrong_but_ours_does_not() {
-        // MODEL §2: the printed θ1 = sgn(y)·arctan(y/x) returns -19.4° for leg 1's +19.4°.
+        // docs/model.md#one-leg: the printed θ1 = sgn(y)·arctan(y/x) returns -19.4° for leg 1's +19.4°.
         let robot = paper_prototype::<f64>();
         let leg = &robot.legs()[0];
         let q = deg([19.4, -5.0, -54.2]);

@@ -35,23 +35,38 @@
 //!
 //! | module | holds | paper |
 //! |---|---|---|
-//! | [`Robot`], [`Leg`], [`LegSpec`], presets | robot description, validation | Table 2, Eq. 7 |
+//! | [`robot`]: [`Robot`], [`Leg`], [`LegSpec`], presets | robot description, validation, robot files | Table 2, Eq. 7 |
 //! | [`kinematics`] (methods on [`Leg`]) | FK, exact IK (both families), Jacobian, joint rates | Eq. 1-4 |
 //! | [`Attitude`] | R = Rz·Rx·Ry, ω and ω̇ from Euler rates | Eq. 5, 18-19 |
-//! | [`Stance`], [`Robot::map_pose`] | whole-body pose → joints and rates, feet fixed | Eq. 6-9, 17-22 |
-//! | [`profile`] | s(t): paper S-curve, jerk-limited, baselines, polynomials, time scaling | Eq. 10, 12-16, 25-26 |
-//! | [`Plane`], [`SupportPolygon`], [`pressure_centre`] | centre-of-pressure stability margin | §3.2, §4.1 (Eq. 11 replaced) |
+//! | [`mapping`]: [`Stance`], [`Robot::map_pose`] | whole-body pose → joints and rates, feet fixed | Eq. 6-9, 17-22 |
+//! | [`profile`] | s(t): paper S-curve, jerk-limited, baselines, polynomials, time scaling, the path E(s) | Eq. 10, 12-16, 25-26 |
+//! | [`stability`] | support plane and polygon, centre-of-pressure margin | §3.2, §4.1 (Eq. 11 replaced) |
 //! | [`planner`] | Algorithm 1 along the path, footholds, exact period, [`PosturePlan`] | §4-5, Eq. 23-26 |
+//! | [`control`], [`hal`] | the closed loop and the driver traits it runs through | Fig. 9 |
+//! | [`model`] | the model behind all of it: frames, equations, errata, what is not reproduced | |
 //!
-//! Data flows one way: the robot and one-leg kinematics feed the mapping; profiles know no
-//! robot; the planner joins them; nothing points back up.
+//! Data flows one way: robot → kinematics → mapping → profiles → planner → control → hal; the
+//! profiles know no robot, and nothing points back up.
+//!
+//! ## The public surface
+//!
+//! The crate root re-exports the **main flow**, the types a user names to go from a robot to a
+//! running plan: the robot description and presets, [`Attitude`] and the body pose, the planner
+//! with its configuration, request and plan, the profiles with the path and trajectory they
+//! drive, the controller with its configuration, phase and step report, and the error types.
+//! Everything else (driver traits, sample and helper types, free functions, constants) lives in
+//! its module and is reached through it: `hexapose::hal::JointActuators`,
+//! `hexapose::profile::shortest_period`, `hexapose::robot::PAPER_TABLE2_RATE_LIMITS_DEG_S`.
+//! [`nalgebra`] (0.35) and [`approx`] (0.5) are re-exported, so `hexapose` is the only
+//! dependency the examples need.
 //!
 //! ## Where the paper's printed equations are not used
 //!
-//! `MODEL.md` (shipped beside the repository's specification) lists them; in short:
-//! Eq. 2 (IK) is replaced by the exact inverse of Eq. 1 with both solution families; Eq. 4's
-//! row 1 is multiplied by σ; Eq. 5's printed matrix is the Z-Y-X one and is replaced by the
-//! stated composition; Eq. 19's Euler-rate skew matrix is replaced by the true angular velocity.
+//! The [`model`] derives each of them; in short: Eq. 2 (IK) is replaced by the
+//! exact inverse of Eq. 1 with both solution families; Eq. 4's row 1 is multiplied by σ; Eq. 5's
+//! printed matrix is the Z-Y-X one and is replaced by the stated composition; Eq. 11 (a mass
+//! times an angular acceleration) is replaced by the angular-momentum term of the pressure
+//! centre; Eq. 19's Euler-rate skew matrix is replaced by the true angular velocity.
 //!
 //! ## Example
 //! ```
@@ -77,6 +92,8 @@
 //! ```
 #![cfg_attr(not(feature = "std"), no_std)]
 #![forbid(unsafe_code)]
+// docs.rs builds with `--cfg docsrs` on nightly and marks feature-gated items; stable ignores it.
+#![cfg_attr(docsrs, feature(doc_cfg))]
 #![cfg_attr(
     not(test),
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)

@@ -1,5 +1,5 @@
 //! The whole-body pose-to-joint mapping with the feet fixed in the world (Eq. 6-9 and 17-22,
-//! MODEL §4-5), for the full 6-DoF body pose.
+//! [model: fixed-feet mapping](crate::model#fixed-feet-mapping), [model: joint rates](crate::model#joint-rates)), for the full 6-DoF body pose.
 //!
 //! With a body origin `c` and rotation `R` (body to world), a grounded foot at `W_P` is, in its
 //! heel frame,
@@ -7,7 +7,7 @@
 //! ```text
 //! G_P = Rᵀ·(W_P − c) − B_P_G                      (Eq. 9, with translation)
 //! G_Ṗ = −Rᵀ·(ω × (W_P − c) + ċ)                   (Eq. 21, ω the world angular velocity)
-//! θ = IK(G_P),   θ̇ = J⁻¹·G_Ṗ                      (Eq. 2 → MODEL §2, Eq. 22)
+//! θ = IK(G_P),   θ̇ = J⁻¹·G_Ṗ                      (Eq. 2 → [model: one leg](crate::model#one-leg), Eq. 22)
 //! ```
 //!
 //! With `c = 0` and `ċ = 0` this is the paper's attitude-only mapping.
@@ -118,7 +118,7 @@ pub struct Stance<T: Real, const N: usize> {
 }
 
 impl<T: Real, const N: usize> Stance<T, N> {
-    /// The stance from measured joint angles at a measured pose (MODEL §4):
+    /// The stance from measured joint angles at a measured pose ([model: fixed-feet mapping](crate::model#fixed-feet-mapping)):
     /// `W_P_i = c + R·(B_P_Gi + FK(θ_i))`. Legs in the air hold their measured angles.
     ///
     /// # Errors
@@ -250,7 +250,7 @@ impl<T: Real, const N: usize> Robot<T, N> {
     }
 
     /// The joint angles of leg `i` (0-based) with its foot fixed at `foot_world`, at `pose`
-    /// (Eq. 9 + MODEL §2 IK, inside the limits).
+    /// (Eq. 9 + [model: one leg](crate::model#one-leg) IK, inside the limits).
     ///
     /// # Errors
     /// Those of [`Leg::inverse`](crate::Leg::inverse), naming leg `i + 1`, and
@@ -304,7 +304,7 @@ impl<T: Real, const N: usize> Robot<T, N> {
     }
 
     /// The joint angles and rates of leg `i` (0-based) with its foot fixed at `foot_world`, for a
-    /// body moving at `rates` through `pose` (Eq. 9 and 22, MODEL §5).
+    /// body moving at `rates` through `pose` (Eq. 9 and 22, [model: joint rates](crate::model#joint-rates)).
     ///
     /// # Errors
     /// Those of [`Robot::leg_joints_at`], and [`Error::Singular`] when the rates are undefined.

@@ -4,6 +4,20 @@
 //! [`Leg::new`] validates it once; every kinematic function then works on the validated [`Leg`].
 //! A [`Robot`] holds `N` legs, so a quadruped is `Robot<T, 4>` and a hexapod is
 //! [`Hexapod<T>`] = `Robot<T, 6>`.
+//!
+//! # Robot files
+//!
+//! With the `json` or `toml` feature, `Robot::load` reads a robot file and `Robot::save`
+//! writes one.
+//!
+//! Lengths (`mount`, `links`) are always metres. Angles are radians under their plain names
+//! (`mount_yaw`, and per joint `min`, `max`, `max_rate` in rad/s, `max_acceleration` in
+//! rad/s²), or degrees under the same name with the unit added: `mount_yaw_deg`, `min_deg`,
+//! `max_deg`, `max_rate_deg_s`, `max_acceleration_deg_s2`. Each angle is given once, in either
+//! form, and may use a different form than its neighbours; giving both forms, or neither, is a
+//! `LoadError::Shape` problem naming the path and both keys. A degree value `x` becomes
+//! exactly `x.to_radians()` (in `f64`, then converted to `T`). Saved files use radians, the
+//! canonical form, and load back to an equal robot.
 
 use nalgebra::Vector3;
 
@@ -17,18 +31,20 @@ mod presets;
 mod shape;
 mod spec;
 #[cfg(any(feature = "json", feature = "toml"))]
-pub use load::LoadError;
+#[cfg_attr(docsrs, doc(cfg(any(feature = "json", feature = "toml"))))]
+pub use load::{LoadError, SaveError};
 pub use presets::{
     corner_hexapod, paper_prototype, quadruped, PAPER_TABLE2_RATE_LIMITS_DEG_S,
     PRESET_SERVO_RATE_DEG_S,
 };
 #[cfg(any(feature = "json", feature = "toml"))]
+#[cfg_attr(docsrs, doc(cfg(any(feature = "json", feature = "toml"))))]
 pub use shape::ShapeProblem;
 pub use spec::{
     Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG, MAX_LENGTH,
 };
 
-/// Which side of the body a leg is on. It fixes the side sign σ of MODEL §1.
+/// Which side of the body a leg is on. It fixes the side sign σ of [model: frames and legs](crate::model#frames-and-legs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -157,7 +173,7 @@ impl<T> LegLimits<T> {
 pub struct LegSpec<T> {
     /// The heel (coxa) joint's position in the body frame B (m): `B_P_Gi` of Eq. 7.
     pub mount: [T; 3],
-    /// The direction the leg points at θ1 = 0, counter-clockwise from +x (rad): ψ of MODEL §1.
+    /// The direction the leg points at θ1 = 0, counter-clockwise from +x (rad): ψ of [model: frames and legs](crate::model#frames-and-legs).
     /// The paper's left legs have ψ = π and its right legs ψ = 0.
     pub mount_yaw: T,
     /// The side of the body, which fixes the sign of θ1 (θ1 > 0 swings the foot forward).
@@ -209,7 +225,7 @@ impl<T: Real> Leg<T> {
     /// Validates a leg description.
     ///
     /// Rejects non-finite values, mount coordinates or link lengths beyond
-    /// [`MAX_LENGTH`](crate::robot::MAX_LENGTH) (1000 m), non-positive link lengths, `min > max` limits, non-positive
+    /// [`MAX_LENGTH`] (1000 m), non-positive link lengths, `min > max` limits, non-positive
     /// rate or acceleration limits, and a mount yaw outside `[-2π, 2π]`, each with
     /// [`Error::InvalidRobot`] naming the field.
     ///
@@ -268,7 +284,7 @@ impl<T: Real> Leg<T> {
         &self.mount
     }
 
-    /// The side sign σ (MODEL §1): -1 on the left, +1 on the right.
+    /// The side sign σ ([model: frames and legs](crate::model#frames-and-legs)): -1 on the left, +1 on the right.
     pub fn side_sign(&self) -> T {
         self.sigma
     }

@@ -1,4 +1,4 @@
-//! Support plane, support polygon and the centre-of-pressure stability margin (MODEL §8). This
+//! Support plane, support polygon and the centre-of-pressure stability margin ([model: stability margin](crate::model#stability-margin)). This
 //! replaces the paper's Eq. 11, which multiplies a mass by an angular acceleration.
 //!
 //! The gravito-inertial force on the body is `F = m·(g − a)`. On a support plane with unit normal
@@ -552,7 +552,7 @@ mod tests {
 
     #[test]
     fn flat_ground_reduces_to_the_simple_form() {
-        // MODEL §8: on flat ground with a = 0, p_x = c_x − Ḣ_y/(m·g), p_y = c_y + Ḣ_x/(m·g).
+        // docs/model.md#stability-margin: on flat ground with a = 0, p_x = c_x − Ḣ_y/(m·g), p_y = c_y + Ḣ_x/(m·g).
         let mass = MassProperties::<f64>::paper_default();
         let motion = BodyMotion {
             omega_dot: Vector3::new(0.5, -1.0, 0.2),

@@ -61,7 +61,7 @@ fn csv_contract() {
     assert!(rows.iter().all(|r| r.len() == want.len()));
     assert_eq!(rows[0][0], 0.0);
     assert!((rows.last().expect("rows")[0] - period).abs() < 1e-6);
-    // At least 6 decimals, in degrees: leg 2's final angles are MODEL §7's.
+    // At least 6 decimals, in degrees: leg 2's final angles are docs/model.md#support-leg-judgement's.
     let last = rows.last().expect("rows");
     let col = |name: &str| want.iter().position(|w| w == name).expect("column");
     assert!((last[col("leg2_q1")] - -6.155).abs() < 1e-3);

@@ -1,5 +1,5 @@
 //! Algebraic laws of the leg kinematics and the fixed-feet mapping, by proptest over the whole
-//! joint-limit box (MODEL §2, §5).
+//! joint-limit box (docs/model.md#one-leg, §5).
 
 use approx::assert_relative_eq;
 use hexapose::{
@@ -142,7 +142,7 @@ proptest! {
 
 #[test]
 fn round_trip_covers_feet_behind_the_coxa_axis() {
-    // MODEL §2: about 17% of the paper's box has r < 0; make sure the sampler reaches it.
+    // docs/model.md#one-leg: about 17% of the paper's box has r < 0; make sure the sampler reaches it.
     let robot = paper_prototype::<f64>();
     let leg = &robot.legs()[0];
     let mut behind = 0;

@@ -1,4 +1,4 @@
-//! The paper's Section 5 case through the pose-joint mapping (MODEL §4, §7): Table 3's measured
+//! The paper's Section 5 case through the pose-joint mapping (docs/model.md#fixed-feet-mapping, §7): Table 3's measured
 //! angles at E_f = [0, 5, 0]°, mapped with the feet fixed to E_a = [5, 18, 10]°.
 
 use approx::assert_relative_eq;
@@ -44,7 +44,7 @@ fn leg1_is_out_of_reach_at_the_target() {
             max,
             ..
         }) => {
-            // MODEL §7: d = 20.7 cm > l2 + l3 = 20 cm.
+            // docs/model.md#support-leg-judgement: d = 20.7 cm > l2 + l3 = 20 cm.
             assert_relative_eq!(distance, 0.207, epsilon = 5e-4);
             assert_relative_eq!(max, 0.20, epsilon = 1e-12);
         }
@@ -59,7 +59,7 @@ fn leg1_is_out_of_reach_at_the_target() {
 
 #[test]
 fn body_frame_feet_match_table3_except_leg1_z() {
-    // MODEL §4: Table 3's "calculated" positions are the body-frame positions B_P_i (E = 0), to
+    // docs/model.md#fixed-feet-mapping: Table 3's "calculated" positions are the body-frame positions B_P_i (E = 0), to
     // about 0.15 cm, except leg 1's z (-10.72 printed, -11.78 computed: a copy of leg 2's).
     let robot = paper_prototype::<f64>();
     let q = table3();

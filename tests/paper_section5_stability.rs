@@ -1,4 +1,4 @@
-//! The paper's Section 5 static stability margin (MODEL §8): 4.63 cm in the plane of the support
+//! The paper's Section 5 static stability margin (docs/model.md#stability-margin): 4.63 cm in the plane of the support
 //! feet of legs 2, 3 and 6, which is about 10° from horizontal.
 
 use approx::assert_relative_eq;
@@ -29,7 +29,7 @@ fn static_margin_is_4_63_cm_in_the_support_plane() {
 
 #[test]
 fn the_two_figures_that_are_not_the_definition() {
-    // MODEL §8: 4.57 cm in the horizontal plane, 5.57 cm in the body's own xy plane.
+    // docs/model.md#stability-margin: 4.57 cm in the horizontal plane, 5.57 cm in the body's own xy plane.
     let s = stance();
     let used = [false, true, true, false, false, true];
     let horizontal = Plane::horizontal(-0.1);

@@ -1,4 +1,4 @@
-//! The paper's Section 5 case through the whole planner (MODEL §6-§9), as a regression test.
+//! The paper's Section 5 case through the whole planner (docs/model.md#profiles-§9), as a regression test.
 
 use approx::assert_relative_eq;
 use hexapose::robot::PAPER_TABLE2_RATE_LIMITS_DEG_S;
@@ -52,7 +52,7 @@ fn roles_period_and_final_angles() {
 
 #[test]
 fn peak_joint_rates_are_the_model_table() {
-    // MODEL §6: at T = 1.98889 s the model's peaks (°/s); they exceed Table 2's V_e.
+    // docs/model.md#profiles: at T = 1.98889 s the model's peaks (°/s); they exceed Table 2's V_e.
     let plan = paper_plan();
     let table = [
         (1, [12.6, 4.4, 7.7]),
@@ -301,7 +301,7 @@ fn f32_plans_the_same_maneuver() {
 
 #[test]
 fn an_offset_load_moves_the_margin_with_the_attitude() {
-    // MODEL §8: with the CoM off the rotation centre, c moves with the attitude and the static
+    // docs/model.md#stability-margin: with the CoM off the rotation centre, c moves with the attitude and the static
     // margin changes along the path.
     let mut mass = hexapose::MassProperties::paper_default();
     mass.com_offset = Vector3::new(0.0, 0.0, 0.04); // a load 4 cm above the rotation centre
@@ -330,4 +330,66 @@ fn an_offset_load_moves_the_margin_with_the_attitude() {
         end.margin
     );
     assert!((start.margin - c0.margin).abs() > 1e-4);
+}
+
+/// The plan's time law is the one every user of the plan reads: its samples, its trajectory and
+/// the controller's path all agree.
+#[test]
+fn the_plan_owns_one_time_law() {
+    use hexapose::control::{ControllerConfig, PostureController};
+    let plan = paper_plan();
+    let law = plan.trajectory();
+    assert_eq!(law.duration(), plan.period());
+    assert_eq!((law.start(), law.target()), plan.attitudes());
+    assert_eq!(law.profile().inner(), plan.profile());
+    for i in 0..=40 {
+        let t = plan.period() * i as f64 / 40.0;
+        let s = plan.sample(t).unwrap();
+        let p = plan.path_at(t);
+        assert_eq!(s.s, p.path.position);
+        assert_eq!(s.attitude, p.attitude);
+        assert_eq!(s.attitude_rates, p.rate);
+        assert_eq!(s.attitude_accelerations, p.acceleration);
+    }
+    // The controller's path is the plan's, on its own clock (here starting at 10 s), with a
+    // perfect IMU that reads the planned attitude.
+    struct Perfect {
+        attitude: Attitude<f64>,
+        time: f64,
+    }
+    impl hexapose::hal::ErrorType for Perfect {
+        type Error = hexapose::DriverFault;
+    }
+    impl hexapose::hal::JointActuators<f64, 6> for Perfect {
+        fn write_joints(
+            &mut self,
+            _: &[hexapose::LegMotion<f64>; 6],
+        ) -> Result<(), hexapose::DriverFault> {
+            Ok(())
+        }
+    }
+    impl hexapose::hal::AttitudeSensor<f64> for Perfect {
+        fn read_attitude(
+            &mut self,
+        ) -> Result<hexapose::hal::ImuReading<f64>, hexapose::DriverFault> {
+            Ok(hexapose::hal::ImuReading {
+                attitude: self.attitude,
+                angular_velocity: Vector3::zeros(),
+                time: self.time,
+            })
+        }
+    }
+    let mut ctl = PostureController::new(plan, ControllerConfig::default()).unwrap();
+    for i in 0..50 {
+        let now = 10.0 + 0.05 * i as f64;
+        let want = plan.path_at(now - 10.0);
+        let mut hw = Perfect {
+            attitude: want.attitude,
+            time: now,
+        };
+        let rep = ctl.step(now, &mut hw).unwrap();
+        assert_eq!(rep.path, want.path);
+        assert_eq!(rep.target, want.attitude);
+        assert_eq!(rep.target_rates, want.rate);
+    }
 }

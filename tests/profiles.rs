@@ -1,4 +1,4 @@
-//! Property tests of every smooth profile (Eq. 10), the paper S-curve's closed forms (MODEL §6),
+//! Property tests of every smooth profile (Eq. 10), the paper S-curve's closed forms (docs/model.md#profiles),
 //! the baselines, error handling, and the jerk-limited profile against `rsruckig`.
 
 use approx::assert_relative_eq;
@@ -187,7 +187,7 @@ proptest! {
         let p = PaperSCurve::new(a, ta).unwrap();
         check_smooth(&p, Some(Bounds { velocity: a * ta * ta, acceleration: a * ta, jerk: a }))?;
         check_derivatives(&p)?;
-        // Closed forms of MODEL §6 (peaks, period, knot values).
+        // Closed forms of docs/model.md#profiles (peaks, period, knot values).
         prop_assert_eq!(p.peak_velocity(), a * ta * ta);
         prop_assert_eq!(p.peak_acceleration(), a * ta);
         let tt = 4.0 * ta + (1.0 - 2.0 * a * ta.powi(3)) / (a * ta * ta);

@@ -1,4 +1,4 @@
-//! Follower legs: a new foothold on the ground plane and the swing to it (Eq. 23-26, MODEL §9).
+//! Follower legs: a new foothold on the ground plane and the swing to it (Eq. 23-26, [model: follower leg](crate::model#follower-leg)).
 //!
 //! **The foothold.** The paper takes the centre of the foot's reachable patch, an octahedron cut
 //! by the ground plane, but never specifies that octahedron, so its [-18.8, 10.46, -10.96] cm for

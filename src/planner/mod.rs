@@ -1,15 +1,15 @@
 //! The posture planner: the paper's whole method (Sections 3-5, Algorithm 1), joining the
 //! kinematics, the profiles and the stability margin.
 //!
-//! 1. **Support-leg judgement** ([`roles`], Algorithm 1, MODEL §7) along the whole path, not only
+//! 1. **Support-leg judgement** ([`roles`], Algorithm 1, [model: support-leg judgement](crate::model#support-leg-judgement)) along the whole path, not only
 //!    at E_a. The path `E(s) = E_f + (E_a − E_f)·s` is the same for every profile, so this
 //!    depends on `s ∈ [0, 1]` alone.
-//! 2. **Follower footholds** ([`foothold`], MODEL §9) on the ground plane, reachable at E_a, and a
+//! 2. **Follower footholds** ([`foothold`], [model: follower leg](crate::model#follower-leg)) on the ground plane, reachable at E_a, and a
 //!    quintic or septic swing with lift.
-//! 3. **Period** ([`timing`], MODEL §6): a given one, the profile's own, or the shortest that keeps
+//! 3. **Period** ([`timing`], [model: profiles](crate::model#profiles)): a given one, the profile's own, or the shortest that keeps
 //!    every joint within its rate (and acceleration) limits, from the exact time-scaling rule.
 //! 4. **Validation** ([`PosturePlan`]) at dense instants: joint limits, rate limits and the
-//!    centre-of-pressure margin (MODEL §8) with its inertial term.
+//!    centre-of-pressure margin ([model: stability margin](crate::model#stability-margin)) with its inertial term.
 
 use nalgebra::Vector3;
 
@@ -66,7 +66,7 @@ pub enum PeriodChoice<T> {
     /// Exactly this period (s), by shape-preserving time scaling. Refused if it breaks a limit.
     Fixed(T),
     /// The shortest period that keeps every support and follower joint within its rate and
-    /// acceleration limits (MODEL §6), lengthened further if the dynamic stability margin needs
+    /// acceleration limits ([model: profiles](crate::model#profiles)), lengthened further if the dynamic stability margin needs
     /// it.
     Shortest,
 }
@@ -82,7 +82,7 @@ pub enum Ground<T: Real> {
     Given(Plane<T>),
 }
 
-/// The shape of a follower foot's path between footholds (MODEL §9).
+/// The shape of a follower foot's path between footholds ([model: follower leg](crate::model#follower-leg)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]

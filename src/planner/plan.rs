@@ -68,7 +68,7 @@ pub struct FootState<T: Real> {
     serde(bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned")
 )]
 pub struct ValidationReport<T: Real, const N: usize> {
-    /// The static margin at the start, at rest (m): MODEL §8's definition of S_cop.
+    /// The static margin at the start, at rest (m): [model: stability margin](crate::model#stability-margin)'s definition of S_cop.
     pub static_margin: T,
     /// The smallest margin over the plan, inertial term included (m).
     pub min_margin: T,
@@ -218,7 +218,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
 
     /// The shortest period this plan's shape would allow if every leg's joints had the rate
     /// limits `limits` (rad/s, for θ1, θ2, θ3) and no acceleration limit: `max_ij P_ij / V_j`
-    /// (MODEL §6). Use it to ask what Table 2's V_e would have allowed.
+    /// ([model: profiles](crate::model#profiles)). Use it to ask what Table 2's V_e would have allowed.
     ///
     /// # Example
     /// ```

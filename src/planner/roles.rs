@@ -1,5 +1,5 @@
 //! Support-leg versus follower-leg judgement: Algorithm 1 of the paper, checked along the whole
-//! path (MODEL §7).
+//! path ([model: support-leg judgement](crate::model#support-leg-judgement)).
 //!
 //! A grounded leg is a **support** leg when, with its foot fixed, its inverse kinematics succeeds
 //! inside the joint limits (and away from a singular Jacobian) at every point of the path

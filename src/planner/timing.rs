@@ -1,4 +1,4 @@
-//! The period: the exact time-scaling rule of MODEL §6.
+//! The period: the exact time-scaling rule of [model: profiles](crate::model#profiles).
 //!
 //! Under shape-preserving time scaling `s_T(t) = s(t/T)`, every joint rate of the plan is
 //! `q̇(t) = (dq/dτ)(τ)/T` and every joint acceleration `q̈(t) = (d²q/dτ²)(τ)/T²`, τ = t/T. So with

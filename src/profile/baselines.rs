@@ -1,4 +1,4 @@
-//! The paper's "uniform speed" baselines (its ref. \[29\], MODEL §6): a trapezoidal velocity
+//! The paper's "uniform speed" baselines (its ref. \[29\], [model: profiles](crate::model#profiles)): a trapezoidal velocity
 //! profile and a linear one. Both break Eq. 10 on purpose.
 
 use crate::error::{f64_of, Error};
@@ -16,7 +16,7 @@ use super::{Knots, Profile, ProfileSample};
 /// (f = 1/2 is the triangular profile without cruise). Then the cruise speed is
 /// v = 1/((1 − f)·T) and the acceleration is a = v/(f·T) = 1/(f·(1 − f)·T²).
 ///
-/// This is one of the paper's "uniform speed" baselines (its ref. \[29\], MODEL §6), kept for
+/// This is one of the paper's "uniform speed" baselines (its ref. \[29\], [model: profiles](crate::model#profiles)), kept for
 /// comparison. It **breaks Eq. 10 on purpose**: s'' jumps from 0 to a at t = 0, from a to 0
 /// (or to −a) at the end of the acceleration inside, and back to 0 at T, so s'' is not
 /// continuous and not zero at the ends, and its [`peak_jerk`](Profile::peak_jerk) is infinite.
@@ -194,7 +194,7 @@ impl<T: Real> Profile<T> for Trapezoidal<T> {
 ///
 /// **Parameter:** the period T (s).
 ///
-/// This is one of the paper's "uniform speed" baselines (its ref. \[29\], MODEL §6), kept for
+/// This is one of the paper's "uniform speed" baselines (its ref. \[29\], [model: profiles](crate::model#profiles)), kept for
 /// comparison. It **breaks Eq. 10 on purpose**: s' steps from 0 to 1/T at t = 0 and back to 0
 /// at T, so s' is neither zero at the ends nor continuous, and its
 /// [`peak_acceleration`](Profile::peak_acceleration) and [`peak_jerk`](Profile::peak_jerk) are

@@ -1,4 +1,4 @@
-//! The time-optimal jerk-limited rest-to-rest profile (seven segments, MODEL §6 "beyond the
+//! The time-optimal jerk-limited rest-to-rest profile (seven segments, [model: profiles](crate::model#profiles) "beyond the
 //! paper").
 
 use crate::error::{f64_of, Error};
@@ -195,7 +195,7 @@ impl<T: Real> JerkLimited<T> {
     /// x_i(t) = d_i·s(t), in the shortest time that keeps every axis within its own `limits[i]`.
     ///
     /// This is phase synchronisation: every axis follows the same time law, so a straight line
-    /// in joint or Euler space stays straight (MODEL §7). Axis `i` bounds s by
+    /// in joint or Euler space stays straight ([model: support-leg judgement](crate::model#support-leg-judgement)). Axis `i` bounds s by
     /// |s'| ≤ v_i/|d_i|, |s''| ≤ a_i/|d_i|, |s'''| ≤ j_i/|d_i|, so the result is the time-optimal
     /// profile under the smallest of each over the axes (zero displacements impose nothing). The
     /// returned profile has unit [`displacement`](JerkLimited::displacement) and those

@@ -1,7 +1,7 @@
-//! Normalised rest-to-rest motion profiles s: [0, T] → [0, 1] (Eq. 10, 12-16, MODEL §6).
+//! Normalised rest-to-rest motion profiles s: [0, T] → [0, 1] (Eq. 10, 12-16, [model: profiles](crate::model#profiles)).
 //!
 //! Every attitude change moves along the straight line `E(s) = E_f + (E_a − E_f)·s` in Euler
-//! space (MODEL §7); a profile only decides the time law `s(t)`. Profiles know nothing of
+//! space ([model: support-leg judgement](crate::model#support-leg-judgement)); a profile only decides the time law `s(t)`. Profiles know nothing of
 //! robots.
 
 use crate::error::Error;

@@ -1,4 +1,4 @@
-//! The paper's five-segment S-curve (Eq. 13-16, MODEL §6).
+//! The paper's five-segment S-curve (Eq. 13-16, [model: profiles](crate::model#profiles)).
 
 use crate::error::{f64_of, Error};
 use crate::scalar::{c, Real};
@@ -12,14 +12,14 @@ use super::{Knots, Profile, ProfileSample};
 /// The jerk is `+A, −A, 0, −A, +A` on the segments `[0, T_a]`, `[T_a, 2T_a]`,
 /// `[2T_a, T − 2T_a]`, `[T − 2T_a, T − T_a]`, `[T − T_a, T]`: two jerk phases up to the cruise
 /// speed, a cruise, and two jerk phases back to rest. There is no constant-acceleration phase.
-/// The closed forms (MODEL §6) are
+/// The closed forms ([model: profiles](crate::model#profiles)) are
 ///
 /// - peak s' = A·T_a² (the cruise speed) and peak s'' = A·T_a;
 /// - T = 4·T_a + (1 − 2·A·T_a³)/(A·T_a²) (Eq. 13 with L1 = A·T_a³/6, L2 = 5·A·T_a³/6);
 /// - valid while 2·A·T_a³ ≤ 1 (at equality the cruise vanishes).
 ///
 /// `s` here is a function of real time t (s), as Eq. 14-16 are written. Eq. 12's `1/T` and
-/// `1/T²` factors belong to a normalised τ = t/T and do **not** apply to this s (MODEL §6): the
+/// `1/T²` factors belong to a normalised τ = t/T and do **not** apply to this s ([model: profiles](crate::model#profiles)): the
 /// rates returned by [`Profile::sample`] are already per second.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
@@ -268,12 +268,12 @@ impl<T: Real> Profile<T> for PaperSCurve<T> {
         }
     }
 
-    /// A·T_a² (MODEL §6).
+    /// A·T_a² ([model: profiles](crate::model#profiles)).
     fn peak_velocity(&self) -> T {
         self.jerk * self.jerk_time * self.jerk_time
     }
 
-    /// A·T_a (MODEL §6).
+    /// A·T_a ([model: profiles](crate::model#profiles)).
     fn peak_acceleration(&self) -> T {
         self.jerk * self.jerk_time
     }

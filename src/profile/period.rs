@@ -1,5 +1,5 @@
 //! The shortest period that keeps every joint within its rate (and acceleration) limit, by
-//! time scaling (MODEL §6).
+//! time scaling ([model: profiles](crate::model#profiles)).
 
 use crate::error::{f64_of, Error};
 use crate::scalar::Real;
@@ -75,7 +75,7 @@ fn magnitude<T: Real>(name: &'static str, x: T) -> Result<T, Error> {
 }
 
 /// The shortest period T_min for which a shape-preserving time scaling of a plan keeps every
-/// joint within its limits (MODEL §6):
+/// joint within its limits ([model: profiles](crate::model#profiles)):
 ///
 /// T_min = T0 · max( max_i peak_rate_i / V_i , max_i √(peak_acceleration_i / A_i) ),
 ///

@@ -1,4 +1,4 @@
-//! Polynomial rest-to-rest profiles: the quintic of Eq. 25-26 (MODEL §9) and the septic.
+//! Polynomial rest-to-rest profiles: the quintic of Eq. 25-26 ([model: follower leg](crate::model#follower-leg)) and the septic.
 
 use crate::error::Error;
 use crate::scalar::{c, Real};
@@ -20,7 +20,7 @@ fn odd_about_half<T: Real>(x: T, poly: impl Fn(T) -> T) -> T {
     }
 }
 
-/// The quintic s = 10τ³ − 15τ⁴ + 6τ⁵ with τ = t/T (Eq. 25-26, MODEL §9).
+/// The quintic s = 10τ³ − 15τ⁴ + 6τ⁵ with τ = t/T (Eq. 25-26, [model: follower leg](crate::model#follower-leg)).
 ///
 /// It is the fifth-order polynomial of Eq. 25 with s, s' and s'' zero at t = 0 and 1, 0, 0 at
 /// T. Eq. 26 as printed drops the powers of t (it reads `10·Δ/T³ + ...` with no `t³`); this is

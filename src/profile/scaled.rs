@@ -1,4 +1,4 @@
-//! Shape-preserving time scaling of any profile (MODEL §6 "beyond the paper").
+//! Shape-preserving time scaling of any profile ([model: profiles](crate::model#profiles) "beyond the paper").
 
 use crate::error::{f64_of, Error};
 use crate::scalar::Real;

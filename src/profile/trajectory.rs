@@ -362,6 +362,82 @@ mod tests {
     use approx::assert_relative_eq;
 
     #[test]
+    fn the_path_ends_exactly_and_its_rates_follow_s() {
+        let e_f = Attitude::new(0.1f64, -0.2, 0.3);
+        let e_a = Attitude::new(0.7, 0.4, -0.9);
+        let path = AttitudePath::new(e_f, e_a).unwrap();
+        assert_eq!(path.at(0.0), e_f);
+        // E_a exactly, not E_f + (E_a − E_f)·1, which can differ in the last bit.
+        assert_eq!(path.at(1.0), e_a);
+        assert_eq!(path.delta(), e_a - e_f);
+        let s = ProfileSample {
+            position: 0.25,
+            velocity: 2.0,
+            acceleration: -3.0,
+            jerk: 5.0,
+        };
+        let x = path.sample(s);
+        assert_eq!(x.path, s);
+        assert_eq!(x.attitude, e_f + (e_a - e_f) * 0.25);
+        assert_eq!(x.rate, (e_a - e_f) * 2.0);
+        assert_eq!(x.acceleration, (e_a - e_f) * -3.0);
+        assert_eq!(x.jerk, (e_a - e_f) * 5.0);
+        let bad = Attitude::new(f64::INFINITY, 0.0, 0.0);
+        assert!(AttitudePath::new(bad, e_a).is_err());
+        assert!(AttitudePath::new(e_f, bad).is_err());
+    }
+
+    #[test]
+    fn a_stretched_trajectory_rescales_from_its_own_profile() {
+        let e_a = Attitude::new(0.0f64, 0.3, 0.1);
+        let q = Quintic::new(1.0).unwrap();
+        let tr = AttitudeTrajectory::new(Attitude::zero(), e_a, q).unwrap();
+        let a = tr.scaled_to(3.0).unwrap().with_period(5.0).unwrap();
+        let b = tr.scaled_to(5.0).unwrap();
+        assert_eq!(a, b);
+        assert_eq!(a.profile().inner(), &q);
+        assert_eq!(a.duration(), 5.0);
+        // Rates by 1/5, accelerations by 1/25, jerk by 1/125 against the 1 s original.
+        assert_relative_eq!(
+            a.peak_rates().pitch,
+            tr.peak_rates().pitch / 5.0,
+            epsilon = 1e-15
+        );
+        assert_relative_eq!(
+            a.peak_accelerations().pitch,
+            tr.peak_accelerations().pitch / 25.0,
+            epsilon = 1e-15
+        );
+        assert_relative_eq!(
+            a.peak_jerks().roll,
+            tr.peak_jerks().roll / 125.0,
+            epsilon = 1e-15
+        );
+        assert_eq!(a.peak_jerks().yaw, 0.0);
+        let mid = a.sample(2.5);
+        assert_relative_eq!(mid.path.position, 0.5, epsilon = 1e-15);
+        assert_relative_eq!(mid.rate.pitch, 0.3 * mid.path.velocity, epsilon = 1e-15);
+        assert!(a.with_period(0.0).is_err());
+    }
+
+    #[cfg(feature = "serde")]
+    #[test]
+    fn serde_rebuilds_through_the_checks() {
+        let tr = AttitudeTrajectory::new(
+            Attitude::zero(),
+            Attitude::new(0.0f64, 0.2, 0.0),
+            Quintic::new(2.0).unwrap(),
+        )
+        .unwrap();
+        let json = serde_json::to_string(&tr).unwrap();
+        let back: AttitudeTrajectory<f64, Quintic<f64>> = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, tr);
+        // A path whose change overflows is refused, not loaded.
+        let bad = r#"{"path":{"start":{"yaw":-1.7e308,"pitch":0.0,"roll":0.0},"target":{"yaw":1.7e308,"pitch":0.0,"roll":0.0}},"profile":{"period":2.0}}"#;
+        assert!(serde_json::from_str::<AttitudeTrajectory<f64, Quintic<f64>>>(bad).is_err());
+    }
+
+    #[test]
     fn all_axes_finish_together() {
         let e_f = Attitude::new(0.1f64, -0.2, 0.3);
         let e_a = Attitude::new(-0.4, 0.5, 0.3);

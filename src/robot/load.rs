@@ -5,16 +5,7 @@
 //! checks themselves ([`RobotSpec::validate_all`]) are `no_std` and allocation-free, and any
 //! serde format can feed them.
 //!
-//! # Units
-//!
-//! Lengths (`mount`, `links`) are always metres. Angles are radians under their plain names
-//! (`mount_yaw`, and per joint `min`, `max`, `max_rate` in rad/s, `max_acceleration` in
-//! rad/s²), or degrees under the same name with the unit added: `mount_yaw_deg`, `min_deg`,
-//! `max_deg`, `max_rate_deg_s`, `max_acceleration_deg_s2`. Each angle is given once, in either
-//! form, and may use a different form than its neighbours; giving both forms, or neither, is a
-//! [`LoadError::Shape`] problem naming the path and both keys. A degree value `x` becomes
-//! exactly `x.to_radians()` (in `f64`, then converted to `T`). Saved files use radians, the
-//! canonical form, and load back to an equal robot.
+//! The units of a robot file are in the [robot module docs](crate::robot#robot-files).
 
 use std::format;
 use std::io;
@@ -126,7 +117,7 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// A robot from a JSON description `{ "legs": [ ... ] }` (the form [`RobotSpec`] and
     /// [`Robot`] serialise to), validated with every problem reported. Any angle may be given
     /// in degrees instead of radians (`"min_deg": -30` for `"min": -0.5235987755982988`); see
-    /// the [units](self#units).
+    /// the [units](crate::robot#robot-files).
     ///
     /// # Errors
     /// [`LoadError::Parse`] for text that is not JSON, [`LoadError::Shape`] listing every
@@ -147,6 +138,7 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// # Ok::<(), LoadError<f64, 6>>(())
     /// ```
     #[cfg(feature = "json")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "json")))]
     pub fn from_json_str(text: &str) -> Result<Self, LoadError<T, N>> {
         match serde_json::from_str::<RobotSpec<T, N>>(text) {
             Ok(spec) => Ok(spec.into_robot()?),
@@ -194,9 +186,10 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// assert!(err.contains(
     ///     "legs[0].limits.coxa.max: given twice, as `max` (radians) and `max_deg` (degrees)"
     /// ), "{err}");
-    /// # Ok::<(), hexapose::LoadError<f64, 6>>(())
+    /// # Ok::<(), hexapose::robot::LoadError<f64, 6>>(())
     /// ```
     #[cfg(feature = "toml")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "toml")))]
     pub fn from_toml_str(text: &str) -> Result<Self, LoadError<T, N>> {
         match toml::from_str::<RobotSpec<T, N>>(text) {
             Ok(spec) => Ok(spec.into_robot()?),
@@ -212,6 +205,7 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// # Errors
     /// [`LoadError::Read`], [`LoadError::UnknownFormat`], and those of
     /// [`Robot::from_json_str`].
+    #[cfg_attr(docsrs, doc(cfg(any(feature = "json", feature = "toml"))))]
     pub fn load(path: impl AsRef<Path>) -> Result<Self, LoadError<T, N>> {
         let path = path.as_ref();
         let ext = extension(path);
@@ -314,6 +308,7 @@ impl<T: Real + Serialize, const N: usize> Robot<T, N> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     #[cfg(feature = "json")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "json")))]
     pub fn to_json_string(&self) -> Result<String, SaveError> {
         serde_json::to_string_pretty(self).map_err(|e| SaveError::Serialize {
             format: "JSON",
@@ -338,6 +333,7 @@ impl<T: Real + Serialize, const N: usize> Robot<T, N> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     #[cfg(feature = "toml")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "toml")))]
     pub fn to_toml_string(&self) -> Result<String, SaveError> {
         let body = toml::to_string(self).map_err(|e| SaveError::Serialize {
             format: "TOML",
@@ -368,6 +364,7 @@ impl<T: Real + Serialize, const N: usize> Robot<T, N> {
     /// assert!(err.to_string().starts_with("robot.yaml: cannot save"), "{err}");
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
+    #[cfg_attr(docsrs, doc(cfg(any(feature = "json", feature = "toml"))))]
     pub fn save(&self, path: impl AsRef<Path>) -> Result<(), SaveError> {
         let path = path.as_ref();
         let text = match extension(path).as_deref() {

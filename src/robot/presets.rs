@@ -6,7 +6,7 @@ use crate::scalar::{c, Real};
 /// Table 2's "joint angular velocity range" V_e = (5, 20, 15)°/s for (θ1, θ2, θ3).
 ///
 /// It is kept for reference only. The paper's own Section 5 maneuver at T = 1.98889 s needs up to
-/// 38.9°/s on leg 6's hip (MODEL §6), so V_e cannot be the limits behind that period. The presets
+/// 38.9°/s on leg 6's hip ([model: profiles](crate::model#profiles)), so V_e cannot be the limits behind that period. The presets
 /// use [`PRESET_SERVO_RATE_DEG_S`] instead.
 pub const PAPER_TABLE2_RATE_LIMITS_DEG_S: [f64; 3] = [5.0, 20.0, 15.0];
 
