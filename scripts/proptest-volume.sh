@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The law tests at volume (issue 8): every proptest in tests/kinematics_laws.rs,
+# The law tests at volume: every proptest in tests/kinematics_laws.rs,
 # tests/profiles.rs and tests/planner_laws.rs with PROPTEST_CASES cases (default 20000).
 #
 #   scripts/proptest-volume.sh          # 20000 cases: kinematics and profile laws 20000 each,

@@ -1,8 +1,8 @@
 //! Build and sample cost of the profiles, against `rsruckig` and `s_curve` on the same
 //! rest-to-rest problems.
 //!
-//! Run with `cargo bench --bench profiles`. Before timing, the bench asserts that the three
-//! libraries agree on the durations of the problems.
+//! Run with `cargo bench -p hexapose-tools --bench profiles`. Before timing, the bench asserts
+//! that the three libraries agree on the durations of the problems.
 //!
 //! - 1-DoF: 3 units under v = 1, a = 2, j = 5 (both limits reached, with a cruise; 3.9 s).
 //! - 3-DoF: (3, −1.5, 0.8) under the same limits on every axis, on one straight line:

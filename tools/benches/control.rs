@@ -1,9 +1,10 @@
-//! The closed loop's cost (issue 5 with issue 6's rules): one `PostureController::step` (read
-//! and check the IMU, the bounded PI correction, the fixed-feet mapping of the corrected
-//! attitude, angle/rate/acceleration limiting, one synchronised write) through a driver that
-//! does nothing, over the whole Section 5 plan at 500 Hz.
+//! The closed loop's cost: one `PostureController::step` (read and check the IMU, the bounded PI
+//! correction, the fixed-feet mapping of the corrected attitude, angle/rate/acceleration
+//! limiting, one synchronised write) through a driver that does nothing, over the whole Section 5
+//! plan at 500 Hz.
 //!
-//! Run with `cargo bench --bench control`; throughput is reported in control steps per second.
+//! Run with `cargo bench -p hexapose-tools --bench control`; throughput is reported in control
+//! steps per second.
 
 use std::hint::black_box;
 use std::time::Duration;

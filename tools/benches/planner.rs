@@ -1,8 +1,9 @@
-//! The whole method on the paper's Section 5 case (issue 6): planning (judgement along the path,
+//! The whole method on the paper's Section 5 case: planning (judgement along the path,
 //! follower footholds, the exact shortest-period analysis and validation at 2000 instants), and
 //! sampling the plan at 1 kHz with all 18 joint angles and rates, the attitude and the margin.
 //!
-//! Run with `cargo bench --bench planner`. Sampling throughput is reported in samples per second.
+//! Run with `cargo bench -p hexapose-tools --bench planner`. Sampling throughput is reported in
+//! samples per second.
 
 use std::hint::black_box;
 use std::time::Duration;

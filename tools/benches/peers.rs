@@ -1,6 +1,6 @@
-//! The one-command peer report (issue 6): `cargo bench --bench peers` times hexapose and the
-//! crates a user could pick instead on identical problems, with short criterion settings, then
-//! prints a markdown table of the medians and their ratios. About a minute on two cores.
+//! The one-command peer report: `cargo bench -p hexapose-tools --bench peers` times hexapose and
+//! the crates a user could pick instead on identical problems, with short criterion settings,
+//! then prints a markdown table of the medians and their ratios. About a minute on two cores.
 //!
 //! - leg IK: `Leg::inverse` against `k`'s `JacobianIkSolver` (position only, to 1e-6 m) on the
 //!   paper prototype's leg 2 (set up in `support/k_leg.rs`);
@@ -112,13 +112,27 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
+/// Where criterion wrote its reports: `CARGO_TARGET_DIR/criterion`, else the `criterion` folder
+/// of the target folder that holds this bench binary (`<target>/release/deps/peers-…`). Cargo
+/// runs a bench in its package's folder (tools/), so a relative `target` would miss the
+/// workspace's target folder at the repository root.
+fn criterion_home() -> PathBuf {
+    if let Some(dir) = std::env::var_os("CARGO_TARGET_DIR") {
+        return PathBuf::from(dir).join("criterion");
+    }
+    std::env::current_exe()
+        .ok()
+        .and_then(|exe| {
+            exe.ancestors()
+                .map(|dir| dir.join("criterion"))
+                .find(|dir| dir.is_dir())
+        })
+        .unwrap_or_else(|| PathBuf::from("target").join("criterion"))
+}
+
 /// Criterion's median for `peers/<id>` in ns, read back from its `estimates.json`.
 fn median_ns(id: &str) -> Option<f64> {
-    let root = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from("target"));
-    let path = root
-        .join("criterion")
+    let path = criterion_home()
         .join(GROUP)
         .join(id.replace('/', "_"))
         .join("new")

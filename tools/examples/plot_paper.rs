@@ -1,12 +1,13 @@
 //! The paper's Section 5 figures, redrawn from the library as SVG files.
 //!
 //! ```text
-//! cargo run --release --example plot_paper                     # writes docs/figures/*.svg
-//! cargo run --release --example plot_paper -- --out /tmp/figs  # somewhere else
+//! cargo run --release -p hexapose-tools --example plot_paper                     # docs/figures/*.svg
+//! cargo run --release -p hexapose-tools --example plot_paper -- --out /tmp/figs  # somewhere else
 //! ```
 //!
 //! Options:
-//! - `--out DIR`: the folder to write into (default `docs/figures`, created when missing);
+//! - `--out DIR`: the folder to write into (default `docs/figures` at the repository root, from
+//!   whichever folder it is run; created when missing);
 //! - `--points N`: points per curve, at least 20 (default 600).
 //!
 //! The maneuver is the paper's: E_f = [0, 5, 0]° to E_a = [5, 18, 10]°, legs 1, 2, 3 and 6 on the
@@ -92,7 +93,12 @@ struct Args {
 
 fn parse_args(argv: &[String]) -> Result<Args, String> {
     let mut args = Args {
-        out: PathBuf::from("docs/figures"),
+        // This example lives in the tools/ member; the figures belong to the repository root.
+        out: Path::new(env!("CARGO_MANIFEST_DIR"))
+            .parent()
+            .expect("tools/ is inside the repository")
+            .join("docs")
+            .join("figures"),
         points: 600,
     };
     let mut it = argv.iter();

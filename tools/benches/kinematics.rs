@@ -1,9 +1,10 @@
-//! Kinematics benchmarks (issue 6): one-leg analytic IK, FK and Jacobian on the paper
-//! prototype's leg 2 in `f64` and `f32`; the whole-robot attitude-to-joints-and-rates mapping
-//! (`Robot::map_pose`, all 6 legs grounded); and the `k` crate's iterative Jacobian IK on the same
-//! leg, to the same targets, as the peer.
+//! Kinematics benchmarks: one-leg analytic IK, FK and Jacobian on the paper prototype's leg 2 in
+//! `f64` and `f32`; the whole-robot attitude-to-joints-and-rates mapping (`Robot::map_pose`, all
+//! 6 legs grounded); and the `k` crate's iterative Jacobian IK on the same leg, to the same
+//! targets, as the peer.
 //!
-//! Run: `cargo bench --bench kinematics` (about 45 s). Every result is checked before timing.
+//! Run: `cargo bench -p hexapose-tools --bench kinematics` (about 45 s). Every result is checked
+//! before timing.
 
 #[path = "support/k_leg.rs"]
 mod k_leg;

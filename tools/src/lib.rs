@@ -1,0 +1,14 @@
+//! The parts of hexapose that need heavy dependencies, as a workspace member that is never
+//! published and that a plain `cargo test` at the repository root does not build:
+//!
+//! - `benches/`: criterion benches, and the peer report against `k`, `rsruckig` and `s_curve`
+//!   (`cargo bench -p hexapose-tools --bench peers`);
+//! - `tests/`: the checks that those peers solve the same problems as hexapose (`k_peer`) and
+//!   that the jerk-limited profile is time-optimal against `rsruckig` (`rsruckig`), and the run
+//!   of the figures example (`plot_paper`);
+//! - `examples/plot_paper.rs`: the paper's figures as SVG into `docs/figures/`
+//!   (`cargo run --release -p hexapose-tools --example plot_paper`).
+//!
+//! The library itself has nothing public.
+
+#![forbid(unsafe_code)]
