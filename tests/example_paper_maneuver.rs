@@ -1,4 +1,4 @@
-//! The `paper_maneuver` example's output contract (issue 4): the CSV format that other tools
+//! The `paper_maneuver` example's output contract: the CSV format that other tools
 //! read, the table's key figures, and clean failures on bad arguments.
 
 mod example_support;

@@ -1,4 +1,4 @@
-//! Regression tests for what `cargo fuzz` found (issue 8, `fuzz/run.sh`). Each case is the
+//! Regression tests for what `cargo fuzz` found (`fuzz/run.sh`). Each case is the
 //! crashing input's values, decoded; the comment says what went wrong before the fix.
 
 use hexapose::hal::Device;

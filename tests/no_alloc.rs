@@ -205,7 +205,7 @@ fn planning_and_sampling_allocate_nothing_f32() {
     assert_eq!(planning_and_sampling::<f32>(), (0, 0));
 }
 
-// --- The controller (issue 5): a whole plan of steps, an error step, abort() and the stop.
+// --- The controller: a whole plan of steps, an error step, abort() and the stop.
 
 /// A driver that keeps only the last command and reports the plan's attitude with an offset.
 struct Fixed<'a, T: Real, P> {

@@ -1,4 +1,4 @@
-//! Dense checks of planned maneuvers (issue 4): on random reachable maneuvers, every sample at
+//! Dense checks of planned maneuvers: on random reachable maneuvers, every sample at
 //! 10× the output rate keeps every joint inside its limits and under its rate limit, and the
 //! stability margin above the threshold.
 

@@ -1,6 +1,6 @@
 //! Shared pieces of the fuzz targets: reading scalars from the fuzzer's bytes, and the oracle.
 //!
-//! The oracle of issue 8, in every target:
+//! The oracle every target applies:
 //! - no panic (libFuzzer reports any panic as a crash);
 //! - every `Ok` result finite: a violation panics with a message starting `NON-FINITE`;
 //! - every sampled joint within its limits: a violation panics with `LIMIT`;
