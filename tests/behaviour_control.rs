@@ -1,0 +1,250 @@
+//! The closed loop as behaviour: with a biased IMU on the simulated robot, the bounded PI
+//! correction takes most of the measured attitude error away, it never leaves its configured
+//! bounds however large the bias, and the IMU's faults are refused each with its own error.
+
+#![cfg(feature = "sim")]
+
+mod hal_support;
+
+use hal_support::{smooth, Scripted};
+use hexapose::control::{ControllerConfig, Phase, PostureController};
+use hexapose::hal::ImuReading;
+use hexapose::sim::{ImuConfig, SimConfig, SimRobot};
+use hexapose::{Attitude, Error};
+use nalgebra::Vector3;
+
+const DT: f64 = 0.002;
+
+/// What a closed-loop run on the ideal simulator with a biased IMU measured.
+struct BiasedRun {
+    /// The largest |E(t_m) − E_m| on any axis over the last 0.2 s of the run (rad).
+    final_error: f64,
+    /// The correction at the last step.
+    final_correction: Vector3<f64>,
+    /// The largest |correction| on any axis at any step (rad).
+    peak_correction: f64,
+}
+
+/// Runs the Section 5 S-curve plan to its end and `settle` seconds beyond on the ideal robot,
+/// whose IMU reads the true attitude plus `bias` (yaw, pitch, roll; rad).
+fn biased_run(bias: [f64; 3], config: ControllerConfig<f64>, settle: f64) -> BiasedRun {
+    let plan = smooth();
+    let sim_config = SimConfig {
+        imu: ImuConfig {
+            attitude_bias: bias,
+            ..ImuConfig::ideal()
+        },
+        ..SimConfig::ideal()
+    };
+    let mut sim = SimRobot::from_plan(plan, sim_config).unwrap();
+    let mut ctl = PostureController::new(*plan, config).unwrap();
+    let end = plan.period() + settle;
+    let steps = (end / DT).ceil() as usize;
+    let (from, to) = plan.attitudes();
+    let mut out = BiasedRun {
+        final_error: 0.0,
+        final_correction: Vector3::zeros(),
+        peak_correction: 0.0,
+    };
+    for k in 0..=steps {
+        let t = k as f64 * DT;
+        sim.advance_to(t).unwrap();
+        let rep = ctl.step(t, &mut sim).unwrap();
+        let m = rep
+            .measured
+            .expect("the ideal IMU always has a fresh reading");
+        let c = rep.correction.to_vector();
+        out.peak_correction = out.peak_correction.max(c.amax());
+        if t > end - 0.2 {
+            // The attitude the plan wants at the reading's instant, against the reading.
+            let s = plan.path_at(m.time).path.position;
+            let expected = from + (to - from) * s;
+            let e = (expected.to_vector() - m.attitude.to_vector()).amax();
+            out.final_error = out.final_error.max(e);
+        }
+        out.final_correction = c;
+    }
+    assert_eq!(ctl.phase(), Phase::Finished);
+    out
+}
+
+/// For the controller a constant IMU bias looks like a body that sits off its planned attitude
+/// (a sagging stance would read the same): open loop the reading stays off by the bias, and
+/// the integral of the PI correction brings the reading back onto the plan.
+#[test]
+fn the_correction_removes_most_of_a_constant_attitude_error() {
+    let bias = [0.0, 1f64.to_radians(), -1.5f64.to_radians()];
+    let settle = 4.0;
+    let open = biased_run(bias, ControllerConfig::open_loop(), settle);
+    let closed = biased_run(bias, ControllerConfig::default(), settle);
+    // Open loop the error is the bias, all the way.
+    assert!(
+        (open.final_error - 1.5f64.to_radians()).abs() < 1e-9,
+        "open loop {}",
+        open.final_error
+    );
+    assert_eq!(open.peak_correction, 0.0);
+    // Closed loop: measured on this run, 8.7% of the open-loop error is left 4 s after the end
+    // with the default gains (the simulated body follows only part of a correction, so the
+    // integral has to grow past the bias); 30% leaves room for tuning, none for a correction
+    // that does nothing.
+    let fraction = closed.final_error / open.final_error;
+    assert!(
+        fraction < 0.3,
+        "closed-loop error is {fraction} of open loop"
+    );
+    // It did so by correcting against the bias on the biased axes.
+    for k in 1..3 {
+        assert!(
+            closed.final_correction[k] * bias[k] < 0.0
+                && closed.final_correction[k].abs() > 0.5 * bias[k].abs(),
+            "axis {k}: correction {} for bias {}",
+            closed.final_correction[k],
+            bias[k]
+        );
+    }
+    assert!(closed.peak_correction <= ControllerConfig::<f64>::default().max_correction);
+}
+
+/// A bias far beyond what the correction may add: the correction saturates at
+/// `max_correction` and never passes it.
+#[test]
+fn the_correction_never_exceeds_its_bound() {
+    let config = ControllerConfig {
+        proportional_gain: 0.5,
+        integral_gain: 5.0,
+        max_correction: 2f64.to_radians(),
+        max_integral: 1f64.to_radians(),
+        ..ControllerConfig::default()
+    };
+    let huge = [0.0, 25f64.to_radians(), -25f64.to_radians()];
+    let run = biased_run(huge, config, 0.5);
+    // K_p·e alone is 12.5°: without the bound the correction would follow it.
+    assert!(
+        run.peak_correction <= config.max_correction * (1.0 + 1e-12),
+        "peak correction {}° above the {}° bound",
+        run.peak_correction.to_degrees(),
+        config.max_correction.to_degrees()
+    );
+    assert!(
+        run.peak_correction >= config.max_correction * (1.0 - 1e-9),
+        "the bound is reached"
+    );
+}
+
+/// With no proportional gain, the correction is the integral alone, which is held to
+/// `max_integral` (below `max_correction`) against wind-up.
+#[test]
+fn the_integral_never_exceeds_its_bound() {
+    let config = ControllerConfig {
+        proportional_gain: 0.0,
+        integral_gain: 5.0,
+        max_correction: 3f64.to_radians(),
+        max_integral: 1f64.to_radians(),
+        ..ControllerConfig::default()
+    };
+    let huge = [0.0, 25f64.to_radians(), -25f64.to_radians()];
+    let run = biased_run(huge, config, 0.5);
+    assert!(
+        run.peak_correction <= config.max_integral * (1.0 + 1e-12),
+        "peak correction {}° above the {}° integral bound",
+        run.peak_correction.to_degrees(),
+        config.max_integral.to_degrees()
+    );
+    assert!(run.peak_correction >= config.max_integral * (1.0 - 1e-9));
+}
+
+/// A reading at `attitude` stamped `time`.
+fn reading(attitude: Attitude<f64>, time: f64) -> ImuReading<f64> {
+    ImuReading {
+        attitude,
+        angular_velocity: Vector3::zeros(),
+        time,
+    }
+}
+
+/// A controller that has taken one good step at t = 0.1 s with a reading stamped 0.098 s, and
+/// the driver it used.
+fn running() -> (
+    PostureController<f64, 6, hexapose::AnyProfile<f64>>,
+    Scripted,
+) {
+    let plan = smooth();
+    let mut ctl = PostureController::new(*plan, ControllerConfig::default()).unwrap();
+    let mut hw = Scripted::new();
+    let e0 = plan.attitudes().0;
+    hw.next = Ok(reading(e0, 0.0));
+    ctl.step(0.0, &mut hw).unwrap();
+    hw.next = Ok(reading(e0, 0.098));
+    ctl.step(0.1, &mut hw).unwrap();
+    assert_eq!(hw.writes.len(), 2);
+    (ctl, hw)
+}
+
+/// Steps at 0.102 s with `r` and checks that exactly `want` is returned and nothing written.
+fn refused(r: ImuReading<f64>, want: Error) {
+    let (mut ctl, mut hw) = running();
+    let held = *ctl.last_command();
+    hw.next = Ok(r);
+    assert_eq!(ctl.step(0.102, &mut hw), Err(want), "for {r:?}");
+    assert_eq!(hw.writes.len(), 2, "nothing is written");
+    assert_eq!(ctl.last_command(), &held);
+    // A good reading afterwards is accepted again.
+    hw.next = Ok(reading(smooth().attitudes().0, 0.1035));
+    ctl.step(0.104, &mut hw).unwrap();
+    assert_eq!(hw.writes.len(), 3);
+}
+
+#[test]
+fn a_stale_reading_is_refused_as_stale() {
+    let e0 = smooth().attitudes().0;
+    // 0.102 − 0.05 = 0.052: a reading 50.5 ms old is just too old for the 50 ms default.
+    let r = reading(e0, 0.0515);
+    let (age, max_age) = (0.102 - 0.0515, 0.05);
+    refused(r, Error::StaleSensor { age, max_age });
+}
+
+#[test]
+fn a_reading_from_the_future_is_refused_as_stale() {
+    let e0 = smooth().attitudes().0;
+    let r = reading(e0, 0.103);
+    refused(
+        r,
+        Error::StaleSensor {
+            age: 0.102 - 0.103,
+            max_age: 0.05,
+        },
+    );
+}
+
+#[test]
+fn a_reading_older_than_the_last_accepted_one_is_refused_as_stale() {
+    let e0 = smooth().attitudes().0;
+    // Fresh enough by its age (4 ms), but before the 0.098 s reading already used.
+    let r = reading(e0, 0.097);
+    refused(
+        r,
+        Error::StaleSensor {
+            age: 0.097 - 0.098,
+            max_age: 0.05,
+        },
+    );
+}
+
+#[test]
+fn a_non_finite_reading_is_refused_as_non_finite() {
+    let e0 = smooth().attitudes().0;
+    let want = Error::NonFinite {
+        what: "IMU reading",
+        leg: None,
+    };
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let mut a = e0.to_vector();
+        a[1] = bad;
+        refused(reading(Attitude::from_vector(&a), 0.1), want);
+        let mut r = reading(e0, 0.1);
+        r.angular_velocity[2] = bad;
+        refused(r, want);
+        refused(reading(e0, bad), want);
+    }
+}
