@@ -1,4 +1,4 @@
-//! Regression tests for what `cargo fuzz` found (issue 8, `fuzz/run.sh`). Each case is the
+//! Regression tests for what `cargo fuzz` found (`fuzz/run.sh`). Each case is the
 //! crashing input's values, decoded; the comment says what went wrong before the fix.
 
 use hexapose::hal::Device;
@@ -336,18 +336,28 @@ fn tiny_f32_links_keep_a_finite_solution() {
 /// j = 3.5e34) lost the ramp time's digits, so the profile overshot to s = 1.77. Such limits are
 /// now refused; a profile that is returned stays in [0, 1].
 #[test]
-fn jerk_limited_limits_decades_apart_are_refused_or_exact() {
+fn jerk_limited_limits_decades_apart_are_refused() {
     use hexapose::{JerkLimited, JerkLimits, Profile};
     let lim = JerkLimits {
         velocity: 2.750_316_6e-11_f32,
         acceleration: 1.904_940_3e34,
         jerk: 3.487_880_7e34,
     };
-    if let Ok(p) = JerkLimited::new(1.0f32, lim) {
-        let n = 2000;
-        for k in 0..=n {
-            let s = p.sample(p.duration() * k as f32 / n as f32).position;
-            assert!((-1e-6..=1.0 + 1e-6).contains(&s), "s = {s}");
-        }
+    assert!(matches!(
+        JerkLimited::new(1.0f32, lim),
+        Err(Error::InvalidParameter { name: "limits", .. })
+    ));
+    // Limits a few decades apart are kept, and the profile stays in [0, 1].
+    let lim = JerkLimits {
+        velocity: 2.750_316_6e-3_f32,
+        acceleration: 1.904_940_3e1,
+        jerk: 3.487_880_7e3,
+    };
+    let p = JerkLimited::new(1.0f32, lim).expect("limits within f32's digits");
+    let n = 2000;
+    for k in 0..=n {
+        let s = p.sample(p.duration() * k as f32 / n as f32).position;
+        assert!((-1e-6..=1.0 + 1e-6).contains(&s), "s = {s}");
     }
+    assert!((p.sample(p.duration()).position - 1.0).abs() < 1e-4);
 }
