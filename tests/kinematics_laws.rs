@@ -60,27 +60,6 @@ proptest! {
     }
 
     #[test]
-    fn fk_of_ik_is_identity_wherever_ik_succeeds(
-        leg_i in 0usize..6,
-        x in -0.3f64..0.3, y in -0.3f64..0.3, z in -0.25f64..0.25,
-    ) {
-        let robot = paper_prototype::<f64>();
-        let leg = &robot.legs()[leg_i];
-        let p = Vector3::new(x, y, z);
-        match leg.inverse(&p) {
-            Ok(q) => {
-                prop_assert!((leg.forward(&q) - p).norm() <= 1e-12);
-                prop_assert!(leg.limit_clearance(&q) >= 0.0);
-            }
-            Err(Error::OutOfReach { distance, min, max, .. }) => {
-                prop_assert!(distance < min || distance > max);
-            }
-            Err(Error::JointLimit { .. }) => {}
-            Err(e) => prop_assert!(false, "unexpected {e}"),
-        }
-    }
-
-    #[test]
     fn jacobian_equals_central_differences(leg_i in 0usize..6, a in -0.5f64..0.5, b in -1.5f64..1.5, c in -2.6f64..-0.05) {
         for robot in robots() {
             let leg = &robot.legs()[leg_i];
@@ -138,6 +117,64 @@ proptest! {
             prop_assert!((out[i].rates - fd).norm() < 1e-6, "leg {}: {:?} vs {:?}", i + 1, out[i].rates, fd);
         }
     }
+}
+
+/// FK∘IK is the identity wherever the IK succeeds, and the IK refuses only what is out of reach
+/// or out of the limits. Three feet in four come from the forward kinematics of angles inside the
+/// limits, so most cases reach the identity; the rest are anywhere in a box around the leg, so
+/// the refusals are exercised too. Seeded, and the count of cases that reached the identity is
+/// checked: a generator that stops producing reachable feet fails here. (Measured with this
+/// seed: 1555 reached, 493 refused. Uniform points in the box alone reached it 62 times in 2048.)
+#[test]
+fn fk_of_ik_is_identity_wherever_ik_succeeds() {
+    use proptest::test_runner::{RngAlgorithm, TestRng, TestRunner};
+    use std::cell::Cell;
+
+    const CASES: u32 = 2048;
+    let robot = paper_prototype::<f64>();
+    let foot = (0usize..6).prop_flat_map(move |i| {
+        let leg = robot.legs()[i];
+        let reachable = in_box(&leg).prop_map(move |q| leg.forward(&q));
+        let anywhere = (-0.3f64..0.3, -0.3f64..0.3, -0.25f64..0.25)
+            .prop_map(|(x, y, z)| Vector3::new(x, y, z));
+        (Just(i), prop_oneof![3 => reachable, 1 => anywhere])
+    });
+    let (reached, refused) = (Cell::new(0u32), Cell::new(0u32));
+    let mut runner = TestRunner::new_with_rng(
+        ProptestConfig::with_cases(CASES),
+        TestRng::deterministic_rng(RngAlgorithm::ChaCha),
+    );
+    runner
+        .run(&foot, |(leg_i, p)| {
+            let leg = &robot.legs()[leg_i];
+            match leg.inverse(&p) {
+                Ok(q) => {
+                    prop_assert!((leg.forward(&q) - p).norm() <= 1e-12);
+                    prop_assert!(leg.limit_clearance(&q) >= 0.0);
+                    reached.set(reached.get() + 1);
+                }
+                Err(Error::OutOfReach {
+                    distance, min, max, ..
+                }) => {
+                    prop_assert!(distance < min || distance > max);
+                    refused.set(refused.get() + 1);
+                }
+                Err(Error::JointLimit { .. }) => refused.set(refused.get() + 1),
+                Err(e) => prop_assert!(false, "unexpected {e}"),
+            }
+            Ok(())
+        })
+        .unwrap();
+    let (reached, refused) = (reached.get(), refused.get());
+    assert_eq!(reached + refused, CASES);
+    assert!(
+        reached >= CASES * 2 / 3,
+        "only {reached} of {CASES} cases reached FK∘IK"
+    );
+    assert!(
+        refused >= CASES / 8,
+        "only {refused} of {CASES} cases were refused"
+    );
 }
 
 #[test]
