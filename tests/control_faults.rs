@@ -57,6 +57,9 @@ fn actuator_failure_mid_plan_holds_the_last_command_and_is_returned() {
     while ctl.phase() != Phase::Finished {
         k += 1;
         t = k as f64 * DT;
+        // The plan's period plus the 50 ms the fault held it up, with room: a controller that
+        // never finishes fails here instead of hanging.
+        assert!(t < plan.period() + 0.5, "not finished at t = {t}");
         sim.advance_to(t).unwrap();
         ctl.step(t, &mut sim).unwrap();
     }
@@ -125,9 +128,15 @@ fn an_abort_goes_on_without_the_imu() {
     let correction = ctl.correction();
     let mut prev = *ctl.last_command();
     let mut prev_t = ctl.last_command_time().unwrap();
+    let abort_time = t;
     while ctl.phase() != Phase::Stopped {
         k += 1;
         t = k as f64 * DT;
+        assert!(
+            t < abort_time + stop.duration() + 0.1,
+            "not stopped at t = {t}, {} s after the abort",
+            t - abort_time
+        );
         sim.advance_to(t).unwrap();
         let rep = ctl.step(t, &mut sim).unwrap();
         assert!(matches!(
