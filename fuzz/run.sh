@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every fuzz target for a fixed time and prints, per target, the inputs tried and whether a
-# crash was found. Exits non-zero when any target crashed (or could not be built).
+# crash was found. Exits non-zero when any target crashed, ran no input, or could not be built.
 #
 #   fuzz/run.sh                 # 30 s per target (what CI runs)
 #   fuzz/run.sh 600             # 10 minutes per target
@@ -71,7 +71,11 @@ for t in "${targets[@]}"; do
         # A crash may stop libFuzzer before its final stats: take the last status line.
         execs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
     fi
-    if [ $rc -eq 0 ]; then
+    if [ $rc -eq 0 ] && ! [ "${execs:-0}" -gt 0 ] 2>/dev/null; then
+        # A run that tried no input proves nothing: a broken target or harness, not a pass.
+        failed=1
+        result="FAILED: no input was executed (log fuzz/$log)"
+    elif [ $rc -eq 0 ]; then
         result="no crash"
     else
         failed=1
@@ -96,7 +100,7 @@ done
 
 if [ $failed -ne 0 ]; then
     echo
-    echo "fuzzing found a crash: see the logs above"
+    echo "fuzzing found a crash, or a target ran no input: see the lines above"
     exit 1
 fi
 echo
