@@ -1,7 +1,8 @@
 //! Kinematics benchmarks: one-leg analytic IK, FK and Jacobian on the paper prototype's leg 2 in
 //! `f64` and `f32`; the whole-robot attitude-to-joints-and-rates mapping (`Robot::map_pose`, all
 //! 6 legs grounded); and the `k` crate's iterative Jacobian IK on the same leg, to the same
-//! targets, as the peer.
+//! targets, as the peer: at its best reasonable setting (step multiplier 1.0, `ik/k_f64/…`) and,
+//! labelled, at its default step multiplier 0.5 (`ik/k_default_step_f64/…`).
 //!
 //! Run: `cargo bench -p hexapose-tools --bench kinematics` (about 45 s). Every result is checked
 //! before timing.
@@ -79,12 +80,12 @@ fn one_leg_f32(c: &mut Criterion) {
     bench_ours::<f32>(c, "f32", 5e-6);
 }
 
-/// `k`'s iterative IK from `START_DEG` to each target, and its FK and Jacobian at Table 3's.
+/// `k`'s iterative IK from `START_DEG` to each target at both settings (the main peer, step 1.0,
+/// and the labelled default step 0.5), and its FK and Jacobian at Table 3's.
 fn peer_k(c: &mut Criterion) {
     let robot = paper_prototype::<f64>();
     let leg = &robot.legs()[1];
     let chain = leg2_chain(leg);
-    let solver = k_solver(K_MAX_TRY);
     let constraints = position_only();
     let start = rad(START_DEG);
     let targets = targets::<f64>();
@@ -105,16 +106,36 @@ fn peer_k(c: &mut Criterion) {
     }
 
     let mut g = c.benchmark_group("ik");
-    for (name, _, p) in &targets {
-        let target = k_target((*p).into());
-        let q = k_inverse(&chain, &solver, &constraints, start, &target).expect("k converges");
-        let miss = (leg.forward(&Vector3::from(q)) - p).norm();
-        assert!(miss < K_TOLERANCE, "{name}: k misses by {miss} m");
-        let n = k_iterations_needed(&chain, start, &target).expect("k converges");
-        eprintln!("k IK {name}: converged in {n} iterations, miss {miss:.2e} m");
-        g.bench_with_input(BenchmarkId::new("k_f64", name), &target, |b, target| {
-            b.iter(|| k_inverse(&chain, &solver, &constraints, start, black_box(target)))
-        });
+    for setting in K_SETTINGS {
+        let solver = k_solver(setting, K_MAX_TRY);
+        for (name, q_ours, p) in &targets {
+            let target = k_target((*p).into());
+            let q = k_inverse(&chain, &solver, &constraints, start, &target)
+                .unwrap_or_else(|e| panic!("{} {name}: k does not converge: {e}", setting.label));
+            let miss = (leg.forward(&Vector3::from(q)) - p).norm();
+            assert!(
+                miss < K_TOLERANCE,
+                "{} {name}: k misses by {miss} m",
+                setting.label
+            );
+            assert!(
+                (Vector3::from(q) - q_ours).norm() < 1e-4,
+                "{} {name}: k found another solution",
+                setting.label
+            );
+            let n = k_iterations_needed(&chain, setting, start, &target).expect("k converges");
+            eprintln!(
+                "{} IK {name}: converged in {n} iterations, miss {miss:.2e} m",
+                setting.label
+            );
+            g.bench_with_input(
+                BenchmarkId::new(format!("{}_f64", setting.id), name),
+                &target,
+                |b, target| {
+                    b.iter(|| k_inverse(&chain, &solver, &constraints, start, black_box(target)))
+                },
+            );
+        }
     }
     g.finish();
 

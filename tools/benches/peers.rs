@@ -3,7 +3,8 @@
 //! then prints a markdown table of the medians and their ratios. About a minute on two cores.
 //!
 //! - leg IK: `Leg::inverse` against `k`'s `JacobianIkSolver` (position only, to 1e-6 m) on the
-//!   paper prototype's leg 2 (set up in `support/k_leg.rs`);
+//!   paper prototype's leg 2 (set up in `support/k_leg.rs`), at its best reasonable setting (step
+//!   multiplier 1.0) and, labelled, at its default step multiplier 0.5;
 //! - rest-to-rest planning and sampling: `JerkLimited` against `rsruckig` (1-DoF, and 3-DoF with
 //!   phase synchronisation) and `s_curve`, on the problems of `support/profile_peers.rs`, whose
 //!   durations are asserted equal first;
@@ -42,16 +43,25 @@ fn bench(c: &mut Criterion) {
     let p = leg.forward(&q);
     assert!((leg.forward(&leg.inverse(&p).unwrap()) - p).norm() < 1e-12);
     let chain = leg2_chain(&leg);
-    let solver = k_solver(K_MAX_TRY);
     let constraints = position_only();
     let target = k_target(p.into());
     let start = rad(START_DEG);
-    let kq = k_inverse(&chain, &solver, &constraints, start, &target).expect("k converges");
-    assert!((leg.forward(&Vector3::from(kq)) - p).norm() < K_TOLERANCE);
     g.bench_function("ik/hexapose", |b| b.iter(|| leg.inverse(black_box(&p))));
-    g.bench_function("ik/k", |b| {
-        b.iter(|| k_inverse(&chain, &solver, &constraints, start, black_box(&target)))
-    });
+    for setting in K_SETTINGS {
+        let solver = k_solver(setting, K_MAX_TRY);
+        let kq = k_inverse(&chain, &solver, &constraints, start, &target)
+            .unwrap_or_else(|e| panic!("{}: k does not converge: {e}", setting.label));
+        assert!(
+            (leg.forward(&Vector3::from(kq)) - p).norm() < K_TOLERANCE,
+            "{}: k misses",
+            setting.label
+        );
+        let n = k_iterations_needed(&chain, setting, start, &target).expect("k converges");
+        eprintln!("{} IK table3: converged in {n} iterations", setting.label);
+        g.bench_function(format!("ik/{}", setting.id), |b| {
+            b.iter(|| k_inverse(&chain, &solver, &constraints, start, black_box(&target)))
+        });
+    }
 
     // Rest-to-rest planning.
     g.bench_function("plan_1dof/hexapose", |b| {
@@ -161,9 +171,16 @@ fn report() {
         (
             "one-leg IK (f64)",
             "ik/hexapose",
-            "k (JacobianIkSolver)",
+            "k (JacobianIkSolver, step 1.0: its best setting)",
             "ik/k",
             "≥ 300×",
+        ),
+        (
+            "one-leg IK (f64)",
+            "ik/hexapose",
+            "k (JacobianIkSolver, default step 0.5)",
+            "ik/k_default_step",
+            "—",
         ),
         (
             "1-DoF rest-to-rest plan",

@@ -1,5 +1,11 @@
 //! The paper prototype's leg 2 as a `k` chain, and `k`'s iterative IK set up as the peer of
-//! `Leg::inverse`. Shared by `benches/kinematics.rs` and `tests/k_peer.rs` (`#[path]` module).
+//! `Leg::inverse`. Shared by `benches/kinematics.rs`, `benches/peers.rs` and `tests/k_peer.rs`
+//! (`#[path]` module).
+//!
+//! The peer runs at its best reasonable setting for the same precision: step multiplier 1.0 (a
+//! full Newton step; on this non-redundant 3-DoF chain `k` solves J·Δq = e by LU, so a full step
+//! converges quadratically), to 1e-6 m. `k`'s default step multiplier 0.5 is kept as a second,
+//! labelled peer: it only halves the error at each step and needs several times the iterations.
 //!
 //! `k` 0.32 uses its own nalgebra (0.30); values cross over as plain `[f64; 3]` arrays.
 
@@ -27,8 +33,36 @@ pub(crate) const K_TOLERANCE: f64 = 1e-6;
 
 /// Cap on `k`'s iterations: its default (10) cannot reach 1e-6 m with its default step
 /// multiplier 0.5 (the error only halves per step), so it is raised; a converged solve stops
-/// early, so the cap does not change the timing.
+/// early, so the cap does not change the timing of either setting.
 pub(crate) const K_MAX_TRY: usize = 100;
+
+/// One setting of `k`'s `JacobianIkSolver` that is benchmarked.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct KSetting {
+    /// Short id, used in criterion's benchmark ids.
+    pub(crate) id: &'static str,
+    /// How reports name it.
+    pub(crate) label: &'static str,
+    /// `jacobian_multiplier`: the fraction of the Newton step taken per iteration.
+    pub(crate) step: f64,
+}
+
+/// The main peer: `k` at its best reasonable setting, a full step (multiplier 1.0).
+pub(crate) const K_BEST: KSetting = KSetting {
+    id: "k",
+    label: "k, step 1.0",
+    step: 1.0,
+};
+
+/// `k` at its default step multiplier 0.5, kept beside the main peer and labelled as such.
+pub(crate) const K_DEFAULT_STEP: KSetting = KSetting {
+    id: "k_default_step",
+    label: "k, default step 0.5",
+    step: 0.5,
+};
+
+/// Both benchmarked settings, the main peer first.
+pub(crate) const K_SETTINGS: [KSetting; 2] = [K_BEST, K_DEFAULT_STEP];
 
 /// Leg 2 of the paper prototype (right side, mount yaw 0) as a `k` serial chain in its heel frame:
 /// coxa about +z at the heel, femur and tibia about -y (θ2 > 0 lifts the femur towards +z),
@@ -91,12 +125,12 @@ pub(crate) fn k_jacobian(chain: &k::SerialChain<f64>, q: [f64; 3]) -> k::nalgebr
     k::jacobian(chain)
 }
 
-/// `k::JacobianIkSolver` with its defaults except the 1e-6 m tolerance and `max_try`.
-pub(crate) fn k_solver(max_try: usize) -> k::JacobianIkSolver<f64> {
-    let mut solver = k::JacobianIkSolver::default();
-    solver.allowable_target_distance = K_TOLERANCE;
-    solver.num_max_try = max_try;
-    solver
+/// `k::JacobianIkSolver` for `setting`: the 1e-6 m tolerance, the setting's step multiplier,
+/// `max_try` iterations at most, and `k`'s default angle tolerance (unused: only the position is
+/// constrained).
+pub(crate) fn k_solver(setting: KSetting, max_try: usize) -> k::JacobianIkSolver<f64> {
+    let angle = k::JacobianIkSolver::<f64>::default().allowable_target_angle;
+    k::JacobianIkSolver::new(K_TOLERANCE, angle, setting.step, max_try)
 }
 
 /// Position-only constraints: the 3-DoF leg cannot also hold an orientation.
@@ -128,12 +162,15 @@ pub(crate) fn k_inverse(
     Ok([q[0], q[1], q[2]])
 }
 
-/// The fewest iterations with which `k` converges from `start` to `target`, up to `K_MAX_TRY`.
+/// The fewest iterations with which `k` at `setting` converges from `start` to `target`, up to
+/// `K_MAX_TRY`: the solve succeeds with that cap and fails with one fewer.
 pub(crate) fn k_iterations_needed(
     chain: &k::SerialChain<f64>,
+    setting: KSetting,
     start: [f64; 3],
     target: &k::Isometry3<f64>,
 ) -> Option<usize> {
     let constraints = position_only();
-    (1..=K_MAX_TRY).find(|&n| k_inverse(chain, &k_solver(n), &constraints, start, target).is_ok())
+    (1..=K_MAX_TRY)
+        .find(|&n| k_inverse(chain, &k_solver(setting, n), &constraints, start, target).is_ok())
 }
