@@ -233,5 +233,9 @@ fn main() {
         .configure_from_args();
     bench(&mut c);
     c.final_summary();
-    report();
+    // Only a benchmark run (`cargo bench` passes `--bench`) writes fresh estimates; in
+    // criterion's test mode (`cargo test --benches`) the table would show an earlier run's.
+    if std::env::args().any(|a| a == "--bench") {
+        report();
+    }
 }
