@@ -415,7 +415,13 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         let corrected = target + Attitude::from_vector(&self.correction);
         let (follower_time, follower_scale) = self.follower_timing(t, &path, start);
         let mut fallback = false;
-        let mut command = match self.map(&corrected, &target_rates, follower_time, follower_scale) {
+        let mut command = match self.map(
+            &target,
+            &corrected,
+            &target_rates,
+            follower_time,
+            follower_scale,
+        ) {
             Ok(cmd) => cmd,
             Err(_) => {
                 fallback = true;
@@ -628,8 +634,11 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
     }
 
     /// The fixed-feet mapping at the corrected attitude.
+    /// Maps the corrected attitude `attitude` with the feet fixed; `planned` is the plan's own
+    /// attitude at this point of the path (where the legs in the air keep their feet).
     fn map(
         &self,
+        planned: &Attitude<T>,
         attitude: &Attitude<T>,
         rates: &Attitude<T>,
         follower_time: T,
@@ -653,13 +662,43 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
                     )?,
                     None => robot.leg_motion_at(i, &stance.feet[i], &pose, &body_rates)?,
                 },
-                LegRole::Air => LegMotion {
-                    joints: stance.held[i],
-                    rates: Vector3::zeros(),
-                },
+                LegRole::Air => self.air_leg(i, planned, attitude, &pose),
             };
         }
         Ok(out)
+    }
+
+    /// A leg in the air: the plan holds its joints, which puts its foot at
+    /// `R(E_planned)·foot_in_body(held)` in the world. Under a correction its foot stays there,
+    /// so a correction never tilts an air foot down onto the ground (a held foot moves with the
+    /// body, and a few degrees at a 0.2 m lever are centimetres). Without a correction, or where
+    /// that point has no solution in the held pose's family, the leg keeps its held joints.
+    fn air_leg(
+        &self,
+        i: usize,
+        planned: &Attitude<T>,
+        corrected: &Attitude<T>,
+        pose: &BodyPose<T>,
+    ) -> LegMotion<T> {
+        let held = self.plan.stance().held[i];
+        let hold = LegMotion {
+            joints: held,
+            rates: Vector3::zeros(),
+        };
+        if planned == corrected {
+            return hold;
+        }
+        let robot = self.plan.robot();
+        let foot = planned.matrix() * robot.legs()[i].foot_in_body(&held);
+        match robot.leg_joints_at(i, &foot, pose) {
+            // Another solution family is at least a half-turn of the coxa or a flipped knee
+            // away; a correction moves the foot by millimetres, and the joints by about as much.
+            Ok(q) if (q - held).amax() < c::<T>(core::f64::consts::FRAC_PI_4) => LegMotion {
+                joints: q,
+                rates: Vector3::zeros(),
+            },
+            _ => hold,
+        }
     }
 
     /// Holds every joint to its angle, rate and (when it has one) acceleration limit, from the

@@ -84,10 +84,9 @@ fn the_correction_removes_most_of_a_constant_attitude_error() {
         open.final_error
     );
     assert_eq!(open.peak_correction, 0.0);
-    // Closed loop: measured on this run, 8.7% of the open-loop error is left 4 s after the end
-    // with the default gains (the simulated body follows only part of a correction, so the
-    // integral has to grow past the bias); 30% leaves room for tuning, none for a correction
-    // that does nothing.
+    // Closed loop: measured on this run, 0.4% of the open-loop error is left 4 s after the end
+    // with the default gains; 30% leaves room for tuning, none for a correction that does
+    // nothing.
     let fraction = closed.final_error / open.final_error;
     assert!(
         fraction < 0.3,
@@ -246,5 +245,25 @@ fn a_non_finite_reading_is_refused_as_non_finite() {
         r.angular_velocity[2] = bad;
         refused(r, want);
         refused(reading(e0, bad), want);
+    }
+}
+
+/// Regression: a correction used to tilt the legs in the air with the body (their joints were
+/// held), which on this plan lowered leg 4's foot, 3 mm above the ground at the planned attitude,
+/// onto it; the simulated body then rested on leg 4 instead of leg 2 and followed only half of
+/// the correction, so the integral wound up past the bias. With the air feet kept where the plan
+/// puts them, the body follows the correction and the integral settles on the bias.
+#[test]
+fn the_integral_settles_on_a_constant_bias() {
+    let bias = [0.0, 1f64.to_radians(), -1.5f64.to_radians()];
+    let run = biased_run(bias, ControllerConfig::default(), 4.0);
+    for k in 1..3 {
+        let c = run.final_correction[k];
+        assert!(
+            (c + bias[k]).abs() < 0.03 * bias[k].abs(),
+            "axis {k}: correction {:.4}° against a bias of {:.4}°",
+            c.to_degrees(),
+            bias[k].to_degrees()
+        );
     }
 }
