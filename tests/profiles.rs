@@ -75,7 +75,7 @@ fn check_smooth<T: Real, P: Profile<T>>(
     prop_assert!(near[1].abs() <= ap * e * (1.0 + 1e-6) + round * (vp + ap * tt));
     prop_assert!(near[2].abs() <= jp * e * (1.0 + 1e-6) + round * (ap + jp * tt));
 
-    // Dense samples plus the knots: monotone, within the peaks, peaks attained.
+    // Dense samples plus the knots: monotone, within the peaks, and the peaks attained.
     let knots = p.knots();
     let knots: Vec<f64> = knots.as_slice().iter().map(|&k| f(k)).collect();
     prop_assert_eq!(knots[0], 0.0);
@@ -108,6 +108,17 @@ fn check_smooth<T: Real, P: Profile<T>>(
     prop_assert!(mv <= vp * tol + ap * ut, "sampled |s'| {mv} > peak {vp}");
     prop_assert!(ma <= ap * tol + jp * ut, "sampled |s''| {ma} > peak {ap}");
     prop_assert!(mj <= jp * tol, "sampled |s'''| {mj} > peak {jp}");
+    // The claimed peaks are attained, not only upper bounds: every peak of these profiles is at
+    // a knot, on a constant phase, or at a smooth interior maximum, where 400 samples fall
+    // within (T/800)² of it; 1e-3 is far above that and far below a wrong claim.
+    for (name, sampled, claimed) in [("s'", mv, vp), ("s''", ma, ap), ("s'''", mj, jp)] {
+        if claimed.is_finite() {
+            prop_assert!(
+                sampled >= claimed * (1.0 - 1e-3),
+                "sampled |{name}| {sampled} is below the claimed peak {claimed}"
+            );
+        }
+    }
 
     // Continuity of s, s' and s'' at every knot, from both sides.
     let d = 1e-9f64.max(1e3 * eps) * tt;
@@ -310,7 +321,8 @@ proptest! {
             peaks.iter().map(|&(p, l)| PeakAtReference::rate(p, l)).collect();
         items[0] = items[0].with_acceleration(acc, acc_limit);
         let t = shortest_period(t0, items.iter().copied()).unwrap();
-        // Scale a quintic run at T0 to T: every joint within its limit, the binding one on it.
+        // At T every peak scales by k = T0/T (k² for accelerations): every joint is within its
+        // limit and the binding one is exactly on it.
         let k = t0 / t;
         let mut worst = 0.0f64;
         for it in &items {
