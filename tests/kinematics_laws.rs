@@ -1,5 +1,5 @@
 //! Algebraic laws of the leg kinematics and the fixed-feet mapping, by proptest over the whole
-//! joint-limit box (docs/model.md#one-leg, §5).
+//! joint-limit box (docs/model.md#one-leg and #joint-rates).
 
 use approx::assert_relative_eq;
 use hexapose::{

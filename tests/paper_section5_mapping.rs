@@ -1,5 +1,6 @@
-//! The paper's Section 5 case through the pose-joint mapping (docs/model.md#fixed-feet-mapping, §7): Table 3's measured
-//! angles at E_f = [0, 5, 0]°, mapped with the feet fixed to E_a = [5, 18, 10]°.
+//! The paper's Section 5 case through the pose-joint mapping (docs/model.md#fixed-feet-mapping
+//! and #support-leg-judgement): Table 3's measured angles at E_f = [0, 5, 0]°, mapped with the
+//! feet fixed to E_a = [5, 18, 10]°.
 
 use approx::assert_relative_eq;
 use hexapose::{paper_prototype, Attitude, BodyPose, Error, PlanRequest, Stance};
@@ -93,4 +94,28 @@ fn body_frame_feet_match_table3_except_leg1_z() {
         .map(|&(i, t)| (world[i] * 100.0 - Vector3::from(t)).amax())
         .fold(0.0, f64::max);
     assert!(worst > 0.5 && worst < 1.5, "{worst}");
+}
+
+/// An independent check of the pinned target angles, with forward kinematics only (no IK, no
+/// mapping): each support leg's foot in the world, R(E)·(B_P_G + FK(θ)), is the same at E_f with
+/// Table 3's angles and at E_a with the angles the other test pins. The pins are printed to
+/// 1e-3°, which moves a foot by a few micrometres; a wrong pin of 0.1° moves it by about 0.3 mm.
+#[test]
+fn the_pinned_target_angles_keep_each_foot_where_it_was() {
+    let robot = paper_prototype::<f64>();
+    let e_f = Attitude::from_degrees([0.0, 5.0, 0.0]).matrix();
+    let e_a = Attitude::from_degrees([5.0, 18.0, 10.0]).matrix();
+    let measured = table3();
+    let pinned = [
+        (1, [-6.155, 23.510, -97.645]),
+        (2, [-7.945, -11.258, -88.897]),
+        (5, [-24.474, 52.410, -123.519]),
+    ];
+    for (i, q) in pinned {
+        let leg = &robot.legs()[i];
+        let before = e_f * leg.foot_in_body(&measured[i]);
+        let after = e_a * leg.foot_in_body(&Vector3::from(q).map(f64::to_radians));
+        let moved = (after - before).norm();
+        assert!(moved < 1e-5, "leg {}: the foot moves {moved} m", i + 1);
+    }
 }

@@ -1,4 +1,4 @@
-//! The paper's Section 5 case through the whole planner (docs/model.md#profiles-§9), as a regression test.
+//! The paper's Section 5 case through the whole planner (docs/model.md, from #profiles to #follower-leg), as a regression test.
 
 use approx::assert_relative_eq;
 use hexapose::robot::PAPER_TABLE2_RATE_LIMITS_DEG_S;
