@@ -565,6 +565,107 @@ mod tests {
         assert_relative_eq!(p.y, h_dot.x / (mass.mass * g), epsilon = 1e-15);
     }
 
+    /// The pressure centre's defining law, for a general motion (rotated body, offset CoM,
+    /// spin, angular and linear acceleration) on a tilted plane: it lies on the plane, and about
+    /// it the gravito-inertial wrench (the force f = m·(g − a_c) at the CoM, less the rate of
+    /// change of angular momentum Ḣ) has no moment along the plane.
+    #[test]
+    fn the_pressure_centre_carries_no_moment_along_the_plane() {
+        let mass = MassProperties {
+            mass: 3.2,
+            inertia: Matrix3::new(0.05, 0.004, -0.002, 0.004, 0.08, 0.003, -0.002, 0.003, 0.11),
+            com_offset: Vector3::new(0.03, -0.02, 0.015),
+        };
+        let (ay, ax) = (0.3f64, -0.2f64);
+        let rotation = Matrix3::new(
+            ay.cos(),
+            0.0,
+            ay.sin(),
+            0.0,
+            1.0,
+            0.0,
+            -ay.sin(),
+            0.0,
+            ay.cos(),
+        ) * Matrix3::new(
+            1.0,
+            0.0,
+            0.0,
+            0.0,
+            ax.cos(),
+            -ax.sin(),
+            0.0,
+            ax.sin(),
+            ax.cos(),
+        );
+        let motion = BodyMotion {
+            rotation,
+            position: Vector3::new(0.1, -0.05, 0.2),
+            omega: Vector3::new(0.7, -0.4, 1.1),
+            omega_dot: Vector3::new(-0.9, 1.3, 0.6),
+            acceleration: Vector3::new(0.8, -0.5, 0.3),
+        };
+        let plane =
+            Plane::new(Vector3::new(0.1, -0.2, 1.0), Vector3::new(0.0, 0.0, -0.1)).expect("valid");
+        let g = 9.81;
+        let p = pressure_centre(&plane, &mass, &motion, g).expect("ok");
+
+        let b = rotation * mass.com_offset;
+        let com = motion.position + b;
+        let a_c = motion.acceleration
+            + motion.omega_dot.cross(&b)
+            + motion.omega.cross(&motion.omega.cross(&b));
+        let f = (Vector3::new(0.0, 0.0, -g) - a_c) * mass.mass;
+        let iw = rotation * mass.inertia * rotation.transpose();
+        let h_dot = iw * motion.omega_dot + motion.omega.cross(&(iw * motion.omega));
+        assert_relative_eq!(plane.height_of(&p), 0.0, epsilon = 1e-14);
+        let moment = (com - p).cross(&f) - h_dot;
+        let along = moment - plane.normal * plane.normal.dot(&moment);
+        assert_relative_eq!(along, Vector3::zeros(), epsilon = 1e-12);
+        // And the law is not met trivially: the point is away from the CoM's projection.
+        assert!((p - plane.project(&com)).norm() > 1e-3);
+    }
+
+    /// A gravito-inertial force within rounding of parallel to the plane is degenerate: the
+    /// test is relative to the force (|n·f| ≤ ε·(1 + |f|)), for a large force along a plane and
+    /// a force that is itself within rounding of zero.
+    #[test]
+    fn a_force_within_rounding_of_parallel_to_the_plane_is_degenerate() {
+        let mass = MassProperties {
+            mass: 1.0,
+            ..MassProperties::<f64>::paper_default()
+        };
+        let at_rest = BodyMotion::at_rest(Matrix3::identity());
+        // A vertical plane (not one a robot stands on, but the law's own edge): the weight,
+        // 10 N, nudged off the plane by 1e-15 N.
+        let wall = Plane {
+            normal: Vector3::x(),
+            point: Vector3::zeros(),
+        };
+        let nudged = BodyMotion {
+            acceleration: Vector3::new(-1e-15, 0.0, 0.0),
+            ..at_rest
+        };
+        for motion in [at_rest, nudged] {
+            assert!(matches!(
+                pressure_centre(&wall, &mass, &motion, 10.0),
+                Err(Error::Degenerate { .. })
+            ));
+        }
+        // No gravity, and an acceleration of 1e-17 m/s²: a force of 1e-17 N.
+        let drifting = BodyMotion {
+            acceleration: Vector3::new(0.0, 0.0, -1e-17),
+            ..at_rest
+        };
+        assert!(matches!(
+            pressure_centre(&Plane::horizontal(0.0), &mass, &drifting, 0.0),
+            Err(Error::Degenerate { .. })
+        ));
+        // While a real force, however small against the weight, is not.
+        let p = pressure_centre(&Plane::horizontal(-0.1), &mass, &at_rest, 1e-3).expect("ok");
+        assert_relative_eq!(p, Vector3::new(0.0, 0.0, -0.1), epsilon = 1e-12);
+    }
+
     #[test]
     fn collinear_feet_are_degenerate() {
         let pts = [

@@ -267,3 +267,29 @@ fn the_integral_settles_on_a_constant_bias() {
         );
     }
 }
+
+/// The freshness bounds are inclusive where the configuration says so: a reading exactly
+/// `max_imu_age` old is still fresh (only an age *above* it is stale), a reading stamped at the
+/// step's own instant is not from the future, and the same reading delivered twice (an IMU
+/// polled faster than it updates) is not older than itself. The times are dyadic, so every
+/// age here is exact.
+#[test]
+fn the_freshness_bounds_are_inclusive() {
+    let plan = smooth();
+    let config = ControllerConfig {
+        max_imu_age: 0.0625,
+        ..ControllerConfig::default()
+    };
+    let mut ctl = PostureController::new(*plan, config).unwrap();
+    let mut hw = Scripted::new();
+    let e0 = plan.attitudes().0;
+    // Age 0: stamped at the step's instant.
+    hw.next = Ok(reading(e0, 0.0));
+    ctl.step(0.0, &mut hw).unwrap();
+    // The same reading again, 1/64 s later.
+    ctl.step(0.015625, &mut hw).unwrap();
+    // Exactly max_imu_age old: 0.125 − 0.0625.
+    hw.next = Ok(reading(e0, 0.0625));
+    ctl.step(0.125, &mut hw).unwrap();
+    assert_eq!(hw.writes.len(), 3, "every reading was accepted");
+}
