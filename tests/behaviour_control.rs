@@ -293,3 +293,79 @@ fn the_freshness_bounds_are_inclusive() {
     ctl.step(0.125, &mut hw).unwrap();
     assert_eq!(hw.writes.len(), 3, "every reading was accepted");
 }
+
+/// The integral term integrates the error over the time between the steps that used a reading,
+/// and after an outage over at most `max_imu_age`: with the proportional gain zero, a constant
+/// 0.01 rad pitch error (each reading 0.01 rad above the plan's attitude at its instant) gives
+/// an integral of −0.01 rad × (the summed intervals) × the integral gain.
+#[test]
+fn the_integral_accumulates_the_error_over_the_time_between_readings() {
+    let plan = smooth();
+    let config = ControllerConfig {
+        proportional_gain: 0.0,
+        ..ControllerConfig::default()
+    };
+    let gain = config.integral_gain;
+    let mut ctl = PostureController::new(*plan, config).unwrap();
+    let mut hw = Scripted::new();
+    let (from, to) = plan.attitudes();
+    let off = 0.01;
+    let biased = |t: f64| {
+        let e = from + (to - from) * plan.path_at(t).path.position;
+        Attitude::new(e.yaw, e.pitch + off, e.roll)
+    };
+    // Three steps 2 ms apart, then one after a 0.3 s outage (capped at max_imu_age = 0.05 s).
+    let mut elapsed = 0.0;
+    let mut last = None;
+    for (t, expected_elapsed) in [(0.0, 0.0), (0.002, 0.002), (0.004, 0.004), (0.304, 0.054)] {
+        hw.next = Ok(reading(biased(t), t));
+        let rep = ctl.step(t, &mut hw).unwrap();
+        if let Some(t0) = last {
+            elapsed += f64::min(t - t0, 0.05);
+        }
+        last = Some(t);
+        assert!((elapsed - expected_elapsed).abs() < 1e-12);
+        let want = -off * gain * elapsed;
+        let got = rep.correction.pitch;
+        assert!(
+            (got - want).abs() <= 1e-3 * off * gain * elapsed + 1e-12,
+            "at t = {t}: integral {got:e}, want {want:e}"
+        );
+    }
+}
+
+/// A leg in the air holds the joints it was measured at: exactly, open loop, and within a few
+/// hundredths of a radian under a correction (which only keeps its foot where the plan puts it).
+#[test]
+fn a_leg_in_the_air_holds_its_measured_joints() {
+    let plan = smooth();
+    let held = plan.stance().held;
+    let air: Vec<usize> = (0..6)
+        .filter(|&i| plan.roles()[i] == hexapose::LegRole::Air)
+        .collect();
+    assert_eq!(air, [3, 4], "the Section 5 stance lifts legs 4 and 5");
+    let (from, to) = plan.attitudes();
+    for (config, bias, tolerance) in [
+        (ControllerConfig::open_loop(), 0.0, 0.0),
+        (ControllerConfig::default(), 1f64.to_radians(), 0.05),
+    ] {
+        let mut ctl = PostureController::new(*plan, config).unwrap();
+        let mut hw = Scripted::new();
+        for k in 0..=20 {
+            let t = k as f64 * 0.05;
+            let e = from + (to - from) * plan.path_at(t).path.position;
+            hw.next = Ok(reading(Attitude::new(e.yaw, e.pitch + bias, e.roll), t));
+            let rep = ctl.step(t, &mut hw).unwrap();
+            for &i in &air {
+                let q = rep.command[i].joints;
+                assert!(
+                    (q - held[i]).amax() <= tolerance,
+                    "leg {} at t = {t}: {q:?} against the held {:?}",
+                    i + 1,
+                    held[i]
+                );
+                assert_eq!(rep.command[i].rates, Vector3::zeros());
+            }
+        }
+    }
+}
