@@ -115,3 +115,44 @@ fn the_planner_makes_that_leg_a_follower() {
     assert_eq!(plan.roles()[0], LegRole::Follower);
     assert!(plan.roles()[1..].iter().all(|&r| r == LegRole::Support));
 }
+
+/// A limit broken only between the samples is still found, and reported: judged on five samples
+/// (s = 0, 0.25, …, 1, every one inside the limits), leg 1 is a follower whose reason is its
+/// femur limit, named as leg 1's, near s = 0.09.
+#[test]
+fn a_limit_broken_between_the_samples_is_the_followers_reason() {
+    let (robot, req) = case();
+    let stance = Stance::measure(
+        &robot,
+        &req.joints,
+        req.grounded,
+        &BodyPose::from_attitude(req.from),
+    )
+    .unwrap();
+    for k in 0..=4 {
+        assert!(
+            leg1_at(&robot, &req, k as f64 / 4.0).is_some(),
+            "sample {k}"
+        );
+    }
+    let path = AttitudePath::new(req.from, req.to).unwrap();
+    let judged = judge(&robot, &stance, &path, 4);
+    assert_eq!(judged[0].role, LegRole::Follower, "{:?}", judged[0]);
+    assert!(
+        (0.05..0.15).contains(&judged[0].at_s),
+        "it fails near s = 0.09, not at s = {}",
+        judged[0].at_s
+    );
+    assert!(
+        matches!(
+            judged[0].reason,
+            Some(hexapose::Error::JointLimit {
+                leg: Some(1),
+                joint: hexapose::Joint::Femur,
+                ..
+            })
+        ),
+        "{:?}",
+        judged[0].reason
+    );
+}
