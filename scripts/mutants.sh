@@ -7,14 +7,16 @@
 # mutants.equivalent.md).
 #
 #   scripts/mutants.sh --ci          # the fixed subset: control.rs check_reading and all of
-#                                    # planner/roles.rs, 39 mutants; exits non-zero if any is
-#                                    # missed or times out. About 6 minutes here (2 cores, a
-#                                    # CI run alongside): 1.5-2 min baseline build, then about
-#                                    # 6.5 s a mutant (6 s build + 0.4 s tests).
+#                                    # planner/roles.rs, 37 mutants; exits non-zero if any is
+#                                    # missed or times out. About 2 minutes here (2 cores, a CI run
+#                                    # alongside): a baseline build of about 75 s, then 2.4 s a
+#                                    # mutant that builds (2.0 s build + 0.35 s tests, in the
+#                                    # opt-level 1 `mutants` profile), 1.5 s one that does not.
 #   scripts/mutants.sh               # every method function: roles.rs, control.rs check_reading,
 #                                    # update_correction and air_leg, stability.rs
-#                                    # pressure_centre (116 mutants, about 15 minutes), then a
-#                                    # sample of the whole crate (about 5 minutes).
+#                                    # pressure_centre (113 mutants, about 5 minutes, estimated from
+#                                    # the per-mutant cost; 11 minutes measured at opt-level 2), then a
+#                                    # sample of the whole crate (43 mutants, about 3 minutes).
 #   MUTANTS_SEED=7 scripts/mutants.sh    # another sample
 #
 # cargo-mutants has no seeded random sample; the sample is one round-robin shard of the
@@ -24,8 +26,8 @@
 # functions.
 #
 # Each run copies the tree (and target/, so the dependencies are not rebuilt) to a temporary
-# directory; the mutated sources never touch the checkout. The output goes to mutants.out/
-# (git-ignored): caught.txt, missed.txt, unviable.txt, timeout.txt and the logs.
+# directory; the mutated sources never touch the checkout. The output goes to
+# mutants.out-{ci,method,sample}/mutants.out/ (git-ignored): caught.txt, missed.txt, unviable.txt, timeout.txt and the logs.
 # Installing cargo-mutants (`cargo install cargo-mutants --locked`, v27.1.0) took 3 min 13 s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
