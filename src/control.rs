@@ -38,7 +38,7 @@ use nalgebra::Vector3;
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error, Joint};
 use crate::hal::{self, AttitudeSensor, ImuReading, JointActuators, JointSensors};
-use crate::mapping::{BodyPose, BodyRates, LegMotion};
+use crate::mapping::{leg_motion, swing_motion, BodyPose, BodyRates, LegMotion, PoseFrame};
 use crate::planner::{LegRole, PlanRequest, PosturePlan};
 use crate::profile::{rest, JerkLimitedStop, Profile, ProfileSample};
 use crate::scalar::{c, Real};
@@ -648,22 +648,34 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         let stance = self.plan.stance();
         let pose = BodyPose::from_attitude(*attitude);
         let body_rates = BodyRates::from_attitude_rates(*rates);
+        let frame = PoseFrame::new(&pose, &body_rates);
         let mut out = [LegMotion::default(); N];
         for (i, o) in out.iter_mut().enumerate() {
+            let leg = &robot.legs()[i];
+            let branch = Some(&self.plan.branches()[i]);
             *o = match self.plan.roles()[i] {
-                LegRole::Support => robot.leg_motion_at(i, &stance.feet[i], &pose, &body_rates)?,
+                LegRole::Support => leg_motion(leg, &frame, &stance.feet[i], branch),
                 LegRole::Follower => match self.plan.follower_foot(i, follower_time) {
-                    Some(f) => robot.swing_motion_at(
-                        i,
+                    Some(f) => swing_motion(
+                        leg,
+                        &frame,
                         &f.position,
                         &(f.velocity * follower_scale),
-                        &pose,
-                        &body_rates,
-                    )?,
-                    None => robot.leg_motion_at(i, &stance.feet[i], &pose, &body_rates)?,
+                        branch,
+                    ),
+                    None => leg_motion(leg, &frame, &stance.feet[i], branch),
                 },
-                LegRole::Air => self.air_leg(i, planned, attitude, &pose),
-            };
+                LegRole::Air => Ok(self.air_leg(i, planned, attitude, &frame)),
+            }
+            .map_err(|e| e.with_leg(i + 1))?;
+            // At the measured pose, with the follower not yet lifted, the joints are the
+            // measured ones, bit for bit, as the plan's first sample is.
+            let at_start = *attitude == self.plan.trajectory().start()
+                && (self.plan.roles()[i] == LegRole::Support
+                    || (self.plan.roles()[i] == LegRole::Follower && follower_time <= T::zero()));
+            if at_start {
+                o.joints = stance.held[i];
+            }
         }
         Ok(out)
     }
@@ -672,13 +684,13 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
     /// `R(E_planned)·foot_in_body(held)` in the world. Under a correction its foot stays there,
     /// so a correction never tilts an air foot down onto the ground (a held foot moves with the
     /// body, and a few degrees at a 0.2 m lever are centimetres). Without a correction, or where
-    /// that point has no solution in the held pose's family, the leg keeps its held joints.
+    /// that point has no solution on the held pose's branch, the leg keeps its held joints.
     fn air_leg(
         &self,
         i: usize,
         planned: &Attitude<T>,
         corrected: &Attitude<T>,
-        pose: &BodyPose<T>,
+        frame: &PoseFrame<T>,
     ) -> LegMotion<T> {
         let held = self.plan.stance().held[i];
         let hold = LegMotion {
@@ -688,16 +700,16 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         if planned == corrected {
             return hold;
         }
-        let robot = self.plan.robot();
-        let foot = planned.matrix() * robot.legs()[i].foot_in_body(&held);
-        match robot.leg_joints_at(i, &foot, pose) {
-            // Another solution family is at least a half-turn of the coxa or a flipped knee
-            // away; a correction moves the foot by millimetres, and the joints by about as much.
-            Ok(q) if (q - held).amax() < c::<T>(core::f64::consts::FRAC_PI_4) => LegMotion {
-                joints: q,
+        let leg = &self.plan.robot().legs()[i];
+        let foot = planned.matrix() * leg.foot_in_body(&held);
+        // On the held pose's own branch: a correction moves the foot by millimetres, and the
+        // joints by about as much, never to another solution.
+        match leg_motion(leg, frame, &foot, Some(&self.plan.branches()[i])) {
+            Ok(m) => LegMotion {
+                joints: m.joints,
                 rates: Vector3::zeros(),
             },
-            _ => hold,
+            Err(_) => hold,
         }
     }
 

@@ -160,6 +160,20 @@ pub enum Error {
         /// What is singular: `"straight knee"` or `"foot on the coxa axis"`.
         reason: &'static str,
     },
+    /// A joint would turn half a turn or more from the angle it was measured at. A plan keeps
+    /// every leg on the inverse-kinematics branch it stands in, with each angle within half a
+    /// turn of its measured value, so that no command ever jumps by a turn; a motion that needs
+    /// more is refused. Split it into smaller adjustments.
+    HalfTurn {
+        /// The leg (1-based), if known.
+        leg: Option<usize>,
+        /// The joint.
+        joint: Joint,
+        /// The angle it was measured at (rad).
+        measured: f64,
+        /// The last angle of the plan before the wrap (rad).
+        reached: f64,
+    },
     /// A robot description field is invalid.
     InvalidRobot {
         /// The leg (1-based), if the field belongs to a leg.
@@ -268,6 +282,18 @@ impl fmt::Display for Error {
             Error::Singular { leg, value, reason } => {
                 write!(f, "{}singular leg Jacobian ({reason}, {value:.3e})", LegTag(leg))
             }
+            Error::HalfTurn {
+                leg,
+                joint,
+                measured,
+                reached,
+            } => write!(
+                f,
+                "{}{joint} would turn half a turn or more from its measured {measured:.6} rad \
+                 (it reaches {reached:.6} rad); a plan follows each leg's branch only within \
+                 half a turn: split the adjustment into smaller ones",
+                LegTag(leg)
+            ),
             Error::InvalidRobot {
                 leg,
                 field,
@@ -321,6 +347,7 @@ impl Error {
             | Error::OutOfReach { leg: l, .. }
             | Error::JointLimit { leg: l, .. }
             | Error::Singular { leg: l, .. }
+            | Error::HalfTurn { leg: l, .. }
             | Error::InvalidRobot { leg: l, .. }
                 if l.is_none() =>
             {
@@ -350,6 +377,7 @@ impl Error {
             | Error::OutOfReach { leg, .. }
             | Error::JointLimit { leg, .. }
             | Error::Singular { leg, .. }
+            | Error::HalfTurn { leg, .. }
             | Error::InvalidRobot { leg, .. } => leg,
             Error::NoFoothold { leg } => Some(leg),
             _ => None,

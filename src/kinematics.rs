@@ -34,12 +34,83 @@ pub struct LegSolution<T: Real> {
 }
 
 /// Which of the two inverse-kinematics families a solution belongs to ([model: one leg](crate::model#one-leg)).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Family {
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Family {
     /// r ≥ 0: the foot is in front of the coxa axis, the usual case.
     Ahead,
     /// r < 0: the foot is behind the coxa axis; θ1 is turned by π.
     Behind,
+}
+
+/// Which way the knee bends ([model: one leg](crate::model#one-leg)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum Knee {
+    /// sin θ3 ≤ 0: the knee points up and the tibia hangs down, the usual stance.
+    Down,
+    /// sin θ3 > 0: the knee is bent the other way.
+    Up,
+}
+
+/// The inverse-kinematics branch a leg stands in, and the angles to continue from.
+///
+/// A foot position has up to four solutions within a turn of each joint (two [`Family`]s times
+/// two [`Knee`]s), and every angle is defined only up to whole turns. A leg that moves must stay
+/// on the solution it started from: [`Leg::solve_on`] returns the solution of this branch whose
+/// angles are each within half a turn of [`Branch::reference`], so a coxa measured at 170° goes on
+/// to 190° rather than jumping to −170°, and a leg measured behind its coxa axis or knee-up stays
+/// so. The planner takes each leg's branch from its measured joints.
+///
+/// # Example
+/// ```
+/// use hexapose::kinematics::{Family, Knee};
+/// use hexapose::nalgebra::Vector3;
+/// let robot = hexapose::paper_prototype::<f64>();
+/// let leg = &robot.legs()[1];
+/// let q = Vector3::new(0.2, 0.3, -1.5);
+/// let branch = leg.branch(&q);
+/// assert_eq!((branch.family(), branch.knee()), (Family::Ahead, Knee::Down));
+/// assert_eq!(branch.reference(), q);
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Branch<T: Real> {
+    family: Family,
+    knee: Knee,
+    reference: Vector3<T>,
+}
+
+impl<T: Real> Branch<T> {
+    /// The solution family.
+    pub fn family(&self) -> Family {
+        self.family
+    }
+
+    /// The knee's bend.
+    pub fn knee(&self) -> Knee {
+        self.knee
+    }
+
+    /// The joint angles (rad) that solutions are unwrapped towards: each returned angle is
+    /// within half a turn of its reference.
+    pub fn reference(&self) -> Vector3<T> {
+        self.reference
+    }
+}
+
+/// `x` moved by whole turns to within half a turn of `reference`; `x` itself, bit for bit, when
+/// it already is.
+#[inline(always)]
+fn unwrap_towards<T: Real>(x: T, reference: T) -> T {
+    let d = x - reference;
+    if d.abs() <= T::pi() {
+        return x;
+    }
+    let turns = (-d / T::two_pi()).round();
+    x + turns * T::two_pi()
 }
 
 impl<T: Real> Leg<T> {
@@ -176,16 +247,8 @@ impl<T: Real> Leg<T> {
                 leg: None,
             });
         }
-        let rho = (p.x * p.x + p.y * p.y).sqrt();
-        let tiny = T::default_epsilon() * self.spec.links.coxa.max(T::one());
-        let (cu, su) = if rho > tiny {
-            let inv = T::one() / rho;
-            (p.x * inv, p.y * inv)
-        } else {
-            // The foot is on the coxa axis: θ1 is free; take θ1 = 0.
-            (self.cos_yaw, self.sin_yaw)
-        };
-        let ahead = self.solve_family(Family::Ahead, cu, su, rho, p.z);
+        let (cu, su, rho) = self.heel_direction(p);
+        let ahead = self.solve_family(Family::Ahead, Knee::Down, cu, su, rho, p.z);
         let ahead_err = match ahead {
             Ok(s) => match self.check_limits(&s.joints) {
                 Ok(q) => return Ok(LegSolution { joints: q, ..s }),
@@ -193,7 +256,7 @@ impl<T: Real> Leg<T> {
             },
             Err(e) => e,
         };
-        let behind = self.solve_family(Family::Behind, cu, su, rho, p.z);
+        let behind = self.solve_family(Family::Behind, Knee::Down, cu, su, rho, p.z);
         match behind {
             Ok(s) => match self.check_limits(&s.joints) {
                 Ok(q) => Ok(LegSolution { joints: q, ..s }),
@@ -208,10 +271,104 @@ impl<T: Real> Leg<T> {
         }
     }
 
+    /// The horizontal direction (cos, sin) of `p` from the coxa axis and its distance ρ; on the
+    /// axis, where the direction is free, the one that gives θ1 = 0.
+    #[inline(always)]
+    fn heel_direction(&self, p: &Vector3<T>) -> (T, T, T) {
+        let rho = (p.x * p.x + p.y * p.y).sqrt();
+        let tiny = T::default_epsilon() * self.spec.links.coxa.max(T::one());
+        if rho > tiny {
+            let inv = T::one() / rho;
+            (p.x * inv, p.y * inv, rho)
+        } else {
+            (self.cos_yaw, self.sin_yaw, rho)
+        }
+    }
+
+    /// The branch that joint angles `q` stand in ([`Branch`]): the family from the sign of the
+    /// reach `r = l1 + l2·c2 + l3·c23` (ahead when `r ≥ 0`), the knee from the sign of `sin θ3`
+    /// (down when `sin θ3 ≤ 0`), and `q` itself as the reference to unwrap towards.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::kinematics::{Family, Knee};
+    /// use hexapose::nalgebra::Vector3;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let leg = &robot.legs()[0];
+    /// // Femur pointing down and back, knee folded: the foot is behind the coxa axis.
+    /// let behind = leg.branch(&Vector3::new(0.2, -1.57, -2.6));
+    /// assert_eq!(behind.family(), Family::Behind);
+    /// assert_eq!(leg.branch(&Vector3::new(0.0, 0.3, 1.2)).knee(), Knee::Up);
+    /// ```
+    pub fn branch(&self, q: &Vector3<T>) -> Branch<T> {
+        let (s2, c2) = q.y.sin_cos();
+        let (s3, _) = q.z.sin_cos();
+        let (_, c23) = sum_sin_cos(s2, c2, q.z);
+        let l = &self.spec.links;
+        let r = l.coxa + l.femur * c2 + l.tibia * c23;
+        Branch {
+            family: if r >= T::zero() {
+                Family::Ahead
+            } else {
+                Family::Behind
+            },
+            knee: if s3 > T::zero() { Knee::Up } else { Knee::Down },
+            reference: *q,
+        }
+    }
+
+    /// Inverse kinematics on one branch: the solution for the foot at `p` (heel frame) in
+    /// `branch`'s family and knee, each angle unwrapped to within half a turn of the branch's
+    /// reference, inside the joint limits. This is the solver for a leg that moves: no family
+    /// switch, no knee flip, no wrap of an angle, as long as the leg stays on its branch.
+    ///
+    /// # Errors
+    /// - [`Error::NonFinite`] for a NaN or infinite `p`;
+    /// - [`Error::OutOfReach`] when the femur and tibia cannot span the distance;
+    /// - [`Error::JointLimit`] when this branch's solution is outside the limits (another
+    ///   branch's may not be; [`Leg::solve`] picks any).
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
+    /// // A coxa that turns 200° each way, standing at 170°.
+    /// let mut spec = *hexapose::paper_prototype::<f64>().legs()[1].spec();
+    /// spec.limits.coxa = hexapose::JointLimits::from_degrees(-200.0, 200.0, 300.0);
+    /// let leg = hexapose::Leg::new(spec)?;
+    /// let q = Vector3::new(170f64.to_radians(), 0.2, -1.4);
+    /// let branch = leg.branch(&q);
+    /// // The foot where the coxa would be at 190°: solve_on continues to 190°, not −170°.
+    /// let p = leg.forward(&Vector3::new(190f64.to_radians(), 0.2, -1.4));
+    /// let sol = leg.solve_on(&p, &branch)?;
+    /// assert_relative_eq!(sol.joints.x.to_degrees(), 190.0, epsilon = 1e-9);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn solve_on(&self, p: &Vector3<T>, branch: &Branch<T>) -> Result<LegSolution<T>, Error> {
+        if !all_finite(p) {
+            return Err(Error::NonFinite {
+                what: "foot position",
+                leg: None,
+            });
+        }
+        let (cu, su, rho) = self.heel_direction(p);
+        let s = self.solve_family(branch.family, branch.knee, cu, su, rho, p.z)?;
+        let r = &branch.reference;
+        let q = Vector3::new(
+            unwrap_towards(s.joints.x, r.x),
+            unwrap_towards(s.joints.y, r.y),
+            unwrap_towards(s.joints.z, r.z),
+        );
+        let joints = self.check_limits(&q)?;
+        Ok(LegSolution { joints, ..s })
+    }
+
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn solve_family(
         &self,
         family: Family,
+        knee: Knee,
         cu: T,
         su: T,
         rho: T,
@@ -236,7 +393,11 @@ impl<T: Real> Leg<T> {
         }
         // Only rounding (|D| - 1 below 64 ε) is absorbed here.
         let c3 = d.clamp(-T::one(), T::one());
-        let s3 = -(T::one() - c3 * c3).max(T::zero()).sqrt();
+        let root = (T::one() - c3 * c3).max(T::zero()).sqrt();
+        let s3 = match knee {
+            Knee::Down => -root,
+            Knee::Up => root,
+        };
         let k1 = l.femur + l.tibia * c3;
         let k2 = l.tibia * s3;
         // (x', z) = [[k1, -k2], [k2, k1]]·(c2, s2), and |(x', z)|² = k1² + k2² = n, so this

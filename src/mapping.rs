@@ -16,6 +16,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::attitude::Attitude;
 use crate::error::Error;
+use crate::kinematics::Branch;
 use crate::robot::Robot;
 use crate::scalar::{all_finite, Real};
 
@@ -112,7 +113,8 @@ pub struct Stance<T: Real, const N: usize> {
     /// Which legs have their foot fixed on the ground.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub grounded: [bool; N],
-    /// The joint angles that legs in the air hold.
+    /// The joint angles each leg was measured at: legs in the air hold them, and grounded legs
+    /// continue from their branch ([`Leg::branch`](crate::Leg::branch)).
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub held: [Vector3<T>; N],
 }
@@ -341,7 +343,7 @@ impl<T: Real, const N: usize> Robot<T, N> {
             });
         }
         let frame = PoseFrame::new(pose, rates);
-        leg_motion(leg, &frame, foot_world).map_err(|e| e.with_leg(i + 1))
+        leg_motion(leg, &frame, foot_world, None).map_err(|e| e.with_leg(i + 1))
     }
 
     /// The joint angles and rates of leg `i` (0-based) whose foot moves through `foot_world`
@@ -383,12 +385,14 @@ impl<T: Real, const N: usize> Robot<T, N> {
             });
         }
         let frame = PoseFrame::new(pose, rates);
-        swing_motion(leg, &frame, foot_world, foot_velocity).map_err(|e| e.with_leg(i + 1))
+        swing_motion(leg, &frame, foot_world, foot_velocity, None).map_err(|e| e.with_leg(i + 1))
     }
 
     /// The whole robot at once: the joint angles and rates of every grounded leg with its foot
     /// fixed, and the held angles (zero rates) of every leg in the air. The rotation and ω are
-    /// computed once; nothing is allocated.
+    /// computed once; nothing is allocated. Each grounded leg is solved on the branch of its
+    /// [`Stance::held`] angles (the measured ones, for [`Stance::measure`]): the same family and
+    /// knee, each angle within half a turn of them ([`Leg::solve_on`](crate::Leg::solve_on)).
     ///
     /// # Errors
     /// The first failing grounded leg's error, naming the leg; `out` is then partly written.
@@ -418,7 +422,9 @@ impl<T: Real, const N: usize> Robot<T, N> {
         let frame = PoseFrame::new(pose, rates);
         for (i, (o, leg)) in out.iter_mut().zip(self.legs()).enumerate() {
             *o = if stance.grounded[i] {
-                leg_motion(leg, &frame, &stance.feet[i]).map_err(|e| e.with_leg(i + 1))?
+                let branch = leg.branch(&stance.held[i]);
+                leg_motion(leg, &frame, &stance.feet[i], Some(&branch))
+                    .map_err(|e| e.with_leg(i + 1))?
             } else {
                 LegMotion {
                     joints: stance.held[i],
@@ -429,8 +435,9 @@ impl<T: Real, const N: usize> Robot<T, N> {
         Ok(())
     }
 
-    /// The joint angles of every leg at `pose` (grounded legs by Eq. 9 + IK, legs in the air
-    /// holding their angles).
+    /// The joint angles of every leg at `pose` (grounded legs by Eq. 9 + IK on the branch of
+    /// their [`Stance::held`] angles, as in [`Robot::map_pose`]; legs in the air holding their
+    /// angles).
     ///
     /// # Example
     /// ```
@@ -453,7 +460,10 @@ impl<T: Real, const N: usize> Robot<T, N> {
         for (i, (o, leg)) in out.iter_mut().zip(self.legs()).enumerate() {
             if stance.grounded[i] {
                 let (p, _) = frame.foot_in_heel(leg.mount(), &stance.feet[i]);
-                *o = leg.solve(&p).map_err(|e| e.with_leg(i + 1))?.joints;
+                *o = leg
+                    .solve_on(&p, &leg.branch(&stance.held[i]))
+                    .map_err(|e| e.with_leg(i + 1))?
+                    .joints;
             }
         }
         Ok(out)
@@ -485,23 +495,31 @@ impl<T: Real> Default for LegMotion<T> {
 }
 
 #[inline(always)]
+/// A fixed foot's leg motion; see [`swing_motion`].
 pub(crate) fn leg_motion<T: Real>(
     leg: &crate::Leg<T>,
     frame: &PoseFrame<T>,
     foot_world: &Vector3<T>,
+    branch: Option<&Branch<T>>,
 ) -> Result<LegMotion<T>, Error> {
-    swing_motion(leg, frame, foot_world, &Vector3::zeros())
+    swing_motion(leg, frame, foot_world, &Vector3::zeros(), branch)
 }
 
+/// A moving foot's leg motion: on `branch` when given ([`Leg::solve_on`](crate::Leg::solve_on)),
+/// else the first solution inside the limits ([`Leg::solve`](crate::Leg::solve)).
 #[inline(always)]
 pub(crate) fn swing_motion<T: Real>(
     leg: &crate::Leg<T>,
     frame: &PoseFrame<T>,
     foot_world: &Vector3<T>,
     foot_velocity: &Vector3<T>,
+    branch: Option<&Branch<T>>,
 ) -> Result<LegMotion<T>, Error> {
     let (p, v) = frame.moving_foot_in_heel(leg.mount(), foot_world, foot_velocity);
-    let sol = leg.solve(&p)?;
+    let sol = match branch {
+        Some(b) => leg.solve_on(&p, b)?,
+        None => leg.solve(&p)?,
+    };
     let rates = leg.rates_at(&sol, &v)?;
     Ok(LegMotion {
         joints: sol.joints,

@@ -30,12 +30,11 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     let start = BodyPose::from_attitude(request.from);
     let stance = Stance::measure(robot, &request.joints, request.grounded, &start)?;
 
-    // Legs in the air hold their joints: those must be inside the limits.
+    // Every leg starts from its measured joints: legs in the air hold them, grounded legs
+    // continue from them, so they must be inside the limits (to rounding).
     for (i, leg) in robot.legs().iter().enumerate() {
-        if !request.grounded[i] {
-            leg.check_limits(&request.joints[i])
-                .map_err(|e| e.with_leg(i + 1).at_time(0.0))?;
-        }
+        leg.check_limits(&request.joints[i])
+            .map_err(|e| e.with_leg(i + 1).at_time(0.0))?;
     }
 
     // Step 1: Algorithm 1 along the whole path.
@@ -105,6 +104,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             shortest_period: T::zero(),
             checked_instants: 0,
         },
+        branches: core::array::from_fn(|i| robot.legs()[i].branch(&stance.held[i])),
     };
 
     // The analysis runs in normalised time τ = t/T: the same path at period 1.
@@ -116,7 +116,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             continue;
         }
         let leg = &robot.legs()[i];
-        let (cands, n) = footholds(leg, i + 1, &plane, &request.to)?;
+        let (cands, n) = footholds(leg, i + 1, &plane, &request.to, &plan.branches[i])?;
         let mut chosen = None;
         for &(target, _) in cands.iter().take(n) {
             plan.swings[i] = Some(Swing {
@@ -245,18 +245,21 @@ fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
     samples: usize,
 ) -> bool {
     let leg = &plan.robot.legs()[i];
-    let clearance = |tau: T| match plan.eval(unit, tau) {
-        Ok(s) => leg.limit_clearance(&s.legs[i].joints),
-        Err(_) => -T::one(),
-    };
+    let joints = |tau: T| plan.eval_leg(unit, tau, i).map(|m| m.joints);
+    let clearance = |tau: T| joints(tau).map_or(-T::one(), |q| leg.limit_clearance(&q));
     let mut troughs = Troughs::<T, TROUGHS>::new();
     let n: T = c(samples as f64);
+    let mut last = None;
     for k in 0..=samples {
         let tau = c::<T>(k as f64) / n;
-        let cl = clearance(tau);
-        if cl < T::zero() {
+        let Ok(q) = joints(tau) else {
+            return false;
+        };
+        let cl = leg.limit_clearance(&q);
+        if cl < T::zero() || last.is_some_and(|l| jumps(&l, &q)) {
             return false;
         }
+        last = Some(q);
         troughs.push(tau, cl);
     }
     troughs
@@ -317,8 +320,8 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
             continue;
         }
         for j in 0..3 {
-            let f = |tau: T| match plan.eval(unit, tau) {
-                Ok(s) => -s.legs[i].rates[j].abs(),
+            let f = |tau: T| match plan.eval_leg(unit, tau, i) {
+                Ok(m) => -m.rates[j].abs(),
                 Err(_) => T::zero(),
             };
             if let Some((tau, neg)) = troughs[i][j].refine(f, 40) {
@@ -372,8 +375,8 @@ fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
     let n = 512usize;
     for k in 0..=n {
         let tau = c::<T>(k as f64) / c::<T>(n as f64);
-        if let Ok(s) = plan.eval(unit, tau) {
-            let r = s.legs[i].rates[j].abs();
+        if let Ok(m) = plan.eval_leg(unit, tau, i) {
+            let r = m.rates[j].abs();
             if r > best {
                 best = r;
                 when = tau;
@@ -388,4 +391,11 @@ fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
         bound: f64_of(bound),
         time: Some(f64_of(when * period)),
     }
+}
+
+/// `true` when a joint moves more than a quarter turn between two neighbouring samples of a
+/// path: no continuous motion on one branch does at the sample spacings the planner allows, so
+/// this is a wrap of an angle (the leg turned half a turn from where it was measured).
+pub(super) fn jumps<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> bool {
+    (b - a).amax() > T::frac_pi_2()
 }

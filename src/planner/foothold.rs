@@ -20,6 +20,7 @@ use nalgebra::Vector3;
 
 use crate::attitude::Attitude;
 use crate::error::Error;
+use crate::kinematics::Branch;
 use crate::planner::SwingShape;
 use crate::robot::Leg;
 use crate::scalar::{c, Real};
@@ -107,8 +108,16 @@ impl<T: Real> Swing<T> {
 
 /// The foothold score of a world point for `leg` at attitude `at`: the smallest joint clearance
 /// over that joint's half-range, or `None` where the point is unreachable or out of limits.
-fn score<T: Real>(leg: &Leg<T>, at_rt: &nalgebra::Matrix3<T>, x: &Vector3<T>) -> Option<T> {
-    let q = leg.inverse(&(at_rt * x - leg.mount())).ok()?;
+fn score<T: Real>(
+    leg: &Leg<T>,
+    branch: &Branch<T>,
+    at_rt: &nalgebra::Matrix3<T>,
+    x: &Vector3<T>,
+) -> Option<T> {
+    let q = leg
+        .solve_on(&(at_rt * x - leg.mount()), branch)
+        .ok()?
+        .joints;
     let lim = leg.limits();
     let two: T = c(2.0);
     let mut s = T::max_value().unwrap_or(T::one() / T::default_epsilon());
@@ -149,8 +158,9 @@ fn insert<T: Real>(
 }
 
 /// The foothold candidates of a follower leg on `plane` at the target attitude, best first
-/// (see the module docs for the approximation). Each is `(point, score)`; `count` says how many
-/// were found.
+/// (see the module docs for the approximation), each solved on `branch` (the branch the leg
+/// stands in, so that its swing never changes solution). Each is `(point, score)`; `count` says
+/// how many were found.
 ///
 /// # Errors
 /// [`Error::NoFoothold`] (naming `leg_number`) when no point of the plane is reachable inside
@@ -163,7 +173,9 @@ fn insert<T: Real>(
 /// let robot = paper_prototype::<f64>();
 /// let ground = Plane::horizontal(-0.11);
 /// let target = Attitude::from_degrees([5.0, 18.0, 10.0]);
-/// let (cands, count) = footholds(&robot.legs()[0], 1, &ground, &target)?;
+/// let leg = &robot.legs()[0];
+/// let branch = leg.branch(&hexapose::nalgebra::Vector3::new(0.3, -0.1, -1.0));
+/// let (cands, count) = footholds(leg, 1, &ground, &target, &branch)?;
 /// assert!(count > 0 && cands[0].1 > 0.0);
 /// assert!(ground.height_of(&cands[0].0).abs() < 1e-12);
 /// # Ok::<(), hexapose::Error>(())
@@ -173,6 +185,7 @@ pub fn footholds<T: Real>(
     leg_number: usize,
     plane: &Plane<T>,
     at: &Attitude<T>,
+    branch: &Branch<T>,
 ) -> Result<(Candidates<T>, usize), Error> {
     let r = at.matrix();
     let rt = r.transpose();
@@ -197,7 +210,7 @@ pub fn footholds<T: Real>(
     for a in -coarse..=coarse {
         for b in -coarse..=coarse {
             let x = centre + u * (step * c::<T>(a as f64)) + v * (step * c::<T>(b as f64));
-            if let Some(s) = score(leg, &rt, &x) {
+            if let Some(s) = score(leg, branch, &rt, &x) {
                 insert(&mut best, &mut count, x, s);
             }
         }
@@ -215,7 +228,7 @@ pub fn footholds<T: Real>(
                 continue;
             }
             let x = seed + u * (fstep * c::<T>(a as f64)) + v * (fstep * c::<T>(b as f64));
-            if let Some(s) = score(leg, &rt, &x) {
+            if let Some(s) = score(leg, branch, &rt, &x) {
                 insert(&mut best, &mut count, x, s);
             }
         }

@@ -2,10 +2,11 @@
 //! allocation-free sampling (Eq. 12, 22, 26 at any instant). Building a plan is in `build.rs`,
 //! its validation in `validate.rs`.
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error, Joint};
+use crate::kinematics::Branch;
 use crate::mapping::{leg_motion, swing_motion, LegMotion, PoseFrame, Stance};
 use crate::planner::foothold::Swing;
 use crate::planner::LegRole;
@@ -135,6 +136,21 @@ pub struct PosturePlan<T: Real, const N: usize, P> {
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) acc_peaks: [[T; 3]; N],
     pub(super) report: ValidationReport<T, N>,
+    /// The branch each leg was measured in, which support and follower legs continue on.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub(super) branches: [Branch<T>; N],
+}
+
+/// The quantities every leg shares at one instant of a plan.
+struct Instant<T: Real> {
+    t: T,
+    tau: T,
+    period: T,
+    sample: AttitudeSample<T>,
+    rotation: Matrix3<T>,
+    frame_omega: Vector3<T>,
+    omega_dot: Vector3<T>,
+    frame: PoseFrame<T>,
 }
 
 impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
@@ -183,6 +199,13 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     /// The swing of each follower leg; `None` for the other legs.
     pub fn swings(&self) -> &[Option<Swing<T>>; N] {
         &self.swings
+    }
+
+    /// The inverse-kinematics branch each leg was measured in ([`Branch`]): support and
+    /// follower legs stay on it along the whole plan, so no joint command jumps between
+    /// solutions.
+    pub fn branches(&self) -> &[Branch<T>; N] {
+        &self.branches
     }
 
     /// The fixed feet and held joints the plan started from.
@@ -319,65 +342,106 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         trajectory: &AttitudeTrajectory<T, Scaled<T, P>>,
         t: T,
     ) -> Result<PlanSample<T, N>, Error> {
-        let period = trajectory.duration();
-        let t = t.clamp(T::zero(), period);
-        let AttitudeSample {
-            path,
-            attitude,
-            rate: rates,
-            acceleration: accelerations,
-            ..
-        } = trajectory.sample(t);
-        let (rotation, omega, omega_dot) = attitude.motion(&rates, &accelerations);
-        let frame =
-            PoseFrame::from_rotation(&rotation, &Vector3::zeros(), &omega, &Vector3::zeros());
-        let tau = t / period;
+        let at = self.instant(trajectory, t);
         let mut legs = [LegMotion::default(); N];
         let mut feet = self.stance.feet;
-        let time = f64_of(t);
-        for (i, (out, leg)) in legs.iter_mut().zip(self.robot.legs()).enumerate() {
-            *out = match self.roles[i] {
-                LegRole::Support => leg_motion(leg, &frame, &self.stance.feet[i])
-                    .map_err(|e| e.with_leg(i + 1).at_time(time))?,
-                LegRole::Follower => {
-                    let (p, v) = match &self.swings[i] {
-                        Some(sw) => {
-                            let (p, v, _) = sw.at(tau);
-                            (p, v / period)
-                        }
-                        None => (self.stance.feet[i], Vector3::zeros()),
-                    };
-                    feet[i] = p;
-                    swing_motion(leg, &frame, &p, &v)
-                        .map_err(|e| e.with_leg(i + 1).at_time(time))?
-                }
-                LegRole::Air => {
-                    feet[i] = rotation * self.held_feet[i];
-                    LegMotion {
-                        joints: self.stance.held[i],
-                        rates: Vector3::zeros(),
-                    }
-                }
-            };
+        for (i, (out, foot)) in legs.iter_mut().zip(feet.iter_mut()).enumerate() {
+            (*out, *foot) = self.leg_at(&at, i)?;
         }
         let motion = BodyMotion {
-            rotation,
+            rotation: at.rotation,
             position: Vector3::zeros(),
-            omega,
-            omega_dot,
+            omega: at.frame_omega,
+            omega_dot: at.omega_dot,
             acceleration: Vector3::zeros(),
         };
         let p = pressure_centre(self.polygon.plane(), &self.mass, &motion, self.gravity)?;
         Ok(PlanSample {
-            time: t,
-            s: path.position,
-            attitude,
-            attitude_rates: rates,
-            attitude_accelerations: accelerations,
+            time: at.t,
+            s: at.sample.path.position,
+            attitude: at.sample.attitude,
+            attitude_rates: at.sample.rate,
+            attitude_accelerations: at.sample.acceleration,
             legs,
             feet,
             margin: self.polygon.margin(&p),
         })
+    }
+
+    /// Leg `i`'s joints and rates at time `t` along `trajectory`, without the rest of the robot
+    /// (the analysis refines one joint at a time).
+    pub(super) fn eval_leg(
+        &self,
+        trajectory: &AttitudeTrajectory<T, Scaled<T, P>>,
+        t: T,
+        i: usize,
+    ) -> Result<LegMotion<T>, Error> {
+        self.leg_at(&self.instant(trajectory, t), i).map(|(m, _)| m)
+    }
+
+    /// What every leg shares at time `t`: the attitude, its rotation and angular motion.
+    fn instant(&self, trajectory: &AttitudeTrajectory<T, Scaled<T, P>>, t: T) -> Instant<T> {
+        let period = trajectory.duration();
+        let t = t.clamp(T::zero(), period);
+        let sample = trajectory.sample(t);
+        let (rotation, omega, omega_dot) =
+            sample.attitude.motion(&sample.rate, &sample.acceleration);
+        let frame =
+            PoseFrame::from_rotation(&rotation, &Vector3::zeros(), &omega, &Vector3::zeros());
+        Instant {
+            t,
+            tau: t / period,
+            period,
+            sample,
+            rotation,
+            frame_omega: omega,
+            omega_dot,
+            frame,
+        }
+    }
+
+    /// Leg `i`'s motion and its foot in W at an instant. Support and follower legs are solved
+    /// on the branch they were measured in; at `t = 0` their joints are the measured ones, bit for
+    /// bit (the solution there equals them to rounding).
+    #[inline]
+    fn leg_at(&self, at: &Instant<T>, i: usize) -> Result<(LegMotion<T>, Vector3<T>), Error> {
+        let leg = &self.robot.legs()[i];
+        let branch = Some(&self.branches[i]);
+        let time = f64_of(at.t);
+        let (mut motion, foot) = match self.roles[i] {
+            LegRole::Support => (
+                leg_motion(leg, &at.frame, &self.stance.feet[i], branch)
+                    .map_err(|e| e.with_leg(i + 1).at_time(time))?,
+                self.stance.feet[i],
+            ),
+            LegRole::Follower => {
+                let (p, v) = match &self.swings[i] {
+                    Some(sw) => {
+                        let (p, v, _) = sw.at(at.tau);
+                        (p, v / at.period)
+                    }
+                    None => (self.stance.feet[i], Vector3::zeros()),
+                };
+                (
+                    swing_motion(leg, &at.frame, &p, &v, branch)
+                        .map_err(|e| e.with_leg(i + 1).at_time(time))?,
+                    p,
+                )
+            }
+            LegRole::Air => {
+                return Ok((
+                    LegMotion {
+                        joints: self.stance.held[i],
+                        rates: Vector3::zeros(),
+                    },
+                    at.rotation * self.held_feet[i],
+                ))
+            }
+        };
+        if at.t <= T::zero() {
+            motion.joints = self.stance.held[i];
+        }
+        Ok((motion, foot))
     }
 
     /// The static margin (at rest) at attitude `e`.

@@ -13,8 +13,10 @@
 
 use nalgebra::Vector3;
 
-use crate::error::Error;
-use crate::mapping::{BodyPose, BodyRates, LegMotion, Stance};
+use crate::error::{f64_of, Error, Joint};
+use crate::kinematics::Branch;
+use crate::mapping::{leg_motion, BodyPose, BodyRates, LegMotion, PoseFrame, Stance};
+use crate::planner::build::jumps;
 use crate::planner::extrema::Troughs;
 use crate::planner::LegRole;
 use crate::profile::AttitudePath;
@@ -75,6 +77,7 @@ pub fn judge<T: Real, const N: usize>(
             i,
             foot: &stance.feet[i],
             path,
+            branch: robot.legs()[i].branch(&stance.held[i]),
         };
         *o = judge_leg(&leg, samples);
     }
@@ -87,6 +90,8 @@ struct HeldLeg<'a, T: Real, const N: usize> {
     i: usize,
     foot: &'a Vector3<T>,
     path: &'a AttitudePath<T>,
+    /// The branch the leg was measured in, which it must stay on.
+    branch: Branch<T>,
 }
 
 impl<T: Real, const N: usize> HeldLeg<'_, T, N> {
@@ -96,7 +101,14 @@ impl<T: Real, const N: usize> HeldLeg<'_, T, N> {
         let rates = BodyRates::from_attitude_rates(self.path.delta());
         // The rates matter only through the Jacobian: a singular one makes the leg unusable
         // for support.
-        self.robot.leg_motion_at(self.i, self.foot, &pose, &rates)
+        let frame = PoseFrame::new(&pose, &rates);
+        leg_motion(
+            &self.robot.legs()[self.i],
+            &frame,
+            self.foot,
+            Some(&self.branch),
+        )
+        .map_err(|e| e.with_leg(self.i + 1))
     }
 
     /// The smallest joint-limit clearance at `s` (rad), or the error.
@@ -125,18 +137,25 @@ const TROUGHS: usize = 4;
 fn judge_leg<T: Real, const N: usize>(leg: &HeldLeg<'_, T, N>, samples: usize) -> LegJudgement<T> {
     let n: T = c(samples as f64);
     let mut troughs = Troughs::<T, TROUGHS>::new();
+    let mut last: Option<Vector3<T>> = None;
+    let limbs = &leg.robot.legs()[leg.i];
     for k in 0..=samples {
         let s = c::<T>(k as f64) / n;
-        match leg.clearance_at(s) {
-            Ok(cl) => troughs.push(s, cl),
-            Err(e) => {
-                return LegJudgement {
-                    role: LegRole::Follower,
-                    clearance: T::zero(),
-                    at_s: s,
-                    reason: Some(e),
+        let fail = |e| LegJudgement {
+            role: LegRole::Follower,
+            clearance: T::zero(),
+            at_s: s,
+            reason: Some(e),
+        };
+        match leg.motion_at(s) {
+            Ok(m) => {
+                if let Some(l) = last.filter(|l| jumps(l, &m.joints)) {
+                    return fail(turn_error(leg.i, &l, &m.joints, &leg.branch));
                 }
+                last = Some(m.joints);
+                troughs.push(s, limbs.limit_clearance(&m.joints));
             }
+            Err(e) => return fail(e),
         }
     }
     // Refine every local minimum of the sampled clearance, so a limit crossed between two
@@ -153,5 +172,23 @@ fn judge_leg<T: Real, const N: usize>(leg: &HeldLeg<'_, T, N>, samples: usize) -
         clearance,
         at_s,
         reason,
+    }
+}
+
+/// The refusal for a joint that would wrap between `a` and `b`: it would turn half a turn from
+/// the angle it was measured at, which one branch of the inverse kinematics cannot follow.
+pub(super) fn turn_error<T: Real>(
+    i: usize,
+    a: &Vector3<T>,
+    b: &Vector3<T>,
+    branch: &Branch<T>,
+) -> Error {
+    let d = b - a;
+    let j = d.iamax();
+    Error::HalfTurn {
+        leg: Some(i + 1),
+        joint: Joint::from_index(j).unwrap_or(Joint::Coxa),
+        measured: f64_of(branch.reference()[j]),
+        reached: f64_of(a[j]),
     }
 }

@@ -2,9 +2,12 @@
 //! profile knots, the peaks between them, and the report.
 
 use crate::error::{f64_of, Error, Joint, LimitKind};
-use crate::planner::build::TROUGHS;
+use nalgebra::Vector3;
+
+use crate::planner::build::{jumps, TROUGHS};
 use crate::planner::extrema::Troughs;
 use crate::planner::plan::{PosturePlan, LIMIT_SLACK};
+use crate::planner::roles::turn_error;
 use crate::planner::LegRole;
 use crate::profile::Profile;
 use crate::scalar::{c, Real};
@@ -32,6 +35,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
     let slack = T::one() + c::<T>(LIMIT_SLACK);
     let mut failure = None;
     let mut margins = Troughs::<T, TROUGHS>::new();
+    let mut last: Option<[Vector3<T>; N]> = None;
     let snapshot = &*plan;
     snapshot.analysis_instants(samples, |tau| {
         if failure.is_some() {
@@ -46,6 +50,15 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
             }
         };
         report.checked_instants += 1;
+        let joints = s.legs.map(|m| m.joints);
+        if let Some(prev) = &last {
+            for i in 0..N {
+                if jumps(&prev[i], &joints[i]) && failure.is_none() {
+                    failure = Some(turn_error(i, &prev[i], &joints[i], &snapshot.branches[i]));
+                }
+            }
+        }
+        last = Some(joints);
         margins.push(tau, s.margin);
         if s.margin < report.min_margin {
             report.min_margin = s.margin;
