@@ -6,6 +6,7 @@ use nalgebra::Vector3;
 
 use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::mapping::{BodyPose, Stance};
+use crate::planner::certify::{certify_leg, LegCertificate, SwingFoot};
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
 use crate::planner::plan::{PosturePlan, ValidationReport, LIMIT_SLACK};
@@ -103,6 +104,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             peak_accelerations: [[T::zero(); 3]; N],
             shortest_period: T::zero(),
             checked_instants: 0,
+            certificates: judgement.map(|j| j.certificate),
         },
         branches: core::array::from_fn(|i| robot.legs()[i].branch(&stance.held[i])),
     };
@@ -126,8 +128,9 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
                 height: config.swing_height,
                 shape: config.swing_shape,
             });
-            if follower_fits(&plan, &unit, i, config.path_samples) {
+            if let Some(cert) = follower_fits(&plan, &unit, i, config.path_samples) {
                 chosen = plan.swings[i];
+                plan.report.certificates[i] = Some(cert);
                 break;
             }
         }
@@ -236,14 +239,14 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     Ok(plan)
 }
 
-/// `true` when follower `i`'s swing stays reachable and inside the limits along the whole
-/// normalised path (period 1).
+/// The proof that follower `i`'s swing stays reachable and inside the limits along the whole
+/// normalised path (period 1), or `None` when it does not.
 fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
     plan: &PosturePlan<T, N, P>,
     unit: &AttitudeTrajectory<T, Scaled<T, P>>,
     i: usize,
     samples: usize,
-) -> bool {
+) -> Option<LegCertificate<T>> {
     let leg = &plan.robot.legs()[i];
     let joints = |tau: T| plan.eval_leg(unit, tau, i).map(|m| m.joints);
     let clearance = |tau: T| joints(tau).map_or(-T::one(), |q| leg.limit_clearance(&q));
@@ -252,19 +255,27 @@ fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
     let mut last = None;
     for k in 0..=samples {
         let tau = c::<T>(k as f64) / n;
-        let Ok(q) = joints(tau) else {
-            return false;
-        };
+        let q = joints(tau).ok()?;
         let cl = leg.limit_clearance(&q);
         if cl < T::zero() || last.is_some_and(|l| jumps(&l, &q)) {
-            return false;
+            return None;
         }
         last = Some(q);
         troughs.push(tau, cl);
     }
-    troughs
+    if !troughs
         .refine(clearance, 40)
         .is_some_and(|(_, cl)| cl >= T::zero())
+    {
+        return None;
+    }
+    // The samples found no failure: prove it between them too.
+    let foot = SwingFoot {
+        mount: *leg.mount(),
+        swing: plan.swings[i].as_ref()?,
+        unit,
+    };
+    certify_leg(leg, i + 1, &plan.branches[i], &foot).ok()
 }
 
 /// Fills `rate_peaks` (max |dq/dτ|) and `acc_peaks` (max |d²q/dτ²|) for every support and

@@ -21,6 +21,7 @@ use crate::scalar::{all_finite, c, is_finite, Real};
 use crate::stability::{MassProperties, Plane};
 
 mod build;
+pub mod certify;
 mod extrema;
 pub mod foothold;
 mod plan;
@@ -94,6 +95,15 @@ pub enum SwingShape {
     Septic,
 }
 
+/// The allowed [`PlannerConfig::path_samples`]. With both sample counts at their largest the
+/// paper's Section 5 plan took 70 ms on the development machine, against 2.3 ms at the defaults,
+/// so no configuration makes planning take seconds.
+pub const PATH_SAMPLES: core::ops::RangeInclusive<usize> = 8..=4096;
+
+/// The allowed [`PlannerConfig::validation_samples`] (see [`PATH_SAMPLES`] for what the largest
+/// values cost).
+pub const VALIDATION_SAMPLES: core::ops::RangeInclusive<usize> = 8..=100_000;
+
 /// The planner's configuration, with named fields and a [`Default`] for the paper's robot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlannerConfig<T: Real, const N: usize> {
@@ -118,9 +128,11 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     /// The follower foot's path shape.
     pub swing_shape: SwingShape,
     /// Samples of the path `s ∈ [0, 1]` and of normalised time for the judgement and the period
-    /// (refined between samples by golden-section search). Default 256.
+    /// (refined between samples by golden-section search). Default 256; allowed
+    /// [`PATH_SAMPLES`], so that no setting makes planning take long.
     pub path_samples: usize,
-    /// Instants at which the finished plan is validated (plus every profile knot). Default 2000.
+    /// Instants at which the finished plan is validated (plus every profile knot). Default 2000;
+    /// allowed [`VALIDATION_SAMPLES`].
     pub validation_samples: usize,
 }
 
@@ -173,17 +185,17 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
                 self.swing_height,
             ));
         }
-        if !(8..=1_000_000).contains(&self.path_samples) {
+        if !PATH_SAMPLES.contains(&self.path_samples) {
             return Err(Error::InvalidParameter {
                 name: "path samples",
-                reason: "must be between 8 and 1e6",
+                reason: "must be between 8 and 4096",
                 value: self.path_samples as f64,
             });
         }
-        if !(8..=10_000_000).contains(&self.validation_samples) {
+        if !VALIDATION_SAMPLES.contains(&self.validation_samples) {
             return Err(Error::InvalidParameter {
                 name: "validation samples",
-                reason: "must be between 8 and 1e7",
+                reason: "must be between 8 and 100000",
                 value: self.validation_samples as f64,
             });
         }

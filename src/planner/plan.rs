@@ -8,6 +8,7 @@ use crate::attitude::Attitude;
 use crate::error::{f64_of, Error, Joint};
 use crate::kinematics::Branch;
 use crate::mapping::{leg_motion, swing_motion, LegMotion, PoseFrame, Stance};
+use crate::planner::certify::LegCertificate;
 use crate::planner::foothold::Swing;
 use crate::planner::LegRole;
 use crate::profile::{AttitudeSample, AttitudeTrajectory, Profile, Scaled};
@@ -101,6 +102,12 @@ pub struct ValidationReport<T: Real, const N: usize> {
     pub shortest_period: T,
     /// How many instants were checked.
     pub checked_instants: usize,
+    /// For each support and follower leg, the proof that it stays reachable, regular and
+    /// inside its joint limits everywhere along the plan, not only at the checked instants
+    /// ([`certify`](super::certify)): support legs along the path `s`, followers along
+    /// normalised time. `None` for legs in the air.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub certificates: [Option<LegCertificate<T>>; N],
 }
 
 /// A planned posture adjustment. Build it with

@@ -17,6 +17,7 @@ use crate::error::{f64_of, Error, Joint};
 use crate::kinematics::Branch;
 use crate::mapping::{leg_motion, BodyPose, BodyRates, LegMotion, PoseFrame, Stance};
 use crate::planner::build::jumps;
+use crate::planner::certify::{certify_leg, FixedFoot, LegCertificate};
 use crate::planner::extrema::Troughs;
 use crate::planner::LegRole;
 use crate::profile::AttitudePath;
@@ -37,6 +38,9 @@ pub struct LegJudgement<T> {
     pub at_s: T,
     /// For a follower, why it cannot support (its failure at `at_s`).
     pub reason: Option<Error>,
+    /// For a support leg, the proof that it stays reachable, regular and inside its limits
+    /// everywhere on the path, not only at the samples (see [`certify`](super::certify)).
+    pub certificate: Option<LegCertificate<T>>,
 }
 
 /// Judges every leg (Algorithm 1 along the whole path). Legs not in `stance.grounded` are
@@ -66,6 +70,7 @@ pub fn judge<T: Real, const N: usize>(
         clearance: T::zero(),
         at_s: T::zero(),
         reason: None,
+        certificate: None,
     }; N];
     let samples = samples.max(2);
     for (i, o) in out.iter_mut().enumerate() {
@@ -146,6 +151,7 @@ fn judge_leg<T: Real, const N: usize>(leg: &HeldLeg<'_, T, N>, samples: usize) -
             clearance: T::zero(),
             at_s: s,
             reason: Some(e),
+            certificate: None,
         };
         match leg.motion_at(s) {
             Ok(m) => {
@@ -162,16 +168,36 @@ fn judge_leg<T: Real, const N: usize>(leg: &HeldLeg<'_, T, N>, samples: usize) -
     // samples is found even when another trough's samples are lower.
     let f = |s: T| leg.clearance_at(s).unwrap_or(-T::one());
     let (at_s, clearance) = troughs.refine(f, 40).unwrap_or((T::zero(), T::zero()));
-    let reason = leg.failure_at(at_s);
-    LegJudgement {
-        role: if reason.is_some() {
-            LegRole::Follower
-        } else {
-            LegRole::Support
+    if let Some(reason) = leg.failure_at(at_s) {
+        return LegJudgement {
+            role: LegRole::Follower,
+            clearance,
+            at_s,
+            reason: Some(reason),
+            certificate: None,
+        };
+    }
+    // The samples found no failure: prove it between them too.
+    let foot = FixedFoot {
+        mount: *limbs.mount(),
+        foot: *leg.foot,
+        path: leg.path,
+    };
+    match certify_leg(limbs, leg.i + 1, &leg.branch, &foot) {
+        Ok(cert) => LegJudgement {
+            role: LegRole::Support,
+            clearance,
+            at_s,
+            reason: None,
+            certificate: Some(cert),
         },
-        clearance,
-        at_s,
-        reason,
+        Err((s, e)) => LegJudgement {
+            role: LegRole::Follower,
+            clearance: T::zero(),
+            at_s: s,
+            reason: Some(e),
+            certificate: None,
+        },
     }
 }
 

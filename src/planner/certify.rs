@@ -1,0 +1,305 @@
+//! Proof that a leg stays reachable, regular and inside its joint limits *between* the instants
+//! the planner samples ([model: certified limits](crate::model#certified-limits)).
+//!
+//! A leg's foot moves in its heel frame along a parameter `x ∈ [0, 1]`: the path parameter `s`
+//! for a support leg (its foot is fixed in the world and the body turns along E(s), so the
+//! proof holds whatever the profile and period), normalised time τ for a follower (its foot
+//! swings in τ while the body turns along E(s(τ))). [`FootPath::speed_bound`] bounds
+//! `|dp/dx|` everywhere. On an interval `[m − h, m + h]` the foot then stays in the ball of
+//! radius `δ = h·V` around `p(m)`, and inside that ball:
+//!
+//! - the horizontal distance ρ from the coxa axis is at least `ρ(m) − δ` and the femur-to-foot
+//!   distance `d` is within `d(m) ± δ` (both are 1-Lipschitz in the foot position);
+//! - so if `ρ(m) − δ > 0` and `|l2 − l3| < d(m) − δ`, `d(m) + δ < l2 + l3`, the foot is
+//!   reachable and the Jacobian is regular everywhere on the interval, `|sin θ3|` is at least
+//!   its smaller value at the two ends of the `d` range (it is unimodal in `d`), and the closed
+//!   form of `J⁻¹` (Eq. 3) bounds each joint's rate: `|θ̇1| ≤ V/ρ`, `|θ̇2| ≤ V/(l2·|s3|)`,
+//!   `|θ̇3| ≤ d·V/(l2·l3·|s3|)`;
+//! - so each joint stays within `q(m) ± h·K_j` (mean-value theorem on the branch, which is
+//!   smooth there), and the interval is proven when that enclosure, widened by a rounding
+//!   margin, is inside the limits and within half a turn of the branch's reference.
+//!
+//! An interval that is not proven is halved, depth first, until it is, or the midpoint itself
+//! fails (a violation, located to the interval's width), or the interval is narrower than
+//! [`MIN_WIDTH`] (a limit touched within rounding, refused as unproven). Nothing is allocated:
+//! the stack of pending halves is an array as deep as the halving can go.
+
+use nalgebra::Vector3;
+
+use crate::attitude::Attitude;
+use crate::error::{f64_of, Error, Joint, LimitKind};
+use crate::kinematics::{Branch, Family};
+use crate::mapping::Stance;
+use crate::planner::foothold::Swing;
+use crate::planner::SwingShape;
+use crate::profile::{AttitudePath, AttitudeTrajectory, Profile, Scaled};
+use crate::robot::{Leg, Robot};
+use crate::scalar::{c, Real};
+
+/// How many equal intervals of `[0, 1]` each leg's proof starts from.
+pub const START_INTERVALS: usize = 32;
+
+/// Intervals narrower than this (in `x`) are not halved further.
+pub const MIN_WIDTH: f64 = 1e-9;
+
+/// How deep the halving can go: 32 · 2³⁰ intervals of width 2⁻³⁵ < [`MIN_WIDTH`].
+const MAX_DEPTH: usize = 32;
+
+/// The rounding margin on a computed joint angle, in units of the scalar's epsilon: `4096 ε`
+/// rad (about 9e-13 rad in f64, 5e-4 rad in f32), widened by `1 + |q|`.
+pub const ANGLE_ROUNDING_EPS: f64 = 4096.0;
+
+/// What one leg's proof established.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LegCertificate<T> {
+    /// How many intervals were proven.
+    pub intervals: usize,
+    /// A proven lower bound of the smallest joint-limit clearance along the whole path (rad).
+    pub min_clearance: T,
+    /// The joint it belongs to.
+    pub joint: Joint,
+    /// The parameter (`s` for a support leg, τ for a follower) of the interval it comes from.
+    pub at: T,
+}
+
+/// A leg's foot in its heel frame along `x ∈ [0, 1]`.
+pub(crate) trait FootPath<T: Real> {
+    /// The foot in the heel frame at `x`.
+    fn foot(&self, x: T) -> Vector3<T>;
+    /// A bound on `|dp/dx|` valid on all of `[0, 1]`.
+    fn speed_bound(&self) -> T;
+}
+
+/// Proves that grounded leg `i` (0-based) of `robot`, its foot held where `stance` has it,
+/// stays reachable, regular and inside its limits on the branch it was measured in, along the
+/// whole of `path` (every `s ∈ [0, 1]`, not only sampled ones). This is the proof the planner's
+/// support-leg judgement rests on.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] for a leg index past the last leg; otherwise the first failure
+/// along the path, naming the leg: [`Error::OutOfReach`], [`Error::Singular`],
+/// [`Error::JointLimit`] (an angle outside its limit, or within rounding of it so that it
+/// cannot be proven inside) or [`Error::HalfTurn`].
+///
+/// # Example
+/// ```
+/// use hexapose::{paper_prototype, AttitudePath, BodyPose, PlanRequest, Stance};
+/// use hexapose::planner::certify::certify_support;
+/// let robot = paper_prototype::<f64>();
+/// let req = PlanRequest::<f64, 6>::paper_section5();
+/// let stance = Stance::measure(&robot, &req.joints, req.grounded, &BodyPose::from_attitude(req.from))?;
+/// let path = AttitudePath::new(req.from, req.to)?;
+/// // Leg 2 supports the body along the whole path: a proven lower bound of its clearance.
+/// let cert = certify_support(&robot, &stance, &path, 1)?;
+/// assert!(cert.min_clearance > 0.0);
+/// // Leg 1 cannot: its heel joint leaves its ±30°.
+/// assert!(certify_support(&robot, &stance, &path, 0).is_err());
+/// # Ok::<(), hexapose::Error>(())
+/// ```
+pub fn certify_support<T: Real, const N: usize>(
+    robot: &Robot<T, N>,
+    stance: &Stance<T, N>,
+    path: &AttitudePath<T>,
+    i: usize,
+) -> Result<LegCertificate<T>, Error> {
+    let leg = robot.leg(i).ok_or(Error::InvalidParameter {
+        name: "leg index",
+        reason: "is past the last leg",
+        value: i as f64,
+    })?;
+    let foot = FixedFoot {
+        mount: *leg.mount(),
+        foot: stance.feet[i],
+        path,
+    };
+    certify_leg(leg, i + 1, &leg.branch(&stance.held[i]), &foot).map_err(|(_, e)| e)
+}
+
+/// `|ω|` per unit of path: each Euler rate turns the body about a unit axis (R = Rz·Rx·Ry), so
+/// `|ω| ≤ |α̇| + |β̇| + |γ̇|`.
+fn turn_rate_bound<T: Real>(delta: &Attitude<T>) -> T {
+    delta.yaw.abs() + delta.pitch.abs() + delta.roll.abs()
+}
+
+/// A support leg: the foot fixed at `foot` in W, the body turning along E(s) about the world
+/// origin (the body's position is fixed at the origin during an attitude adjustment).
+pub(crate) struct FixedFoot<'a, T: Real> {
+    pub(crate) mount: Vector3<T>,
+    pub(crate) foot: Vector3<T>,
+    pub(crate) path: &'a AttitudePath<T>,
+}
+
+impl<T: Real> FootPath<T> for FixedFoot<'_, T> {
+    fn foot(&self, s: T) -> Vector3<T> {
+        self.path.at(s).matrix().transpose() * self.foot - self.mount
+    }
+
+    fn speed_bound(&self) -> T {
+        // d/ds (Rᵀ F) = −Rᵀ (ω_s × F).
+        turn_rate_bound(&self.path.delta()) * self.foot.norm()
+    }
+}
+
+/// A follower: the foot on its swing in τ, the body along E(s(τ)) at period 1.
+pub(crate) struct SwingFoot<'a, T: Real, P> {
+    pub(crate) mount: Vector3<T>,
+    pub(crate) swing: &'a Swing<T>,
+    pub(crate) unit: &'a AttitudeTrajectory<T, Scaled<T, P>>,
+}
+
+impl<T: Real, P: Profile<T>> FootPath<T> for SwingFoot<'_, T, P> {
+    fn foot(&self, tau: T) -> Vector3<T> {
+        let (p, _, _) = self.swing.at(tau);
+        self.unit.attitude(tau).matrix().transpose() * p - self.mount
+    }
+
+    fn speed_bound(&self) -> T {
+        // The swing's largest |b'| and |λ'| (over τ ∈ [0, 1], rounded up).
+        let (b1, l1) = match self.swing.shape {
+            SwingShape::Quintic => (c::<T>(1.875), c::<T>(3.4347)),
+            SwingShape::Septic => (c::<T>(2.1875), c::<T>(3.8083)),
+        };
+        let d = (self.swing.to - self.swing.from).norm();
+        let lift = self.swing.height.abs();
+        let foot_speed = d * b1 + lift * l1;
+        let farthest = self.swing.from.norm() + d + lift;
+        let omega =
+            turn_rate_bound(&self.unit.path().delta()) * self.unit.profile().peak_velocity();
+        // d/dτ (Rᵀ P) = Rᵀ (P' − ω_τ × P).
+        foot_speed + omega * farthest
+    }
+}
+
+/// Proves that `leg`, on `branch`, follows `path` over all of `[0, 1]` reachable, regular and
+/// inside its limits, or returns where it does not (`x` and the error, leg numbered `number`).
+pub(crate) fn certify_leg<T: Real>(
+    leg: &Leg<T>,
+    number: usize,
+    branch: &Branch<T>,
+    path: &impl FootPath<T>,
+) -> Result<LegCertificate<T>, (T, Error)> {
+    let links = leg.links();
+    let (l1, l2, l3) = (links.coxa, links.femur, links.tibia);
+    let eps = T::default_epsilon();
+    let speed = path.speed_bound() * (T::one() + c::<T>(64.0) * eps);
+    let reach_lo = (l2 - l3).abs();
+    let reach_hi = l2 + l3;
+    let limits = leg.limits();
+    let reference = branch.reference();
+    let min_width: T = c(MIN_WIDTH);
+    let mut cert = LegCertificate {
+        intervals: 0,
+        min_clearance: T::max_value().unwrap_or(T::one() / eps),
+        joint: Joint::Coxa,
+        at: T::zero(),
+    };
+    let n: T = c(START_INTERVALS as f64);
+    let mut stack = [(T::zero(), T::zero()); MAX_DEPTH + 1];
+    for k in 0..START_INTERVALS {
+        let mut depth = 1;
+        stack[0] = (c::<T>(k as f64) / n, c::<T>((k + 1) as f64) / n);
+        while depth > 0 {
+            depth -= 1;
+            let (a, b) = stack[depth];
+            let m = (a + b) / c::<T>(2.0);
+            let h = (b - a) / c::<T>(2.0);
+            let fail = |e: Error| (m, e.with_leg(number));
+            let p = path.foot(m);
+            let sol = leg.solve_on(&p, branch).map_err(fail)?;
+            let q = sol.joints;
+            // The foot's ball, widened by the rounding of p itself.
+            let delta = h * speed + c::<T>(64.0) * eps * (p.norm() + l1 + reach_hi);
+            let rho = (p.x * p.x + p.y * p.y).sqrt();
+            let r = match branch.family() {
+                Family::Ahead => rho,
+                Family::Behind => -rho,
+            };
+            let d = ((r - l1) * (r - l1) + p.z * p.z).sqrt();
+            let (d_lo, d_hi) = (d - delta, d + delta);
+            let regular = rho - delta > T::zero() && d_lo > reach_lo && d_hi < reach_hi;
+            let mut proven = false;
+            if regular {
+                let s3 = |e: T| {
+                    let c3 = (e * e - l2 * l2 - l3 * l3) / (c::<T>(2.0) * l2 * l3);
+                    (T::one() - c3 * c3).max(T::zero()).sqrt()
+                };
+                let s3_min = s3(d_lo).min(s3(d_hi));
+                if s3_min > T::zero() {
+                    let k_rate = [
+                        speed / (rho - delta),
+                        speed / (l2 * s3_min),
+                        d_hi * speed / (l2 * l3 * s3_min),
+                    ];
+                    proven = true;
+                    let mut worst = (T::max_value().unwrap_or(T::one() / eps), Joint::Coxa);
+                    for joint in Joint::ALL {
+                        let j = joint.index();
+                        let round = c::<T>(ANGLE_ROUNDING_EPS) * eps * (T::one() + q[j].abs());
+                        let spread = h * k_rate[j] + round;
+                        let (lo, hi) = (q[j] - spread, q[j] + spread);
+                        let lim = limits.get(joint);
+                        let clearance = (lo - lim.min).min(lim.max - hi);
+                        let no_wrap = hi - reference[j] < T::pi() && reference[j] - lo < T::pi();
+                        if clearance < T::zero() || !no_wrap {
+                            proven = false;
+                            break;
+                        }
+                        if clearance < worst.0 {
+                            worst = (clearance, joint);
+                        }
+                    }
+                    if proven {
+                        cert.intervals += 1;
+                        if worst.0 < cert.min_clearance {
+                            cert.min_clearance = worst.0;
+                            cert.joint = worst.1;
+                            cert.at = m;
+                        }
+                    }
+                }
+            }
+            if proven {
+                continue;
+            }
+            if b - a < min_width || depth + 2 > stack.len() {
+                return Err(fail(unproven(leg, &q, regular)));
+            }
+            // Depth first, the left half on top, so the first failure found is the earliest.
+            stack[depth] = (m, b);
+            stack[depth + 1] = (a, m);
+            depth += 2;
+        }
+    }
+    Ok(cert)
+}
+
+/// The refusal for an interval that could not be proven although its midpoint is fine: the
+/// path comes within rounding of a limit, of the edge of the workspace or of a singularity.
+fn unproven<T: Real>(leg: &Leg<T>, q: &Vector3<T>, regular: bool) -> Error {
+    if !regular {
+        return Error::Singular {
+            leg: None,
+            value: f64_of(q.z.sin()),
+            reason: "within rounding of the edge of the workspace or the coxa axis",
+        };
+    }
+    let limits = leg.limits();
+    let joint = Joint::ALL
+        .into_iter()
+        .min_by(|a, b| {
+            let ca = limits.get(*a).clearance(q[a.index()]);
+            let cb = limits.get(*b).clearance(q[b.index()]);
+            ca.partial_cmp(&cb).unwrap_or(core::cmp::Ordering::Equal)
+        })
+        .unwrap_or(Joint::Coxa);
+    let lim = limits.get(joint);
+    Error::JointLimit {
+        leg: None,
+        joint,
+        kind: LimitKind::Angle,
+        value: f64_of(q[joint.index()]),
+        bound: f64_of(lim.nearest_bound(q[joint.index()])),
+        time: None,
+    }
+}

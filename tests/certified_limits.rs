@@ -1,0 +1,252 @@
+//! The proof that a leg stays inside its limits between the sampled instants, held against
+//! dense sampling as its oracle: wherever the proof says "inside", sampling at far higher
+//! density never finds a point outside, nor a clearance below the proven bound; and it proves
+//! ordinary cases without an unreasonable number of intervals.
+
+use hexapose::kinematics::Knee;
+use hexapose::nalgebra::Vector3;
+use hexapose::planner::certify::certify_support;
+use hexapose::planner::roles::judge;
+use hexapose::{
+    paper_prototype, Attitude, AttitudePath, BodyPose, JointLimits, LegRole, PlanRequest,
+    PlannerConfig, PosturePlanner, Robot, Stance,
+};
+use proptest::prelude::*;
+
+/// The smallest joint-limit clearance of leg `i` with its foot held, sampled at `n + 1` points
+/// of the path, on the branch it was measured in; `None` when a sample does not solve.
+fn sampled_clearance(
+    robot: &Robot<f64, 6>,
+    stance: &Stance<f64, 6>,
+    path: &AttitudePath<f64>,
+    i: usize,
+    n: usize,
+) -> Option<f64> {
+    let leg = &robot.legs()[i];
+    let branch = leg.branch(&stance.held[i]);
+    let mut lowest = f64::INFINITY;
+    for k in 0..=n {
+        let s = k as f64 / n as f64;
+        let r = path.at(s).matrix().transpose();
+        let p = r * stance.feet[i] - leg.mount();
+        let q = leg.solve_on(&p, &branch).ok()?.joints;
+        lowest = lowest.min(leg.limit_clearance(&q));
+    }
+    Some(lowest)
+}
+
+#[test]
+fn the_paper_case_is_proven_with_few_intervals_and_its_bound_holds() {
+    let plan = PosturePlanner::new(PlannerConfig::default())
+        .plan(&PlanRequest::<f64, 6>::paper_section5())
+        .expect("the paper's case plans");
+    let report = plan.report();
+    let n = 200_000; // 100 times the default validation density
+    for (i, cert) in report.certificates.iter().enumerate() {
+        match plan.roles()[i] {
+            LegRole::Air => assert!(cert.is_none(), "leg {}", i + 1),
+            _ => {
+                let cert = cert.expect("support and follower legs are proven");
+                assert!(
+                    cert.intervals <= 256,
+                    "leg {}: {} intervals",
+                    i + 1,
+                    cert.intervals
+                );
+                assert!(cert.min_clearance > 0.0);
+                let leg = &plan.robot().legs()[i];
+                let mut lowest = f64::INFINITY;
+                for k in 0..=n {
+                    let t = plan.period() * k as f64 / n as f64;
+                    let q = plan.sample(t).expect("maps").legs[i].joints;
+                    lowest = lowest.min(leg.limit_clearance(&q));
+                }
+                assert!(
+                    cert.min_clearance <= lowest,
+                    "leg {}: proven {} but sampled {lowest}",
+                    i + 1,
+                    cert.min_clearance
+                );
+                // And the bound is not vacuous: it is within 20% of the truth for the support
+                // legs here, and 24% for the follower, whose foot-speed bound is cruder
+                // (measured: 0.141 against 0.185 rad); both asserted with some headroom.
+                let tight = if plan.roles()[i] == LegRole::Support {
+                    0.8
+                } else {
+                    0.6
+                };
+                assert!(
+                    cert.min_clearance > tight * lowest,
+                    "leg {}: {} against {lowest}",
+                    i + 1,
+                    cert.min_clearance
+                );
+            }
+        }
+    }
+}
+
+/// Leg 1 of the judgement test's case breaks its femur limit near s = 0.09 only. Judged on the
+/// fewest samples (s = 0, ½, 1, every one inside the limits), the sampled search alone calls
+/// it a support leg; the proof between the samples finds the femur.
+#[test]
+fn a_limit_broken_between_the_fewest_samples_is_found_by_the_proof() {
+    let mut specs = paper_prototype::<f64>().specs();
+    specs[0].limits.femur.max = 25.1185f64.to_radians();
+    specs[0].limits.tibia.min = (-102.4662f64).to_radians();
+    for spec in &mut specs[1..] {
+        spec.limits.coxa = JointLimits::from_degrees(-45.0, 45.0, 300.0);
+    }
+    let robot = Robot::new(specs).expect("valid limits");
+    let mut joints = [Vector3::new(0.0, 0.2, -1.6); 6];
+    joints[0] = Vector3::new((-5f64).to_radians(), 25f64.to_radians(), -1.6);
+    let stance = Stance::measure(&robot, &joints, [true; 6], &BodyPose::default()).expect("finite");
+    let path = AttitudePath::new(Attitude::zero(), Attitude::from_degrees([25.0, 10.0, 0.0]))
+        .expect("finite");
+    let coarse = sampled_clearance(&robot, &stance, &path, 0, 2).expect("solves");
+    assert!(coarse > 0.0, "the three samples are all inside the limits");
+    let j = judge(&robot, &stance, &path, 2);
+    assert_eq!(j[0].role, LegRole::Follower);
+    match j[0].reason {
+        Some(hexapose::Error::JointLimit {
+            leg: Some(1),
+            joint: hexapose::Joint::Femur,
+            ..
+        }) => {}
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        (j[0].at_s - 0.09).abs() < 0.05,
+        "found at s = {}",
+        j[0].at_s
+    );
+    assert!(certify_support(&robot, &stance, &path, 0).is_err());
+    for i in 1..6 {
+        assert!(
+            certify_support(&robot, &stance, &path, i).is_ok(),
+            "leg {}",
+            i + 1
+        );
+    }
+}
+
+/// A random leg: link lengths, limits (coxa up to ±200°, knee-down or knee-up tibia), a
+/// measured pose inside the limits, and a path of up to ±25° on each axis.
+#[allow(clippy::type_complexity)]
+fn random_case() -> impl Strategy<
+    Value = (
+        Robot<f64, 6>,
+        [Vector3<f64>; 6],
+        Attitude<f64>,
+        Attitude<f64>,
+    ),
+> {
+    (
+        (0.0f64..0.1, 0.04f64..0.15, 0.06f64..0.2),
+        (20.0f64..200.0, 30.0f64..110.0, any::<bool>()),
+        (-1.0f64..1.0, -1.0f64..1.0, 0.1f64..0.9),
+        proptest::array::uniform3(-10.0f64..10.0),
+        proptest::array::uniform3(-25.0f64..25.0),
+    )
+        .prop_map(|(links, (coxa, femur, knee_up), (u1, u2, u3), from, to)| {
+            let mut specs = paper_prototype::<f64>().specs();
+            for s in &mut specs {
+                s.links.coxa = links.0;
+                s.links.femur = links.1;
+                s.links.tibia = links.2;
+                s.limits.coxa = JointLimits::from_degrees(-coxa, coxa, 300.0);
+                s.limits.femur = JointLimits::from_degrees(-femur, femur, 300.0);
+                s.limits.tibia = if knee_up {
+                    JointLimits::from_degrees(0.0, 170.0, 300.0)
+                } else {
+                    JointLimits::from_degrees(-170.0, 0.0, 300.0)
+                };
+            }
+            let robot = Robot::new(specs).expect("valid");
+            let knee = if knee_up { u3 * 170.0 } else { -u3 * 170.0 };
+            let q = Vector3::new(u1 * coxa, u2 * femur, knee).map(f64::to_radians);
+            let from = Attitude::from_degrees(from);
+            (robot, [q; 6], from, from + Attitude::from_degrees(to))
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(
+        std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).map(|n: u32| n / 10).unwrap_or(64).max(16)
+    ))]
+
+    /// Soundness: a proven leg, sampled at 4001 points of the path, always solves on its branch
+    /// and never comes closer to a limit than the proven bound.
+    #[test]
+    fn a_proven_leg_never_breaks_a_limit_between_samples(case in random_case(), leg in 0usize..6) {
+        let (robot, joints, from, to) = case;
+        let stance = Stance::measure(&robot, &joints, [true; 6], &BodyPose::from_attitude(from)).expect("finite");
+        let path = AttitudePath::new(from, to).expect("finite");
+        if let Ok(cert) = certify_support(&robot, &stance, &path, leg) {
+            let lowest = sampled_clearance(&robot, &stance, &path, leg, 4000);
+            prop_assert!(lowest.is_some(), "proven, but a sample does not solve");
+            let lowest = lowest.unwrap_or(f64::NAN);
+            prop_assert!(cert.min_clearance <= lowest + 1e-12, "proven {} but sampled {lowest}", cert.min_clearance);
+            prop_assert!(cert.min_clearance >= 0.0);
+            if robot.legs()[leg].limits().tibia.min >= 0.0 {
+                let q = stance.held[leg];
+                prop_assert_eq!(robot.legs()[leg].branch(&q).knee(), Knee::Up);
+            }
+        }
+    }
+
+    /// Completeness where it matters: a leg that sampling finds well inside its limits (5° of
+    /// clearance everywhere) and well away from the singularities is proven, and with a
+    /// reasonable number of intervals.
+    #[test]
+    fn a_leg_well_inside_its_limits_is_proven(case in random_case(), leg in 0usize..6) {
+        let (robot, joints, from, to) = case;
+        let stance = Stance::measure(&robot, &joints, [true; 6], &BodyPose::from_attitude(from)).expect("finite");
+        let path = AttitudePath::new(from, to).expect("finite");
+        let l = &robot.legs()[leg];
+        let well_inside = sampled_clearance(&robot, &stance, &path, leg, 4000)
+            .is_some_and(|c| c > 5f64.to_radians());
+        // Away from the singularities: the knee bent by 10° or more, the foot 1 cm or more off the
+        // coxa axis, everywhere sampled.
+        let regular = (0..=400).all(|k| {
+            let s = k as f64 / 400.0;
+            let p = path.at(s).matrix().transpose() * stance.feet[leg] - l.mount();
+            l.solve_on(&p, &l.branch(&stance.held[leg])).is_ok_and(|sol| {
+                sol.joints.z.sin().abs() > 10f64.to_radians().sin() && sol.reach().abs() > 0.01
+            })
+        });
+        if well_inside && regular {
+            let cert = certify_support(&robot, &stance, &path, leg);
+            prop_assert!(cert.is_ok(), "{cert:?}");
+            let intervals = cert.map(|c| c.intervals).unwrap_or(0);
+            prop_assert!(intervals <= 20_000, "{intervals} intervals");
+        }
+    }
+}
+
+/// The two laws above are only as good as the cases that reach their assertions: a fixed draw
+/// of the same strategy must contain proven legs, well-inside legs, and refused ones.
+#[test]
+fn the_random_cases_reach_both_outcomes() {
+    use proptest::strategy::ValueTree;
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let (mut proven, mut refused, mut knee_up) = (0, 0, 0);
+    for k in 0..300 {
+        let (robot, joints, from, to) =
+            random_case().new_tree(&mut runner).expect("draw").current();
+        let stance = Stance::measure(&robot, &joints, [true; 6], &BodyPose::from_attitude(from))
+            .expect("finite");
+        let path = AttitudePath::new(from, to).expect("finite");
+        match certify_support(&robot, &stance, &path, k % 6) {
+            Ok(_) => {
+                proven += 1;
+                knee_up += usize::from(robot.legs()[0].limits().tibia.min >= 0.0);
+            }
+            Err(_) => refused += 1,
+        }
+    }
+    assert!(
+        proven >= 60 && refused >= 30 && knee_up >= 20,
+        "{proven} proven ({knee_up} knee-up), {refused} refused"
+    );
+}
