@@ -247,6 +247,15 @@ fn refusals_are_typed() {
             path_samples: 2,
             ..PlannerConfig::default()
         },
+        // Past the documented ranges, which bound how long planning can take.
+        PlannerConfig {
+            path_samples: 4097,
+            ..PlannerConfig::default()
+        },
+        PlannerConfig {
+            validation_samples: 100_001,
+            ..PlannerConfig::default()
+        },
     ] {
         assert!(matches!(
             PosturePlanner::new(bad).plan(&req),
