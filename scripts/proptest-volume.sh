@@ -15,5 +15,6 @@ cd "$(dirname "$0")/.."
 cases=${1:-20000}
 echo "PROPTEST_CASES=$cases"
 start=$(date +%s)
-PROPTEST_CASES=$cases cargo test --test kinematics_laws --test profiles --test planner_laws
+PROPTEST_CASES=$cases cargo test --test kinematics_laws --test profiles --test planner_laws \
+    --test certified_limits --test plan_continuity_laws
 echo "proptest volume: $cases cases in $(( $(date +%s) - start )) s"
