@@ -237,3 +237,44 @@ fn a_grounded_leg_measured_outside_its_limits_is_refused() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A coxa allowed to turn almost a full turn each way, asked to follow a 200° yaw: the branch
+/// can follow it only within half a turn of where it was measured, so the leg cannot support,
+/// and the reason names the leg, the joint and the angles.
+#[test]
+fn a_joint_that_would_turn_half_a_turn_is_not_a_support_leg() {
+    use hexapose::planner::roles::judge;
+    use hexapose::{AttitudePath, BodyPose, Stance};
+    let mut specs = paper_prototype::<f64>().specs();
+    for s in &mut specs {
+        s.limits.coxa = JointLimits::from_degrees(-350.0, 350.0, 300.0);
+        // Every heel on the yaw axis, so a yaw turns the coxas and moves no foot.
+        s.mount = [0.0, 0.0, 0.0];
+    }
+    let robot = Robot::new(specs).expect("valid");
+    let req = standing();
+    let stance =
+        Stance::measure(&robot, &req.joints, req.grounded, &BodyPose::default()).expect("finite");
+    let path = AttitudePath::new(Attitude::zero(), Attitude::from_degrees([200.0, 0.0, 0.0]))
+        .expect("finite");
+    let j = judge(&robot, &stance, &path, 256);
+    for (i, leg) in j.iter().enumerate() {
+        assert_eq!(leg.role, LegRole::Follower, "leg {}", i + 1);
+        match leg.reason {
+            Some(Error::HalfTurn {
+                leg: Some(l),
+                joint: hexapose::Joint::Coxa,
+                measured,
+                reached,
+            }) => {
+                assert_eq!(l, i + 1);
+                assert_eq!(measured, 0.0);
+                assert!(
+                    reached.abs() > 2.9 && reached.abs() <= core::f64::consts::PI,
+                    "{reached}"
+                );
+            }
+            other => panic!("leg {}: {other:?}", i + 1),
+        }
+    }
+}
