@@ -631,6 +631,83 @@ impl<T: Real> Leg<T> {
     }
 }
 
+impl<T: Real> Leg<T> {
+    /// Joint accelerations for a foot acceleration `a` (heel frame, m/s²) at a solution moving
+    /// at joint rates `rates`: `θ̈ = J⁻¹·(a − J̇·θ̇)`, in closed form (the second derivative of
+    /// Eq. 1 in the leg's cylindrical coordinates r, φ, z), no trigonometry.
+    ///
+    /// # Errors
+    /// Those of [`Leg::rates_at`] at a singular solution or for non-finite input.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
+    /// let robot = hexapose::paper_prototype::<f64>();
+    /// let leg = &robot.legs()[1];
+    /// // A joint path q(t) = q0 + w·t + b·t²/2, and the foot's acceleration along it.
+    /// let (q0, w, b) = (Vector3::new(0.1, 0.3, -1.5), Vector3::new(0.5, -0.2, 0.7), Vector3::new(-1.0, 2.0, 0.5));
+    /// let foot = |t: f64| leg.forward(&(q0 + w * t + b * (t * t / 2.0)));
+    /// let h = 1e-4;
+    /// let a = (foot(h) - foot(0.0) * 2.0 + foot(-h)) / (h * h);
+    /// let sol = leg.solve(&foot(0.0))?;
+    /// assert_relative_eq!(leg.accelerations_at(&sol, &w, &a)?, b, epsilon = 1e-5);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn accelerations_at(
+        &self,
+        sol: &LegSolution<T>,
+        rates: &Vector3<T>,
+        a: &Vector3<T>,
+    ) -> Result<Vector3<T>, Error> {
+        if !all_finite(a) || !all_finite(rates) {
+            return Err(Error::NonFinite {
+                what: "foot acceleration or joint rates",
+                leg: None,
+            });
+        }
+        let l = &self.spec.links;
+        let knee_tol = T::default_epsilon().sqrt();
+        if sol.s3.abs() < knee_tol || sol.r.abs() < knee_tol * (l.coxa + l.femur + l.tibia) {
+            return Err(Error::Singular {
+                leg: None,
+                value: f64_of(sol.s3),
+                reason: "straight knee or foot on the coxa axis",
+            });
+        }
+        let rl = sol.r - l.coxa;
+        // l2·c2 and l2·s2 from the solution's r, z and θ2 + θ3.
+        let l2c2 = rl - l.tibia * sol.c23;
+        let l2s2 = sol.z - l.tibia * sol.s23;
+        let phi_dot = self.sigma * rates.x;
+        let w23 = rates.y + rates.z;
+        let r_dot = -l2s2 * rates.y - l.tibia * sol.s23 * w23;
+        let au = a.x * sol.cos_phi + a.y * sol.sin_phi;
+        let av = a.y * sol.cos_phi - a.x * sol.sin_phi;
+        let two: T = c(2.0);
+        // Tangential: r·φ̈ + 2·ṙ·φ̇ = a_v; radial: r̈ − r·φ̇² = a_u.
+        let theta1 = (av - two * r_dot * phi_dot) / (self.sigma * sol.r);
+        let r_ddot = au + sol.r * phi_dot * phi_dot;
+        // The velocity-squared terms of r̈ and z̈, then the planar 2×2 inverse of the rates.
+        let qr = -l2c2 * rates.y * rates.y - l.tibia * sol.c23 * w23 * w23;
+        let qz = -l2s2 * rates.y * rates.y - l.tibia * sol.s23 * w23 * w23;
+        let (wu, wz) = (r_ddot - qr, a.z - qz);
+        let det = l.femur * l.tibia * sol.s3;
+        let acc = Vector3::new(
+            theta1,
+            l.tibia * (sol.c23 * wu + sol.s23 * wz) / det,
+            -(rl * wu + sol.z * wz) / det,
+        );
+        if !all_finite(&acc) {
+            return Err(Error::NonFinite {
+                what: "joint accelerations",
+                leg: None,
+            });
+        }
+        Ok(acc)
+    }
+}
+
 impl<T: Real> LegSolution<T> {
     /// The Jacobian at this solution (Eq. 4, corrected), without trigonometry.
     pub fn jacobian(&self, leg: &Leg<T>) -> Matrix3<T> {
@@ -791,6 +868,26 @@ mod tests {
             ),
             Err(Error::NonFinite { .. })
         ));
+    }
+
+    #[test]
+    fn joint_accelerations_are_the_second_derivative_on_every_side_and_family() {
+        let robot = paper_prototype::<f64>();
+        let w = Vector3::new(0.4, -0.3, 0.6);
+        let b = Vector3::new(-0.8, 1.5, 0.9);
+        for leg in robot.legs() {
+            // Ahead, and behind the coxa axis (r < 0).
+            for q0 in [deg([10.0, 20.0, -100.0]), deg([12.0, -90.0, -150.0])] {
+                let path = |t: f64| q0 + w * t + b * (t * t / 2.0);
+                let foot = |t: f64| leg.forward(&path(t));
+                let h = 1e-4;
+                let a = (foot(h) - foot(0.0) * 2.0 + foot(-h)) / (h * h);
+                let branch = leg.branch(&q0);
+                let sol = leg.solve_on(&foot(0.0), &branch).expect("in limits");
+                let acc = leg.accelerations_at(&sol, &w, &a).expect("regular");
+                assert_relative_eq!(acc, b, epsilon = 1e-5);
+            }
+        }
     }
 
     #[test]

@@ -86,6 +86,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         threshold: config.stability_threshold,
         rate_peaks: [[T::zero(); 3]; N],
         rate_peak_taus: [[T::zero(); 3]; N],
+        min_clearance_tau: T::zero(),
         acc_peaks: [[T::zero(); 3]; N],
         report: ValidationReport {
             static_margin: T::zero(),
@@ -285,41 +286,33 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
     unit: &AttitudeTrajectory<T, Scaled<T, P>>,
     samples: usize,
 ) -> Result<(), Error> {
-    // Peaks of |dq/dτ| are the troughs of −|dq/dτ|.
+    // Peaks of |dq/dτ| are the troughs of −|dq/dτ|; each leg's clearance has its own troughs.
     let mut troughs = [[Troughs::<T, TROUGHS>::new(); 3]; N];
+    let mut clearances = [Troughs::<T, TROUGHS>::new(); N];
     let mut rate_peaks = [[T::zero(); 3]; N];
     let mut acc_peaks = [[T::zero(); 3]; N];
-    let h: T = c(1e-5);
     let mut failure = None;
     plan.analysis_instants(samples, |tau| {
         if failure.is_some() {
             return;
         }
-        let mid = match plan.eval(unit, tau) {
-            Ok(s) => s,
-            Err(e) => {
-                failure = Some(e);
-                return;
-            }
-        };
-        // d²q/dτ² by a central difference of dq/dτ (one-sided at the ends).
-        let lo = (tau - h).max(T::zero());
-        let hi = (tau + h).min(T::one());
-        let (a, b) = (plan.eval(unit, lo), plan.eval(unit, hi));
+        let at = plan.instant(unit, tau);
         for i in 0..N {
             if plan.roles[i] == LegRole::Air {
                 continue;
             }
-            let r = mid.legs[i].rates;
-            for j in 0..3 {
-                troughs[i][j].push(tau, -r[j].abs());
-            }
-            if let (Ok(a), Ok(b)) = (&a, &b) {
-                let acc = (b.legs[i].rates - a.legs[i].rates) / (hi - lo);
-                for j in 0..3 {
-                    acc_peaks[i][j] = acc_peaks[i][j].max(acc[j].abs());
+            let (m, acc) = match plan.leg_with_acceleration(&at, i) {
+                Ok(x) => x,
+                Err(e) => {
+                    failure = Some(e);
+                    return;
                 }
+            };
+            for j in 0..3 {
+                troughs[i][j].push(tau, -m.rates[j].abs());
+                acc_peaks[i][j] = acc_peaks[i][j].max(acc[j].abs());
             }
+            clearances[i].push(tau, plan.robot.legs()[i].limit_clearance(&m.joints));
         }
     });
     if let Some(e) = failure {
@@ -341,6 +334,39 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
             }
         }
     }
+    // The smallest joint-limit clearance, each leg's troughs refined on that leg alone.
+    let mut lowest = (
+        T::max_value().unwrap_or(T::one()),
+        0,
+        Joint::Coxa,
+        T::zero(),
+    );
+    for (i, leg) in plan.robot.legs().iter().enumerate() {
+        if plan.roles[i] == LegRole::Air {
+            continue;
+        }
+        let f = |tau: T| match plan.eval_leg(unit, tau, i) {
+            Ok(m) => leg.limit_clearance(&m.joints),
+            Err(_) => T::max_value().unwrap_or(T::one()),
+        };
+        if let Some((tau, cl)) = clearances[i].refine(f, 40) {
+            if cl < lowest.0 {
+                let q = plan
+                    .eval_leg(unit, tau, i)
+                    .map_or(Vector3::zeros(), |m| m.joints);
+                let lim = leg.limits();
+                let joint = Joint::ALL
+                    .into_iter()
+                    .find(|j| lim.get(*j).clearance(q[j.index()]) <= cl)
+                    .unwrap_or(Joint::Coxa);
+                lowest = (cl, i + 1, joint, tau);
+            }
+        }
+    }
+    plan.report.min_clearance = lowest.0;
+    plan.report.min_clearance_leg = lowest.1;
+    plan.report.min_clearance_joint = lowest.2;
+    plan.min_clearance_tau = lowest.3;
     // A profile whose velocity steps has infinite acceleration at the steps.
     if !unit.profile().peak_acceleration().is_finite() {
         for i in 0..N {

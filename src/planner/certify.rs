@@ -11,7 +11,8 @@
 //! - the horizontal distance ρ from the coxa axis is at least `ρ(m) − δ` and the femur-to-foot
 //!   distance `d` is within `d(m) ± δ` (both are 1-Lipschitz in the foot position);
 //! - so if `ρ(m) − δ > 0` and `|l2 − l3| < d(m) − δ`, `d(m) + δ < l2 + l3`, the foot is
-//!   reachable and the Jacobian is regular everywhere on the interval, `|sin θ3|` is at least
+//!   reachable and the Jacobian is regular everywhere on the interval (the proof asks for
+//!   `ρ` and `|sin θ3|` at least √ε, the margins [`Leg::rates_at`] needs, so every instant maps), `|sin θ3|` is at least
 //!   its smaller value at the two ends of the `d` range (it is unimodal in `d`), and the closed
 //!   form of `J⁻¹` (Eq. 3) bounds each joint's rate: `|θ̇1| ≤ V/ρ`, `|θ̇2| ≤ V/(l2·|s3|)`,
 //!   `|θ̇3| ≤ d·V/(l2·l3·|s3|)`;
@@ -188,6 +189,7 @@ pub(crate) fn certify_leg<T: Real>(
     let limits = leg.limits();
     let reference = branch.reference();
     let min_width: T = c(MIN_WIDTH);
+    let knee_tol = eps.sqrt();
     let mut cert = LegCertificate {
         intervals: 0,
         min_clearance: T::max_value().unwrap_or(T::one() / eps),
@@ -217,7 +219,10 @@ pub(crate) fn certify_leg<T: Real>(
             };
             let d = ((r - l1) * (r - l1) + p.z * p.z).sqrt();
             let (d_lo, d_hi) = (d - delta, d + delta);
-            let regular = rho - delta > T::zero() && d_lo > reach_lo && d_hi < reach_hi;
+            // Regular by the margins the joint rates need (`Leg::rates_at`): |sin θ3| and |r|
+            // at least √ε (relative to the leg's length for r), so every sample maps.
+            let regular =
+                rho - delta > knee_tol * (l1 + reach_hi) && d_lo > reach_lo && d_hi < reach_hi;
             let mut proven = false;
             if regular {
                 let s3 = |e: T| {
@@ -225,7 +230,7 @@ pub(crate) fn certify_leg<T: Real>(
                     (T::one() - c3 * c3).max(T::zero()).sqrt()
                 };
                 let s3_min = s3(d_lo).min(s3(d_hi));
-                if s3_min > T::zero() {
+                if s3_min > knee_tol {
                     let k_rate = [
                         speed / (rho - delta),
                         speed / (l2 * s3_min),

@@ -76,7 +76,9 @@ pub struct ValidationReport<T: Real, const N: usize> {
     pub min_margin: T,
     /// When it occurs (s).
     pub min_margin_time: T,
-    /// The smallest joint-limit clearance of any support or follower joint (rad).
+    /// The smallest joint-limit clearance of any support or follower joint (rad), found by the
+    /// analysis (sampled, its troughs refined); [`ValidationReport::certificates`] holds the
+    /// proven lower bounds.
     pub min_clearance: T,
     /// The leg (1-based) where it occurs.
     pub min_clearance_leg: usize,
@@ -100,7 +102,7 @@ pub struct ValidationReport<T: Real, const N: usize> {
     pub peak_accelerations: [[T; 3]; N],
     /// The shortest period the rate and acceleration limits allow (s).
     pub shortest_period: T,
-    /// How many instants were checked.
+    /// At how many instants the stability margin was checked.
     pub checked_instants: usize,
     /// For each support and follower leg, the proof that it stays reachable, regular and
     /// inside its joint limits everywhere along the plan, not only at the checked instants
@@ -142,6 +144,8 @@ pub struct PosturePlan<T: Real, const N: usize, P> {
     pub(super) rate_peak_taus: [[T; 3]; N],
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) acc_peaks: [[T; 3]; N],
+    /// Where the smallest joint-limit clearance is, in normalised time.
+    pub(super) min_clearance_tau: T,
     pub(super) report: ValidationReport<T, N>,
     /// The branch each leg was measured in, which support and follower legs continue on.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
@@ -149,7 +153,7 @@ pub struct PosturePlan<T: Real, const N: usize, P> {
 }
 
 /// The quantities every leg shares at one instant of a plan.
-struct Instant<T: Real> {
+pub(super) struct Instant<T: Real> {
     t: T,
     tau: T,
     period: T,
@@ -375,6 +379,28 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         })
     }
 
+    /// The stability margin at time `t` along `trajectory` (inertial term included), without
+    /// mapping any leg: the margin depends on the body's motion and the support polygon only.
+    pub(super) fn margin_at(
+        &self,
+        trajectory: &AttitudeTrajectory<T, Scaled<T, P>>,
+        t: T,
+    ) -> Result<T, Error> {
+        let period = trajectory.duration();
+        let sample = trajectory.sample(t.clamp(T::zero(), period));
+        let (rotation, omega, omega_dot) =
+            sample.attitude.motion(&sample.rate, &sample.acceleration);
+        let motion = BodyMotion {
+            rotation,
+            position: Vector3::zeros(),
+            omega,
+            omega_dot,
+            acceleration: Vector3::zeros(),
+        };
+        let p = pressure_centre(self.polygon.plane(), &self.mass, &motion, self.gravity)?;
+        Ok(self.polygon.margin(&p))
+    }
+
     /// Leg `i`'s joints and rates at time `t` along `trajectory`, without the rest of the robot
     /// (the analysis refines one joint at a time).
     pub(super) fn eval_leg(
@@ -387,7 +413,11 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     }
 
     /// What every leg shares at time `t`: the attitude, its rotation and angular motion.
-    fn instant(&self, trajectory: &AttitudeTrajectory<T, Scaled<T, P>>, t: T) -> Instant<T> {
+    pub(super) fn instant(
+        &self,
+        trajectory: &AttitudeTrajectory<T, Scaled<T, P>>,
+        t: T,
+    ) -> Instant<T> {
         let period = trajectory.duration();
         let t = t.clamp(T::zero(), period);
         let sample = trajectory.sample(t);
@@ -405,6 +435,44 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
             omega_dot,
             frame,
         }
+    }
+
+    /// Support or follower leg `i`'s motion and joint accelerations at an instant, for the
+    /// analysis: the foot's acceleration in the heel frame is
+    /// `Rᵀ·(P̈ − ω̇ × P − 2·ω × Ṗ + ω × (ω × P))` (P in W, the body at the origin), and the
+    /// joints' follows in closed form ([`Leg::accelerations_at`](crate::Leg::accelerations_at)).
+    pub(super) fn leg_with_acceleration(
+        &self,
+        at: &Instant<T>,
+        i: usize,
+    ) -> Result<(LegMotion<T>, Vector3<T>), Error> {
+        let leg = &self.robot.legs()[i];
+        let (foot, velocity, acceleration) = match (self.roles[i], &self.swings[i]) {
+            (LegRole::Follower, Some(sw)) => {
+                let (p, v, a) = sw.at(at.tau);
+                (p, v / at.period, a / (at.period * at.period))
+            }
+            _ => (self.stance.feet[i], Vector3::zeros(), Vector3::zeros()),
+        };
+        let w = &at.frame_omega;
+        let rt = at.rotation.transpose();
+        let p = rt * foot - leg.mount();
+        let v = rt * (velocity - w.cross(&foot));
+        let a = rt
+            * (acceleration - at.omega_dot.cross(&foot) - w.cross(&velocity) * c::<T>(2.0)
+                + w.cross(&w.cross(&foot)));
+        let time = f64_of(at.t);
+        let named = |e: Error| e.with_leg(i + 1).at_time(time);
+        let sol = leg.solve_on(&p, &self.branches[i]).map_err(named)?;
+        let rates = leg.rates_at(&sol, &v).map_err(named)?;
+        let acc = leg.accelerations_at(&sol, &rates, &a).map_err(named)?;
+        Ok((
+            LegMotion {
+                joints: sol.joints,
+                rates,
+            },
+            acc,
+        ))
     }
 
     /// Leg `i`'s motion and its foot in W at an instant. Support and follower legs are solved
