@@ -55,12 +55,12 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
         };
         report.checked_instants += 1;
         margins.push(tau, margin);
-        // A NaN margin is the lowest and a failure, never a pass: hence `!(m >= threshold)`.
+        // A NaN margin is the lowest and a failure, never a pass.
         if margin < report.min_margin || !margin.is_finite() {
             report.min_margin = margin;
             report.min_margin_time = t;
         }
-        if !(margin >= snapshot.threshold) {
+        if margin < snapshot.threshold || !margin.is_finite() {
             failure = Some(Error::Unstable {
                 time: f64_of(t),
                 margin: f64_of(margin),
@@ -82,7 +82,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
             report.min_margin = m;
             report.min_margin_time = tau * period;
         }
-        if !(m >= snapshot.threshold) {
+        if m < snapshot.threshold || !m.is_finite() {
             return Err(Error::Unstable {
                 time: f64_of(tau * period),
                 margin: f64_of(m),
