@@ -4,8 +4,8 @@
 //! A leg's foot moves in its heel frame along a parameter `x ∈ [0, 1]`: the path parameter `s`
 //! for a support leg (its foot is fixed in the world and the body turns along E(s), so the
 //! proof holds whatever the profile and period), normalised time τ for a follower (its foot
-//! swings in τ while the body turns along E(s(τ))). [`FootPath::speed_bound`] bounds
-//! `|dp/dx|` everywhere. On an interval `[m − h, m + h]` the foot then stays in the ball of
+//! swings in τ while the body turns along E(s(τ))). A bound `V` on `|dp/dx|` holds
+//! everywhere. On an interval `[m − h, m + h]` the foot then stays in the ball of
 //! radius `δ = h·V` around `p(m)`, and inside that ball:
 //!
 //! - the horizontal distance ρ from the coxa axis is at least `ρ(m) − δ` and the femur-to-foot
