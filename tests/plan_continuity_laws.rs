@@ -199,6 +199,19 @@ fn check<const N: usize>(c: &Case) -> Result<(bool, bool), TestCaseError> {
                     l.min,
                     l.max
                 );
+                // The proven rate bound holds at every sample, and is within the limit.
+                let bound = plan.report().rate_bounds[i][j];
+                let rate = s.legs[i].rates[j].abs();
+                prop_assert!(
+                    rate <= bound * (1.0 + 1e-9) + 1e-12,
+                    "leg {} {joint}: rate {rate} over its proven bound {bound} at t = {t}",
+                    i + 1
+                );
+                prop_assert!(
+                    bound <= l.max_rate * (1.0 + 1e-6),
+                    "leg {} {joint}: bound {bound} over the limit",
+                    i + 1
+                );
                 let step = (q - prev.legs[i].joints[j]).abs();
                 let allowed = l.max_rate * (t - prev.time) * (1.0 + 1e-6) + 1e-9;
                 prop_assert!(
@@ -229,7 +242,7 @@ fn check_all(c: &Case) -> Result<(bool, bool), TestCaseError> {
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(
-        std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).map(|n: u32| n / 200).unwrap_or(24).max(8)
+        std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).map(|n: u32| n / 20).unwrap_or(24).max(8)
     ))]
 
     #[test]

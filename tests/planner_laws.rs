@@ -178,11 +178,12 @@ fn a_two_humped_rate_still_sets_the_shortest_period() {
         }
     }
     assert!(late > early * (1.0 + 1e-5), "early {early}, late {late}");
-    // The later, higher hump sets the period: it meets the limit to within the slack.
+    // The later, higher hump sets the period: it meets the limit to within the tolerance the
+    // rate proof is allowed (the period is at most that much longer than the sampled rule's).
     assert!(late <= limit * (1.0 + 1e-6), "{late} > {limit}");
-    // (The planner adds a 1e-6 slack to the period, so the peak sits that much under the limit.)
+    let tolerance = hexapose::planner::RATE_PROOF_TOLERANCE;
     assert!(
-        late >= limit * (1.0 - 2e-6),
+        late >= limit * (1.0 - 1.1 * tolerance),
         "{late} well under {limit}: not the shortest"
     );
     check_dense(corner_hexapod(), req, PeriodChoice::Shortest).expect("dense check");

@@ -122,13 +122,32 @@ fn the_shortest_period_is_tight() {
     let plan = PosturePlanner::new(config).plan(&req).expect("plans");
     let t_min = plan.period();
     assert_relative_eq!(t_min, plan.report().shortest_period, epsilon = 1e-12);
-    // Some joint runs at its limit (within the 1 ppm rounding).
+    // Some joint runs at its limit, within the tolerance the rate proof is allowed; every
+    // joint's rate is proven under its limit.
     let r = plan.report();
     let worst = (0..6)
         .flat_map(|i| (0..3).map(move |j| (i, j)))
         .map(|(i, j)| r.peak_rates[i][j] / r.rate_limits[i][j])
         .fold(0.0, f64::max);
-    assert!(worst > 0.9999 && worst <= 1.0 + 1e-6, "{worst}");
+    let tolerance = hexapose::planner::RATE_PROOF_TOLERANCE;
+    assert!(
+        worst > 1.0 - 1.1 * tolerance && worst <= 1.0 + 1e-6,
+        "{worst}"
+    );
+    for i in 0..6 {
+        for j in 0..3 {
+            assert!(
+                r.rate_bounds[i][j] >= r.peak_rates[i][j],
+                "leg {} joint {j}",
+                i + 1
+            );
+            assert!(
+                r.rate_bounds[i][j] <= r.rate_limits[i][j] * (1.0 + 1e-12),
+                "leg {} joint {j}",
+                i + 1
+            );
+        }
+    }
     // 1% shorter breaks a rate limit, and the refusal says where and when.
     let tight = PlannerConfig {
         period: PeriodChoice::Fixed(0.99 * t_min),

@@ -6,14 +6,19 @@ use nalgebra::Vector3;
 
 use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::mapping::{BodyPose, Stance};
-use crate::planner::certify::{certify_leg, LegCertificate, SwingFoot};
+use crate::planner::certify::{
+    certify_leg, prove_rates, swing_acceleration_bounds, swing_jerk_bounds, swing_speed_bounds,
+    LegCertificate, Motion, RateFailure, RateGoal, SwingFoot,
+};
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
 use crate::planner::plan::{PosturePlan, ValidationReport, LIMIT_SLACK};
 use crate::planner::roles::judge;
 use crate::planner::timing::bottleneck;
 use crate::planner::validate::validate;
-use crate::planner::{Ground, LegRole, PeriodChoice, PlanRequest, PlannerConfig};
+use crate::planner::{
+    Ground, LegRole, PeriodChoice, PlanRequest, PlannerConfig, RATE_PROOF_TOLERANCE,
+};
 use crate::profile::{AttitudePath, AttitudeTrajectory, Profile, Scaled};
 use crate::scalar::{c, Real};
 use crate::stability::{Plane, SupportPolygon};
@@ -87,6 +92,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         rate_peaks: [[T::zero(); 3]; N],
         rate_peak_taus: [[T::zero(); 3]; N],
         min_clearance_tau: T::zero(),
+        rate_bounds: [[T::zero(); 3]; N],
         acc_peaks: [[T::zero(); 3]; N],
         report: ValidationReport {
             static_margin: T::zero(),
@@ -98,6 +104,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             min_clearance_time: T::zero(),
             peak_rates: [[T::zero(); 3]; N],
             peak_rate_times: [[T::zero(); 3]; N],
+            rate_bounds: [[T::zero(); 3]; N],
             rate_limits: robot.legs().map(|l| {
                 let lim = l.limits();
                 [lim.coxa.max_rate, lim.femur.max_rate, lim.tibia.max_rate]
@@ -208,6 +215,46 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
                 period,
             ));
         }
+    }
+
+    // The rates proven between the instants: below the limits at a natural or fixed period;
+    // for the shortest period, bounds within RATE_PROOF_TOLERANCE of the sampled rule's.
+    let tight = matches!(config.period, PeriodChoice::Shortest);
+    let mut t_proof = T::zero();
+    for i in 0..N {
+        if roles[i] == LegRole::Air {
+            continue;
+        }
+        let limits = plan.report.rate_limits[i];
+        let goal = if tight {
+            // Every joint may move as fast as the sampled shortest period lets its limit: only
+            // the joints that set that period need a tight proof.
+            RateGoal::Tight {
+                start: limits.map(|l| l * t_min),
+                rtol: c(RATE_PROOF_TOLERANCE),
+            }
+        } else {
+            RateGoal::Below(limits.map(|l| l * period * slack))
+        };
+        let bounds = prove_leg_rates(&plan, &unit, i, goal).map_err(|(tau, f)| match f {
+            RateFailure::Mapping(e) => e.with_leg(i + 1).at_time(f64_of(tau * period)),
+            RateFailure::Exceeds { joint, value, .. } => Error::JointLimit {
+                leg: Some(i + 1),
+                joint,
+                kind: LimitKind::Rate,
+                value: f64_of(value / period),
+                bound: f64_of(limits[joint.index()]),
+                time: Some(f64_of(tau * period)),
+            },
+        })?;
+        for j in 0..3 {
+            t_proof = t_proof.max(bounds[j] / limits[j]);
+        }
+        plan.rate_bounds[i] = bounds;
+    }
+    if tight && t_proof > period {
+        period = t_proof;
+        plan.report.shortest_period = t_proof;
     }
 
     // Validation, lengthening the shortest period while only the inertial term breaks the margin.
@@ -435,4 +482,52 @@ fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
 /// this is a wrap of an angle (the leg turned half a turn from where it was measured).
 pub(super) fn jumps<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> bool {
     (b - a).amax() > T::frac_pi_2()
+}
+
+/// Runs the rate proof for support or follower leg `i` along `unit`.
+fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
+    plan: &PosturePlan<T, N, P>,
+    unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+    i: usize,
+    goal: RateGoal<T>,
+) -> Result<[T; 3], (T, RateFailure<T>)> {
+    let leg = &plan.robot.legs()[i];
+    let profile = unit.profile();
+    let s2 = profile.peak_acceleration();
+    let delta = unit.path().delta();
+    let (far, speed, accel, swing) = match (plan.roles[i], &plan.swings[i]) {
+        (LegRole::Follower, Some(sw)) => {
+            let d = (sw.to - sw.from).norm();
+            let lift = sw.height.abs();
+            let (b1, l1) = swing_speed_bounds::<T>(sw.shape);
+            let (b2, l2) = swing_acceleration_bounds::<T>(sw.shape);
+            let (b3, l3) = swing_jerk_bounds::<T>(sw.shape);
+            (
+                sw.from.norm() + d + lift,
+                d * b1 + lift * l1,
+                d * b2 + lift * l2,
+                Some((*sw, d * b3 + lift * l3)),
+            )
+        }
+        _ => (plan.stance.feet[i].norm(), T::zero(), T::zero(), None),
+    };
+    let motion = Motion {
+        turn: delta.yaw.abs() + delta.pitch.abs() + delta.roll.abs(),
+        s1: profile.peak_velocity(),
+        // A profile whose velocity steps (the linear baseline) moves at a constant rate between
+        // its steps at the two ends.
+        s2: if s2.is_finite() { s2 } else { T::zero() },
+        far,
+        speed,
+        accel,
+        swing,
+    };
+    prove_rates(
+        leg,
+        &plan.branches[i],
+        &motion,
+        |tau| profile.sample(tau).velocity,
+        |tau| plan.heel_point(unit, tau, i),
+        goal,
+    )
 }

@@ -156,11 +156,7 @@ impl<T: Real, P: Profile<T>> FootPath<T> for SwingFoot<'_, T, P> {
     }
 
     fn speed_bound(&self) -> T {
-        // The swing's largest |b'| and |λ'| (over τ ∈ [0, 1], rounded up).
-        let (b1, l1) = match self.swing.shape {
-            SwingShape::Quintic => (c::<T>(1.875), c::<T>(3.4347)),
-            SwingShape::Septic => (c::<T>(2.1875), c::<T>(3.8083)),
-        };
+        let (b1, l1) = swing_speed_bounds::<T>(self.swing.shape);
         let d = (self.swing.to - self.swing.from).norm();
         let lift = self.swing.height.abs();
         let foot_speed = d * b1 + lift * l1;
@@ -307,4 +303,243 @@ fn unproven<T: Real>(leg: &Leg<T>, q: &Vector3<T>, regular: bool) -> Error {
         bound: f64_of(lim.nearest_bound(q[joint.index()])),
         time: None,
     }
+}
+
+/// What a leg's joint rates are proven against, per unit of normalised time τ (a rate at
+/// period `T` is the τ-rate divided by `T`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum RateGoal<T> {
+    /// Prove `|dq_j/dτ| ≤ bound_j` everywhere (a natural or fixed period).
+    Below([T; 3]),
+    /// Find proven upper bounds within a relative `rtol` of the largest rates found, starting
+    /// from the sampled peaks (the shortest period is then set from the bounds).
+    Tight {
+        /// The sampled peaks `|dq_j/dτ|`, a lower bound of the truth.
+        start: [T; 3],
+        /// The relative gap allowed between the proven bound and the largest value found.
+        rtol: T,
+    },
+}
+
+/// Why a rate proof failed: the mapping's error, or a joint whose rate breaks the goal at τ
+/// (`value` per unit τ), or one that could not be brought under it within the budget.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum RateFailure<T> {
+    /// The leg did not map (out of reach, singular, a limit).
+    Mapping(Error),
+    /// Joint `joint`'s τ-rate `value` at τ exceeds its goal.
+    Exceeds {
+        /// The joint.
+        joint: Joint,
+        /// Its rate per unit τ found there, or, when the rate could not be proven below the
+        /// goal within the budget, the bound the proof reached.
+        value: T,
+    },
+}
+
+/// The bounds a leg's foot motion in τ obeys, for the rate proof.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Motion<T: Real> {
+    /// `|ΔE|₁`: the body's turn rate per unit of path parameter is at most this.
+    pub(crate) turn: T,
+    /// The profile's largest `|s'(τ)|` and `|s''(τ)|` at period 1 (`s2 = 0` for a profile
+    /// whose velocity steps: it moves at constant `s'` between its steps).
+    pub(crate) s1: T,
+    pub(crate) s2: T,
+    /// `|P|` in W at most (the fixed foot's, or the swing's farthest point).
+    pub(crate) far: T,
+    /// `|dP/dτ|` and `|d²P/dτ²|` of the foot in W at most (zero for a support leg).
+    pub(crate) speed: T,
+    pub(crate) accel: T,
+    /// A follower's swing and the largest `|d³P/dτ³|` of it, to bound the foot's speed and
+    /// acceleration on each interval from their values at its midpoint.
+    pub(crate) swing: Option<(Swing<T>, T)>,
+}
+
+/// The largest `|b'''|` and `|λ'''|` of the swing shapes over τ ∈ [0, 1], rounded up.
+pub(crate) fn swing_jerk_bounds<T: Real>(shape: SwingShape) -> (T, T) {
+    match shape {
+        SwingShape::Quintic => (c(60.0), c(384.0)),
+        SwingShape::Septic => (c(52.5), c(252.966)),
+    }
+}
+
+/// The largest `|b''|` and `|λ''|` of the swing shapes over τ ∈ [0, 1], rounded up.
+pub(crate) fn swing_acceleration_bounds<T: Real>(shape: SwingShape) -> (T, T) {
+    match shape {
+        SwingShape::Quintic => (c(5.7736), c(24.0)),
+        SwingShape::Septic => (c(7.5132), c(32.0)),
+    }
+}
+
+/// The largest `|b'|` and `|λ'|` of the swing shapes over τ ∈ [0, 1], rounded up.
+pub(crate) fn swing_speed_bounds<T: Real>(shape: SwingShape) -> (T, T) {
+    match shape {
+        SwingShape::Quintic => (c(1.875), c(3.4347)),
+        SwingShape::Septic => (c(2.1875), c(3.8083)),
+    }
+}
+
+/// How many proven intervals a leg's rate proof may use: past it, a proof against fixed limits
+/// gives up (the plan is refused), and a proof for the shortest period accepts looser bounds.
+pub const RATE_INTERVAL_BUDGET: usize = 1 << 14;
+
+/// Proves upper bounds on every joint's `|dq_j/dτ|` over τ ∈ [0, 1] for one leg on `branch`.
+///
+/// On an interval of half-width `h` around `m`, the foot (heel frame) moves at most
+/// `V = |P'| + |ω|·|P|` and accelerates at most
+/// `A = |P''| + (|ω̇| + |ω|²)·|P| + 2·|ω|·|P'| + |ω|²·|P|`, with `|ω| ≤ |ΔE|₁·ṡ` and
+/// `|ω̇| ≤ |ΔE|₁²·ṡ² + |ΔE|₁·|s̈|` (ṡ bounded on the interval by `|s'(m)| + h·max|s''|`). In the
+/// foot's ball of radius `h·V` the certificate's bounds `K_j` on the joint rates hold, and the
+/// closed form of the joint accelerations (`Leg::accelerations_at`) bounds them by `M_j`; so
+/// `|dq_j/dτ| ≤ |dq_j/dτ(m)| + h·M_j` on the interval. Intervals are halved until every joint's
+/// bound meets the goal. `point(τ)` gives the foot in the heel frame and `dq/dτ` there; `s_dot`
+/// gives `s'(τ)`.
+pub(crate) fn prove_rates<T: Real>(
+    leg: &Leg<T>,
+    branch: &Branch<T>,
+    motion: &Motion<T>,
+    s_dot: impl Fn(T) -> T,
+    point: impl Fn(T) -> Result<(Vector3<T>, Vector3<T>), Error>,
+    goal: RateGoal<T>,
+) -> Result<[T; 3], (T, RateFailure<T>)> {
+    let links = leg.links();
+    let (l1, l2, l3) = (links.coxa, links.femur, links.tibia);
+    let eps = T::default_epsilon();
+    let knee_tol = eps.sqrt();
+    let (reach_lo, reach_hi) = ((l2 - l3).abs(), l2 + l3);
+    let two: T = c(2.0);
+    let grow = T::one() + c::<T>(64.0) * eps;
+    let min_width: T = c(MIN_WIDTH);
+    let (mut goals, rtol) = match goal {
+        RateGoal::Below(b) => (b, None),
+        RateGoal::Tight { start, rtol } => {
+            // A joint that hardly moves is held to a floor of rtol times the fastest one, so
+            // that its bound is not chased to zero.
+            let floor = start.iter().fold(T::zero(), |a, &b| a.max(b)) * rtol;
+            (
+                start.map(|s| (s * (T::one() + rtol)).max(floor)),
+                Some(rtol),
+            )
+        }
+    };
+    let mut proven = [T::zero(); 3];
+    let mut used = 0usize;
+    let w = motion.turn;
+    let n: T = c(START_INTERVALS as f64);
+    let mut stack = [(T::zero(), T::zero()); MAX_DEPTH + 1];
+    for k in 0..START_INTERVALS {
+        let mut depth = 1;
+        stack[0] = (c::<T>(k as f64) / n, c::<T>((k + 1) as f64) / n);
+        while depth > 0 {
+            depth -= 1;
+            let (a, b) = stack[depth];
+            let m = (a + b) / two;
+            let h = (b - a) / two;
+            let (p, f) = point(m).map_err(|e| (m, RateFailure::Mapping(e)))?;
+            // A rate found above a fixed goal is a violation; above a tight goal, the goal rises.
+            for joint in Joint::ALL {
+                let j = joint.index();
+                let v = f[j].abs();
+                match rtol {
+                    None if v > goals[j] => {
+                        return Err((m, RateFailure::Exceeds { joint, value: v }))
+                    }
+                    Some(r) => goals[j] = goals[j].max(v * (T::one() + r)),
+                    None => {}
+                }
+            }
+            let sd = (s_dot(m).abs() + h * motion.s2).min(motion.s1) * grow;
+            let omega = w * sd;
+            let omega_dot = (w * w * sd * sd + w * motion.s2) * grow;
+            // The foot's own motion on this interval: from its midpoint values and the next
+            // derivative's bound, never above the whole swing's bounds.
+            let (far, speed, accel) = match &motion.swing {
+                Some((sw, jerk)) => {
+                    let (pm, vm, am) = sw.at(m);
+                    (
+                        (pm.norm() + h * motion.speed).min(motion.far),
+                        (vm.norm() + h * motion.accel).min(motion.speed),
+                        (am.norm() + h * *jerk).min(motion.accel),
+                    )
+                }
+                None => (motion.far, motion.speed, motion.accel),
+            };
+            let v_bound = (speed + omega * far) * grow;
+            let a_bound = (accel + (omega_dot + omega * omega) * far + two * omega * speed) * grow;
+            let delta = h * v_bound + c::<T>(64.0) * eps * (p.norm() + l1 + reach_hi);
+            let rho = (p.x * p.x + p.y * p.y).sqrt();
+            let r = match branch.family() {
+                Family::Ahead => rho,
+                Family::Behind => -rho,
+            };
+            let d = ((r - l1) * (r - l1) + p.z * p.z).sqrt();
+            let (rho_lo, rho_hi, d_lo, d_hi) = (rho - delta, rho + delta, d - delta, d + delta);
+            let mut done = false;
+            if rho_lo > knee_tol * (l1 + reach_hi) && d_lo > reach_lo && d_hi < reach_hi {
+                let s3 = |e: T| {
+                    let c3 = (e * e - l2 * l2 - l3 * l3) / (two * l2 * l3);
+                    (T::one() - c3 * c3).max(T::zero()).sqrt()
+                };
+                let s3_min = s3(d_lo).min(s3(d_hi));
+                if s3_min > knee_tol {
+                    let k = [
+                        v_bound / rho_lo,
+                        v_bound / (l2 * s3_min),
+                        d_hi * v_bound / (l2 * l3 * s3_min),
+                    ];
+                    let q = l2 * k[1] * k[1] + l3 * (k[1] + k[2]) * (k[1] + k[2]);
+                    let wu = a_bound + rho_hi * k[0] * k[0] + q;
+                    let wz = a_bound + q;
+                    let wn = (wu * wu + wz * wz).sqrt();
+                    let m2 = [
+                        (a_bound + two * v_bound * k[0]) / rho_lo,
+                        wn / (l2 * s3_min),
+                        d_hi * wn / (l2 * l3 * s3_min),
+                    ];
+                    let upper = [0, 1, 2].map(|j| (f[j].abs() + h * m2[j]) * grow);
+                    // Past the budget a tight goal is relaxed to what this interval proves: the
+                    // bound stays proven, the period it sets only gets longer.
+                    if rtol.is_some() && used >= RATE_INTERVAL_BUDGET {
+                        for j in 0..3 {
+                            goals[j] = goals[j].max(upper[j]);
+                        }
+                    }
+                    if (0..3).all(|j| upper[j] <= goals[j]) {
+                        done = true;
+                        for j in 0..3 {
+                            proven[j] = proven[j].max(upper[j]);
+                        }
+                    } else if b - a < min_width || used >= RATE_INTERVAL_BUDGET {
+                        let j = (0..3).find(|&j| upper[j] > goals[j]).unwrap_or(0);
+                        return Err((
+                            m,
+                            RateFailure::Exceeds {
+                                joint: Joint::from_index(j).unwrap_or(Joint::Coxa),
+                                value: upper[j],
+                            },
+                        ));
+                    }
+                }
+            }
+            if done {
+                used += 1;
+                continue;
+            }
+            if b - a < min_width || depth + 2 > stack.len() || used >= RATE_INTERVAL_BUDGET {
+                return Err((
+                    m,
+                    RateFailure::Mapping(Error::Singular {
+                        leg: None,
+                        value: f64_of(rho),
+                        reason: "within rounding of the edge of the workspace or the coxa axis",
+                    }),
+                ));
+            }
+            stack[depth] = (m, b);
+            stack[depth + 1] = (a, m);
+            depth += 2;
+        }
+    }
+    Ok(proven)
 }

@@ -95,6 +95,11 @@ pub enum SwingShape {
     Septic,
 }
 
+/// How much longer than the sampled rule's the shortest period may be (relative), so that its
+/// joint rates are proven below their limits everywhere and not only at the samples
+/// ([`certify`]): the proof bounds every rate to within this of the rate the limit allows.
+pub const RATE_PROOF_TOLERANCE: f64 = 1e-3;
+
 /// The allowed [`PlannerConfig::path_samples`]. With both sample counts at their largest the
 /// paper's Section 5 plan took 70 ms on the development machine, against 2.3 ms at the defaults,
 /// so no configuration makes planning take seconds.

@@ -92,6 +92,11 @@ pub struct ValidationReport<T: Real, const N: usize> {
     /// When each peak occurs (s).
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub peak_rate_times: [[T; 3]; N],
+    /// A proven upper bound of each joint's |θ̇| over the whole plan (rad/s): at most its rate
+    /// limit for every support and follower joint, zero for legs in the air
+    /// ([`certify`](super::certify)).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub rate_bounds: [[T; 3]; N],
     /// Each joint's rate limit (rad/s), for comparison.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub rate_limits: [[T; 3]; N],
@@ -146,6 +151,9 @@ pub struct PosturePlan<T: Real, const N: usize, P> {
     pub(super) acc_peaks: [[T; 3]; N],
     /// Where the smallest joint-limit clearance is, in normalised time.
     pub(super) min_clearance_tau: T,
+    /// Proven upper bounds of each joint's |dq/dτ| (rad per unit of normalised time).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    pub(super) rate_bounds: [[T; 3]; N],
     pub(super) report: ValidationReport<T, N>,
     /// The branch each leg was measured in, which support and follower legs continue on.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
@@ -473,6 +481,24 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
             },
             acc,
         ))
+    }
+
+    /// Leg `i`'s foot in its heel frame and its joint rates at normalised time `tau` along
+    /// `unit` (the plan's path at period 1), for the rate proof.
+    pub(super) fn heel_point(
+        &self,
+        unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+        tau: T,
+        i: usize,
+    ) -> Result<(Vector3<T>, Vector3<T>), Error> {
+        let at = self.instant(unit, tau);
+        let (motion, _) = self.leg_at(&at, i)?;
+        let foot = match (self.roles[i], &self.swings[i]) {
+            (LegRole::Follower, Some(sw)) => sw.at(at.tau).0,
+            _ => self.stance.feet[i],
+        };
+        let p = at.rotation.transpose() * foot - self.robot.legs()[i].mount();
+        Ok((p, motion.rates))
     }
 
     /// Leg `i`'s motion and its foot in W at an instant. Support and follower legs are solved

@@ -36,6 +36,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
                 T::zero()
             };
             report.peak_rate_times[i][j] = plan.rate_peak_taus[i][j] * period;
+            report.rate_bounds[i][j] = plan.rate_bounds[i][j] / period;
         }
     }
     let mut failure = None;
