@@ -287,8 +287,9 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     Ok(plan)
 }
 
-/// The proof that follower `i`'s swing stays reachable and inside the limits along the whole
-/// normalised path (period 1), or `None` when it does not.
+/// The proof that follower `i`'s swing stays reachable, regular and inside the limits along
+/// the whole normalised path (period 1), started from `samples` intervals, or `None` when it
+/// does not.
 fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
     plan: &PosturePlan<T, N, P>,
     unit: &AttitudeTrajectory<T, Scaled<T, P>>,
@@ -296,34 +297,12 @@ fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
     samples: usize,
 ) -> Option<LegCertificate<T>> {
     let leg = &plan.robot.legs()[i];
-    let joints = |tau: T| plan.eval_leg(unit, tau, i).map(|m| m.joints);
-    let clearance = |tau: T| joints(tau).map_or(-T::one(), |q| leg.limit_clearance(&q));
-    let mut troughs = Troughs::<T, TROUGHS>::new();
-    let n: T = c(samples as f64);
-    let mut last = None;
-    for k in 0..=samples {
-        let tau = c::<T>(k as f64) / n;
-        let q = joints(tau).ok()?;
-        let cl = leg.limit_clearance(&q);
-        if cl < T::zero() || last.is_some_and(|l| jumps(&l, &q)) {
-            return None;
-        }
-        last = Some(q);
-        troughs.push(tau, cl);
-    }
-    if !troughs
-        .refine(clearance, 40)
-        .is_some_and(|(_, cl)| cl >= T::zero())
-    {
-        return None;
-    }
-    // The samples found no failure: prove it between them too.
     let foot = SwingFoot {
         mount: *leg.mount(),
         swing: plan.swings[i].as_ref()?,
         unit,
     };
-    certify_leg(leg, i + 1, &plan.branches[i], &foot).ok()
+    certify_leg(leg, i + 1, &plan.branches[i], &foot, samples).ok()
 }
 
 /// Fills `rate_peaks` (max |dq/dτ|) and `acc_peaks` (max |d²q/dτ²|) for every support and
@@ -475,13 +454,6 @@ fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
         bound: f64_of(bound),
         time: Some(f64_of(when * period)),
     }
-}
-
-/// `true` when a joint moves more than a quarter turn between two neighbouring samples of a
-/// path: no continuous motion on one branch does at the sample spacings the planner allows, so
-/// this is a wrap of an angle (the leg turned half a turn from where it was measured).
-pub(super) fn jumps<T: Real>(a: &Vector3<T>, b: &Vector3<T>) -> bool {
-    (b - a).amax() > T::frac_pi_2()
 }
 
 /// Runs the rate proof for support or follower leg `i` along `unit`.

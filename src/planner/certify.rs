@@ -37,8 +37,12 @@ use crate::profile::{AttitudePath, AttitudeTrajectory, Profile, Scaled};
 use crate::robot::{Leg, Robot};
 use crate::scalar::{c, Real};
 
-/// How many equal intervals of `[0, 1]` each leg's proof starts from.
+/// How many equal intervals of `[0, 1]` a leg's rate proof, and [`certify_support`]'s
+/// proof, start from.
 pub const START_INTERVALS: usize = 32;
+
+/// The most starting intervals a proof takes (more are clamped to this).
+const MAX_START: usize = 1 << 16;
 
 /// Intervals narrower than this (in `x`) are not halved further.
 pub const MIN_WIDTH: f64 = 1e-9;
@@ -114,7 +118,14 @@ pub fn certify_support<T: Real, const N: usize>(
         foot: stance.feet[i],
         path,
     };
-    certify_leg(leg, i + 1, &leg.branch(&stance.held[i]), &foot).map_err(|(_, e)| e)
+    certify_leg(
+        leg,
+        i + 1,
+        &leg.branch(&stance.held[i]),
+        &foot,
+        START_INTERVALS,
+    )
+    .map_err(|(_, e)| e)
 }
 
 /// `|ω|` per unit of path: each Euler rate turns the body about a unit axis (R = Rz·Rx·Ry), so
@@ -175,6 +186,7 @@ pub(crate) fn certify_leg<T: Real>(
     number: usize,
     branch: &Branch<T>,
     path: &impl FootPath<T>,
+    start: usize,
 ) -> Result<LegCertificate<T>, (T, Error)> {
     let links = leg.links();
     let (l1, l2, l3) = (links.coxa, links.femur, links.tibia);
@@ -192,9 +204,10 @@ pub(crate) fn certify_leg<T: Real>(
         joint: Joint::Coxa,
         at: T::zero(),
     };
-    let n: T = c(START_INTERVALS as f64);
+    let start = start.clamp(1, MAX_START);
+    let n: T = c(start as f64);
     let mut stack = [(T::zero(), T::zero()); MAX_DEPTH + 1];
-    for k in 0..START_INTERVALS {
+    for k in 0..start {
         let mut depth = 1;
         stack[0] = (c::<T>(k as f64) / n, c::<T>((k + 1) as f64) / n);
         while depth > 0 {
@@ -203,6 +216,7 @@ pub(crate) fn certify_leg<T: Real>(
             let m = (a + b) / c::<T>(2.0);
             let h = (b - a) / c::<T>(2.0);
             let fail = |e: Error| (m, e.with_leg(number));
+            let mut wrapped = None;
             let p = path.foot(m);
             let sol = leg.solve_on(&p, branch).map_err(fail)?;
             let q = sol.joints;
@@ -242,6 +256,9 @@ pub(crate) fn certify_leg<T: Real>(
                         let lim = limits.get(joint);
                         let clearance = (lo - lim.min).min(lim.max - hi);
                         let no_wrap = hi - reference[j] < T::pi() && reference[j] - lo < T::pi();
+                        if !no_wrap {
+                            wrapped = Some(joint);
+                        }
                         if clearance < T::zero() || !no_wrap {
                             proven = false;
                             break;
@@ -264,7 +281,16 @@ pub(crate) fn certify_leg<T: Real>(
                 continue;
             }
             if b - a < min_width || depth + 2 > stack.len() {
-                return Err(fail(unproven(leg, &q, regular)));
+                return Err(fail(match wrapped {
+                    // Within rounding of half a turn from where the joint was measured.
+                    Some(joint) => Error::HalfTurn {
+                        leg: None,
+                        joint,
+                        measured: f64_of(reference[joint.index()]),
+                        reached: f64_of(q[joint.index()]),
+                    },
+                    None => unproven(leg, &q, regular),
+                }));
             }
             // Depth first, the left half on top, so the first failure found is the earliest.
             stack[depth] = (m, b);
@@ -483,21 +509,29 @@ pub(crate) fn prove_rates<T: Real>(
                 };
                 let s3_min = s3(d_lo).min(s3(d_hi));
                 if s3_min > knee_tol {
-                    let k = [
+                    let mut k = [
                         v_bound / rho_lo,
                         v_bound / (l2 * s3_min),
                         d_hi * v_bound / (l2 * l3 * s3_min),
                     ];
-                    let q = l2 * k[1] * k[1] + l3 * (k[1] + k[2]) * (k[1] + k[2]);
-                    let wu = a_bound + rho_hi * k[0] * k[0] + q;
-                    let wz = a_bound + q;
-                    let wn = (wu * wu + wz * wz).sqrt();
-                    let m2 = [
-                        (a_bound + two * v_bound * k[0]) / rho_lo,
-                        wn / (l2 * s3_min),
-                        d_hi * wn / (l2 * l3 * s3_min),
-                    ];
-                    let upper = [0, 1, 2].map(|j| (f[j].abs() + h * m2[j]) * grow);
+                    // Rate bounds K give acceleration bounds M(K), which give rate bounds
+                    // |f(m)| + h·M(K), valid again and usually far below K: feed them back once.
+                    let mut upper = k;
+                    for _ in 0..4 {
+                        let q = l2 * k[1] * k[1] + l3 * (k[1] + k[2]) * (k[1] + k[2]);
+                        // |ṙ| from the joint rates, or from the foot's speed.
+                        let r_dot = (l2 * k[1] + l3 * (k[1] + k[2])).min(v_bound);
+                        let wu = a_bound + rho_hi * k[0] * k[0] + q;
+                        let wz = a_bound + q;
+                        let wn = (wu * wu + wz * wz).sqrt();
+                        let m2 = [
+                            (a_bound + two * r_dot * k[0]) / rho_lo,
+                            wn / (l2 * s3_min),
+                            d_hi * wn / (l2 * l3 * s3_min),
+                        ];
+                        upper = [0, 1, 2].map(|j| (f[j].abs() + h * m2[j]) * grow);
+                        k = [0, 1, 2].map(|j| k[j].min(upper[j]));
+                    }
                     // Past the budget a tight goal is relaxed to what this interval proves: the
                     // bound stays proven, the period it sets only gets longer.
                     if rtol.is_some() && used >= RATE_INTERVAL_BUDGET {

@@ -8,8 +8,9 @@
 //!    quintic or septic swing with lift.
 //! 3. **Period** ([`timing`], [model: profiles](crate::model#profiles)): a given one, the profile's own, or the shortest that keeps
 //!    every joint within its rate (and acceleration) limits, from the exact time-scaling rule.
-//! 4. **Validation** ([`PosturePlan`]) at dense instants: joint limits, rate limits and the
-//!    centre-of-pressure margin ([model: stability margin](crate::model#stability-margin)) with its inertial term.
+//! 4. **Proof and validation** ([`certify`], [`PosturePlan`]): joint angles, reach and rates
+//!    proven between instants; the centre-of-pressure margin ([model: stability margin](crate::model#stability-margin))
+//!    with its inertial term checked at dense instants, its troughs refined.
 
 use nalgebra::Vector3;
 
@@ -101,8 +102,8 @@ pub enum SwingShape {
 pub const RATE_PROOF_TOLERANCE: f64 = 1e-3;
 
 /// The allowed [`PlannerConfig::path_samples`]. With both sample counts at their largest the
-/// paper's Section 5 plan took 70 ms on the development machine, against 2.3 ms at the defaults,
-/// so no configuration makes planning take seconds.
+/// paper's Section 5 plan took 20 ms on the development machine (21 ms at the shortest period),
+/// against 0.5-0.8 ms at the defaults, so no configuration makes planning take seconds.
 pub const PATH_SAMPLES: core::ops::RangeInclusive<usize> = 8..=4096;
 
 /// The allowed [`PlannerConfig::validation_samples`] (see [`PATH_SAMPLES`] for what the largest
@@ -132,12 +133,13 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     pub swing_height: T,
     /// The follower foot's path shape.
     pub swing_shape: SwingShape,
-    /// Samples of the path `s ∈ [0, 1]` and of normalised time for the judgement and the period
-    /// (refined between samples by golden-section search). Default 256; allowed
-    /// [`PATH_SAMPLES`], so that no setting makes planning take long.
+    /// Intervals of the path `s ∈ [0, 1]` the support-leg proof starts from, and samples of
+    /// normalised time for the period analysis (refined between samples by golden-section
+    /// search). Default 64; allowed [`PATH_SAMPLES`], so that no setting makes planning take
+    /// long.
     pub path_samples: usize,
-    /// Instants at which the finished plan is validated (plus every profile knot). Default 2000;
-    /// allowed [`VALIDATION_SAMPLES`].
+    /// Instants at which the finished plan's stability margin is checked (plus every profile
+    /// knot), its troughs refined between them. Default 512; allowed [`VALIDATION_SAMPLES`].
     pub validation_samples: usize,
 }
 
@@ -162,8 +164,8 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
             ground: Ground::Fitted,
             swing_height: c(0.03),
             swing_shape: SwingShape::Quintic,
-            path_samples: 256,
-            validation_samples: 2000,
+            path_samples: 64,
+            validation_samples: 512,
         }
     }
 
