@@ -369,3 +369,51 @@ fn a_leg_in_the_air_holds_its_measured_joints() {
         }
     }
 }
+
+/// A leg in the air stays in the solution family it was measured in, even where the inverse
+/// kinematics would pick the other one first. Leg 4 is measured at (12°, −90°, −150°): femur
+/// straight down, knee folded so far that the foot is behind the coxa axis. With its coxa free
+/// over ±180° and its knee to −170°, the same foot also has a solution with the coxa turned a
+/// half-turn (the family the solver tries first), inside the limits. Under a correction the
+/// controller keeps the foot where the plan puts it with the joints near the held ones; it must
+/// not swing the leg over to the other family.
+#[test]
+fn a_leg_in_the_air_stays_in_its_measured_family() {
+    use hexapose::{JointLimits, PeriodChoice, PlanRequest, PlannerConfig, PosturePlanner};
+    let mut specs = hexapose::paper_prototype::<f64>().specs();
+    specs[3].limits.coxa = JointLimits::from_degrees(-180.0, 180.0, 300.0);
+    specs[3].limits.tibia = JointLimits::from_degrees(-170.0, 0.0, 300.0);
+    let robot = hexapose::Robot::new(specs).unwrap();
+    let held = Vector3::new(12f64, -90.0, -150.0).map(f64::to_radians);
+    let leg = &robot.legs()[3];
+    // The precondition: the solver's first answer for this foot is the other family.
+    let first = leg.inverse(&leg.forward(&held)).unwrap();
+    assert!(
+        (first - held).amax() > 3.0,
+        "the solver picks the held family itself: {first:?}"
+    );
+    let mut request = PlanRequest::<f64, 6>::paper_section5();
+    request.joints[3] = held;
+    let plan = PosturePlanner::new(PlannerConfig {
+        period: PeriodChoice::Natural,
+        ..PlannerConfig::new(robot)
+    })
+    .plan(&request)
+    .unwrap();
+    assert_eq!(plan.roles()[3], hexapose::LegRole::Air);
+    let (from, to) = plan.attitudes();
+    let mut ctl = PostureController::new(plan, ControllerConfig::default()).unwrap();
+    let mut hw = Scripted::new();
+    let bias = 1f64.to_radians();
+    for k in 0..=20 {
+        let t = k as f64 * 0.05 * plan.period();
+        let e = from + (to - from) * plan.path_at(t).path.position;
+        hw.next = Ok(reading(Attitude::new(e.yaw, e.pitch + bias, e.roll), t));
+        let rep = ctl.step(t, &mut hw).unwrap();
+        let q = rep.command[3].joints;
+        assert!(
+            (q - held).amax() <= 0.05,
+            "at t = {t}: leg 4 at {q:?}, held at {held:?}"
+        );
+    }
+}
