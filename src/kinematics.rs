@@ -632,6 +632,194 @@ mod tests {
         ));
     }
 
+    /// A foot put by forward kinematics with a joint on its bound comes back inside the
+    /// limits: the solver's rounding past a bound is set onto it, never returned.
+    #[test]
+    fn a_foot_at_a_joint_bound_is_solved_inside_the_limits() {
+        let robot = paper_prototype::<f64>();
+        let mut past_by_rounding = 0;
+        for leg in robot.legs() {
+            let lim = leg.limits();
+            for k in 0..24 {
+                let f = k as f64 / 23.0;
+                let mid = |l: &crate::robot::JointLimits<f64>| l.min + (l.max - l.min) * f;
+                let cases = [
+                    Vector3::new(lim.coxa.max, mid(&lim.femur) * 0.9, -0.4 - 1.5 * f),
+                    Vector3::new(lim.coxa.min, 0.3 - 0.5 * f, mid(&lim.tibia) * 0.9 - 0.1),
+                    Vector3::new(mid(&lim.coxa), 0.2 - 0.4 * f, lim.tibia.min),
+                ];
+                for q in cases {
+                    let p = leg.forward(&q);
+                    let sol = leg.solve(&p).expect("reachable in limits");
+                    for joint in Joint::ALL {
+                        let v = sol.joints[joint.index()];
+                        assert!(lim.get(joint).contains(v), "{joint:?} at {v} for {q:?}");
+                    }
+                    // How often the raw solution lies past a bound by rounding (so that this
+                    // test exercises the setting onto the bound).
+                    let raw = leg
+                        .solve_family(
+                            Family::Ahead,
+                            p.x / p.xy().norm(),
+                            p.y / p.xy().norm(),
+                            p.xy().norm(),
+                            p.z,
+                        )
+                        .map(|s| s.joints);
+                    if let Ok(raw) = raw {
+                        let past = |j: Joint| {
+                            let l = lim.get(j);
+                            let v = raw[j.index()];
+                            !l.contains(v) && l.clearance(v) > -1e-12
+                        };
+                        if Joint::ALL.iter().any(|&j| past(j)) {
+                            past_by_rounding += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            past_by_rounding > 0,
+            "no case lies past a bound by rounding"
+        );
+    }
+
+    /// A leg stretched straight (the knee on its 0 bound, the foot at exactly femur + tibia
+    /// from the femur joint) is within reach: rounding of the reach test is absorbed.
+    #[test]
+    fn a_straight_leg_is_within_reach() {
+        let robot = paper_prototype::<f64>();
+        for leg in robot.legs() {
+            for k in 0..16 {
+                let q = Vector3::new(0.02 * k as f64 - 0.15, 0.1 * k as f64 - 0.8, 0.0);
+                let back = leg.inverse(&leg.forward(&q)).expect("within reach");
+                assert_relative_eq!(back, q, epsilon = 1e-6);
+            }
+        }
+    }
+
+    /// Each family refuses a foot the femur and tibia cannot span, too far or too close, as out
+    /// of reach, naming the distance from the femur joint and the span [|l2 − l3|, l2 + l3].
+    #[test]
+    fn a_family_refuses_a_foot_out_of_its_span() {
+        let robot = paper_prototype::<f64>();
+        let leg = &robot.legs()[1];
+        let l = *leg.links();
+        let (cu, su) = (leg.spec().mount_yaw.cos(), leg.spec().mount_yaw.sin());
+        // 1 mm inside and 1 mm outside each end of the span, straight out from the femur joint,
+        // and exactly on each end (folded, stretched), where only rounding is past the span.
+        for (distance, reachable) in [
+            (l.tibia - l.femur - 1e-3, false),
+            (l.tibia - l.femur, true),
+            (l.tibia - l.femur + 1e-3, true),
+            (l.femur + l.tibia - 1e-3, true),
+            (l.femur + l.tibia, true),
+            (l.femur + l.tibia + 1e-3, false),
+        ] {
+            let got = leg.solve_family(Family::Ahead, cu, su, l.coxa + distance, 0.0);
+            match got {
+                Ok(_) => assert!(reachable, "{distance} solved"),
+                Err(Error::OutOfReach {
+                    distance: d,
+                    min,
+                    max,
+                    ..
+                }) => {
+                    assert!(!reachable, "{distance} refused");
+                    assert_relative_eq!(d, distance, epsilon = 1e-12);
+                    assert_relative_eq!(min, l.tibia - l.femur, epsilon = 1e-15);
+                    assert_relative_eq!(max, l.femur + l.tibia, epsilon = 1e-15);
+                }
+                Err(e) => panic!("{e:?}"),
+            }
+        }
+    }
+
+    /// The solution carries the Jacobian of the joints it returns, across the knee's whole
+    /// range (every 0.01°) and for legs of metre-scale links, where the cheap unit-vector form
+    /// of (cos θ2, sin θ2) has to be exact, not merely close enough for the fallback to
+    /// renormalise it.
+    #[test]
+    fn the_solution_carries_the_jacobian_of_its_joints() {
+        use crate::robot::{JointLimits, LegLimits, LegSpec, LinkLengths, Side};
+        let wide = |lo: f64, hi: f64| JointLimits::from_degrees(lo, hi, 300.0);
+        for (femur, tibia) in [(1.0, 1.5), (0.07, 0.13), (1.2, 0.9)] {
+            let leg = Leg::new(LegSpec {
+                mount: [0.1, 0.2, 0.0],
+                mount_yaw: 0.3,
+                side: Side::Right,
+                links: LinkLengths {
+                    coxa: 0.3 * femur,
+                    femur,
+                    tibia,
+                },
+                limits: LegLimits {
+                    coxa: wide(-180.0, 180.0),
+                    femur: wide(-180.0, 180.0),
+                    tibia: wide(-179.9, 0.0),
+                },
+            })
+            .expect("valid leg");
+            for k in 0..17_800 {
+                let q = deg([10.0, 25.0, -178.0 + 0.01 * k as f64]);
+                let sol = leg.solve(&leg.forward(&q)).expect("reachable");
+                let want = leg.jacobian(&sol.joints);
+                let got = sol.jacobian(&leg);
+                assert!(
+                    (got - want).amax() <= 1e-9 * want.amax(),
+                    "{femur}/{tibia} at {q:?}: {got} against {want}"
+                );
+            }
+        }
+    }
+
+    /// An angle past a bound by at most 64 ε relative (`64 ε·(1 + |bound|)`) is rounding and is
+    /// set onto the bound; a little further is refused, naming the joint.
+    #[test]
+    fn check_limits_absorbs_only_rounding_past_a_bound() {
+        let robot = paper_prototype::<f64>();
+        let leg = &robot.legs()[0];
+        let lim = *leg.limits();
+        let inside = Vector3::new(0.0, 0.1, -1.0);
+        for (joint, bound, outward) in [
+            (Joint::Coxa, lim.coxa.max, 1.0),
+            (Joint::Femur, lim.femur.min, -1.0),
+            (Joint::Tibia, lim.tibia.min, -1.0),
+            (Joint::Tibia, lim.tibia.max, 1.0),
+        ] {
+            let tol = 64.0 * f64::EPSILON * (1.0 + f64::abs(bound));
+            let mut q = inside;
+            q[joint.index()] = bound + outward * 0.9 * tol;
+            let set = leg.check_limits(&q).expect("rounding only");
+            assert_eq!(set[joint.index()], bound, "{joint:?}");
+            q[joint.index()] = bound + outward * 1.1 * tol;
+            assert!(
+                matches!(leg.check_limits(&q), Err(Error::JointLimit { joint: j, .. }) if j == joint),
+                "{joint:?} past by 1.1 tolerances"
+            );
+        }
+    }
+
+    /// Forward and inverse kinematics round-trip on legs mounted at any yaw (the corner
+    /// hexapod's ±45° and ±135°, the quadruped's) and on both sides.
+    #[test]
+    fn round_trip_at_every_mount_yaw() {
+        let corner = crate::corner_hexapod::<f64>();
+        let quad = crate::quadruped::<f64>();
+        let legs = corner.legs().iter().chain(quad.legs().iter());
+        for leg in legs {
+            for q in [
+                deg([20.0, 15.0, -100.0]),
+                deg([-35.0, -20.0, -60.0]),
+                deg([5.0, 60.0, -140.0]),
+            ] {
+                let back = leg.inverse(&leg.forward(&q)).expect("reachable in limits");
+                assert_relative_eq!(back, q, epsilon = 1e-10);
+            }
+        }
+    }
+
     #[test]
     fn f32_round_trip() {
         let robot = paper_prototype::<f32>();
