@@ -390,6 +390,36 @@ mod tests {
         assert!(right.z < 0.0);
     }
 
+    /// The angular acceleration (the inertial term of the pressure centre) is the time
+    /// derivative of the angular velocity along a path with those rates and accelerations,
+    /// checked by a central difference at several attitudes, each Euler rate and acceleration
+    /// non-zero so that every term counts.
+    #[test]
+    fn angular_acceleration_is_the_derivative_of_angular_velocity() {
+        let cases = [
+            ([0.3, -0.2, 0.5], [0.1, 0.2, -0.3], [1.0, -2.0, 0.5]),
+            ([-1.1, 0.7, -0.4], [-0.6, 0.35, 0.8], [-0.3, 0.9, -1.4]),
+            ([2.5, -1.0, 1.2], [0.9, -0.7, 0.45], [0.6, 0.2, 1.1]),
+        ];
+        for (e, r, a) in cases {
+            let (e, r, a) = (
+                Vector3::from(e),
+                Vector3::<f64>::from(r),
+                Vector3::<f64>::from(a),
+            );
+            let omega = |t: f64| {
+                let p = Attitude::from_vector(&(e + r * t + a * (t * t / 2.0)));
+                p.angular_velocity(&Attitude::from_vector(&(r + a * t)))
+            };
+            let h = 1e-5;
+            let fd = (omega(h) - omega(-h)) / (2.0 * h);
+            let at = Attitude::from_vector(&e);
+            let (rates, acc) = (Attitude::from_vector(&r), Attitude::from_vector(&a));
+            assert_relative_eq!(at.angular_acceleration(&rates, &acc), fd, epsilon = 1e-8);
+            assert_relative_eq!(at.motion(&rates, &acc).2, fd, epsilon = 1e-8);
+        }
+    }
+
     #[test]
     fn gimbal_lock_is_handled() {
         let e = Attitude::new(0.4, core::f64::consts::FRAC_PI_2, 0.0);

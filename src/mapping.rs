@@ -508,3 +508,54 @@ pub(crate) fn swing_motion<T: Real>(
         rates,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::paper_prototype;
+
+    /// A non-finite body pose or body rates is refused as such, whichever part of it is not
+    /// finite: the position or the attitude, the velocity or the Euler rates.
+    #[test]
+    fn non_finite_poses_and_rates_are_refused() {
+        let robot = paper_prototype::<f64>();
+        let q = Vector3::new(0.1, 0.2, -1.2);
+        let pose = BodyPose::from_attitude(Attitude::from_degrees([0.0, 5.0, 0.0]));
+        let foot = robot.feet_in_world(&[q; 6], &pose)[1];
+        let rates = BodyRates::from_attitude_rates(Attitude::new(0.1, -0.2, 0.05));
+        assert!(robot.leg_motion_at(1, &foot, &pose, &rates).is_ok());
+        let what = |r: Result<LegMotion<f64>, Error>| match r {
+            Err(Error::NonFinite { what, .. }) => what,
+            other => panic!("{other:?}"),
+        };
+        let bad_position = BodyPose {
+            position: Vector3::new(0.0, f64::NAN, 0.0),
+            ..pose
+        };
+        let bad_attitude = BodyPose {
+            attitude: Attitude::new(0.0, f64::INFINITY, 0.0),
+            ..pose
+        };
+        for p in [bad_position, bad_attitude] {
+            assert_eq!(what(robot.leg_motion_at(1, &foot, &p, &rates)), "body pose");
+            assert!(matches!(
+                robot.leg_joints_at(1, &foot, &p),
+                Err(Error::NonFinite {
+                    what: "body pose",
+                    ..
+                })
+            ));
+        }
+        let bad_velocity = BodyRates {
+            velocity: Vector3::new(f64::NAN, 0.0, 0.0),
+            ..rates
+        };
+        let bad_euler = BodyRates {
+            attitude_rates: Attitude::new(0.0, 0.0, f64::NAN),
+            ..rates
+        };
+        for r in [bad_velocity, bad_euler] {
+            assert_eq!(what(robot.leg_motion_at(1, &foot, &pose, &r)), "body rates");
+        }
+    }
+}

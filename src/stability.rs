@@ -517,6 +517,50 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
+    /// Mass properties are refused for each fault on its own, with its reason: a mass that is
+    /// not positive and finite, a non-finite inertia or CoM offset, an inertia asymmetric by
+    /// more than 1e-9 relative (less is rounding), a negative diagonal. A zero diagonal (a
+    /// point mass) and the defaults pass.
+    #[test]
+    fn mass_properties_are_checked_fault_by_fault() {
+        let good = MassProperties::<f64>::paper_default();
+        assert_eq!(good.validate(), Ok(()));
+        let reason = |m: MassProperties<f64>| match m.validate() {
+            Err(Error::InvalidParameter { reason, .. }) => reason,
+            other => panic!("{other:?}"),
+        };
+        for mass in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let m = MassProperties { mass, ..good };
+            assert_eq!(reason(m), "mass must be positive and finite");
+        }
+        let mut m = good;
+        m.inertia[(1, 2)] = f64::NAN;
+        assert_eq!(reason(m), "inertia and CoM offset must be finite");
+        let m = MassProperties {
+            com_offset: Vector3::new(0.0, f64::INFINITY, 0.0),
+            ..good
+        };
+        assert_eq!(reason(m), "inertia and CoM offset must be finite");
+        // The symmetry tolerance, 1e-9·(1 + the largest entry), here 5e-9.
+        let heavy = MassProperties {
+            inertia: Matrix3::from_diagonal(&Vector3::new(2.0, 3.0, 4.0)),
+            ..good
+        };
+        assert_eq!(heavy.validate(), Ok(()));
+        let mut m = heavy;
+        m.inertia[(0, 1)] = 1.1 * 5e-9;
+        assert_eq!(reason(m), "inertia must be symmetric");
+        m.inertia[(0, 1)] = 0.9 * 5e-9;
+        assert_eq!(m.validate(), Ok(()));
+        for i in 0..3 {
+            let mut m = good;
+            m.inertia[(i, i)] = -1e-6;
+            assert_eq!(reason(m), "inertia diagonal must not be negative");
+            m.inertia[(i, i)] = 0.0;
+            assert_eq!(m.validate(), Ok(()));
+        }
+    }
+
     #[test]
     fn hull_drops_interior_and_collinear_points() {
         let pts = [

@@ -161,6 +161,37 @@ mod tests {
         assert!((fx - 1.0).abs() < 1e-12);
     }
 
+    /// The search returns the best point it visited, ends included: on functions whose minimum
+    /// is at either end, inside, or where the bracket's probes mislead it, the returned value is
+    /// the lowest of every evaluation, and the returned `x` was evaluated to it.
+    #[test]
+    fn golden_section_returns_the_best_point_it_visited() {
+        use core::cell::RefCell;
+        let fs: [fn(f64) -> f64; 6] = [
+            |x| x,
+            |x| -x,
+            |x| (x - 0.3) * (x - 0.3),
+            |x| (x - 0.9) * (x - 0.9) - 0.1 * (13.0 * x).sin(),
+            |x| (17.0 * x).sin().abs() + 0.2 * x,
+            |x| if x < 0.61 { 1.0 - x } else { 0.2 + x },
+        ];
+        for f in fs {
+            for iterations in [0, 1, 2, 5, 30] {
+                let seen = RefCell::new(Vec::new());
+                let logged = |x: f64| {
+                    let v = f(x);
+                    seen.borrow_mut().push((x, v));
+                    v
+                };
+                let (x, v) = golden_min(logged, 0.0, 1.0, iterations);
+                let seen = seen.into_inner();
+                let lowest = seen.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+                assert_eq!(v, lowest, "{iterations} iterations: {seen:?}");
+                assert!(seen.contains(&(x, v)));
+            }
+        }
+    }
+
     #[test]
     fn golden_section_keeps_the_ends() {
         let (x, _) = golden_min(|x: f64| x, 0.2, 1.0, 30);
@@ -226,6 +257,47 @@ mod tests {
         let mut t = Troughs::<f64, 2>::new();
         t.push(0.0, f64::NAN);
         assert_eq!(t.refine(|_| f64::NAN, 5), None);
+    }
+
+    /// The kept brackets are sorted by depth, each with its own trough's bracket, however the
+    /// troughs arrive: a deeper one shifts the shallower ones down, and the shallowest drops
+    /// when the list is full.
+    #[test]
+    fn the_kept_brackets_are_the_deepest_troughs_in_order() {
+        let mut t = Troughs::<f64, 4>::new();
+        let mut x = 0.0;
+        for depth in [1.0, 5.0, 2.0, 4.0, 3.0] {
+            t.push(x, 0.0);
+            t.push(x + 0.5, -depth);
+            x += 1.0;
+        }
+        t.push(x, 0.0);
+        assert_eq!(t.len, 4);
+        // Trough k (depth d_k) is at k + 0.5, bracketed by [k, k + 1].
+        assert_eq!(
+            t.brackets,
+            [
+                (1.0, 2.0, -5.0),
+                (3.0, 4.0, -4.0),
+                (4.0, 5.0, -3.0),
+                (2.0, 3.0, -2.0)
+            ]
+        );
+    }
+
+    /// A function still falling at the last sample has its minimum searched between the last
+    /// two samples, not taken at the last one.
+    #[test]
+    fn a_minimum_between_the_last_two_samples_is_found() {
+        let f = |x: f64| (x - 0.97) * (x - 0.97);
+        let mut t = Troughs::<f64, 2>::new();
+        for k in 0..=10 {
+            let x = k as f64 / 10.0;
+            t.push(x, f(x));
+        }
+        let (x, v) = t.refine(f, 40).unwrap();
+        assert!((x - 0.97).abs() < 1e-6, "{x}");
+        assert!(v < 1e-12);
     }
 
     #[test]

@@ -81,3 +81,39 @@ pub fn bottleneck<T: Real, const N: usize>(
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The acceleration rule: a joint whose peak |d²q/dτ²| is 8 rad under a 2 rad/s² limit needs
+    /// T ≥ √(8/2) = 2 s, which beats its rate rule (1 rad at 1 rad/s: 1 s); a joint without an
+    /// acceleration limit is held to its rate rule only, and an unused leg is skipped.
+    #[test]
+    fn the_acceleration_limit_sets_the_period_by_its_square_root() {
+        let rate_peaks = [[1.0, 0.5, 0.2], [9.0, 9.0, 9.0]];
+        let acc_peaks = [[8.0, 50.0, 0.0], [99.0, 99.0, 99.0]];
+        let rate_limits = [[1.0; 3]; 2];
+        let acc_limits = [[Some(2.0), None, None], [Some(1.0); 3]];
+        let b = bottleneck(
+            &rate_peaks,
+            &acc_peaks,
+            &rate_limits,
+            &acc_limits,
+            &[true, false],
+        )
+        .expect("something moves");
+        assert_eq!(b.period, 2.0);
+        assert_eq!((b.leg, b.joint, b.acceleration), (1, Joint::Coxa, true));
+        // Without the acceleration limit the rate rule sets it.
+        let b = bottleneck(
+            &rate_peaks,
+            &acc_peaks,
+            &rate_limits,
+            &[[None; 3]; 2],
+            &[true, false],
+        )
+        .expect("something moves");
+        assert_eq!((b.period, b.acceleration), (1.0, false));
+    }
+}
