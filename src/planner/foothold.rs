@@ -6,7 +6,11 @@
 //! the ground plane, near the leg's mid-range foot position, whose inverse kinematics at E_a is
 //! deepest inside the joint limits. The score of a point is the smallest joint clearance divided
 //! by that joint's half-range (1 at the centre of every range, 0 on a limit). A 31 × 31 grid
-//! spanning the leg's full reach is searched, then an 11 × 11 grid around the best cell.
+//! spanning the leg's full reach is searched, then an 11 × 11 grid around the best cell. So the
+//! foothold is the best of a grid, not the exact optimum: measured on every leg of the three
+//! presets, on a level and a tilted ground, at level and at the Section 5 target attitude, its
+//! score is within 0.0123 of the best found by a 201 × 201 search of the same square
+//! (`tests/foothold_search.rs`).
 //! Candidates are kept in score order so that the planner can fall back to the next one when a
 //! swing leaves the limits.
 //!
