@@ -53,6 +53,8 @@ fn roles_period_and_final_angles() {
 #[test]
 fn peak_joint_rates_are_the_model_table() {
     // docs/model.md#profiles: at T = 1.98889 s the model's peaks (°/s); they exceed Table 2's V_e.
+    // The table is a regression pin of the model's figures; `the_peak_rates_are_those_of_the_sampled_joints`
+    // checks the reported peaks independently.
     let plan = paper_plan();
     let table = [
         (1, [12.6, 4.4, 7.7]),
@@ -75,6 +77,137 @@ fn peak_joint_rates_are_the_model_table() {
     let ve = PAPER_TABLE2_RATE_LIMITS_DEG_S.map(f64::to_radians);
     assert!(plan.shortest_period_with_rate_limits(ve) > 3.0 * plan.period());
 }
+
+/// The reported peak joint rates are the peaks of the joint angles the plan itself samples:
+/// central differences of `sample(t).legs[i].joints` on a dense grid (20 000 intervals, 0.1 ms)
+/// reach every non-air joint's reported peak to within 1e-5 °/s, and second differences its
+/// reported peak acceleration to within 0.03 °/s².
+#[test]
+fn the_peak_rates_are_those_of_the_sampled_joints() {
+    let plan = paper_plan();
+    let period = plan.period();
+    let n = 20_000;
+    let dt = period / n as f64;
+    let joints: Vec<_> = (0..=n)
+        .map(|k| plan.sample(k as f64 * dt).expect("every instant maps").legs)
+        .collect();
+    let mut fd = [[0.0f64; 3]; 6];
+    let mut fd_acc = [[0.0f64; 3]; 6];
+    for k in 1..n {
+        for i in 0..6 {
+            for j in 0..3 {
+                let (a, b, c) = (
+                    joints[k - 1][i].joints[j],
+                    joints[k][i].joints[j],
+                    joints[k + 1][i].joints[j],
+                );
+                fd[i][j] = fd[i][j].max(((c - a) / (2.0 * dt)).abs());
+                fd_acc[i][j] = fd_acc[i][j].max(((c - 2.0 * b + a) / (dt * dt)).abs());
+            }
+        }
+    }
+    for i in 0..6 {
+        if plan.roles()[i] == LegRole::Air {
+            continue;
+        }
+        for j in 0..3 {
+            let acc = plan.report().peak_accelerations[i][j];
+            assert!(
+                (fd_acc[i][j] - acc).abs().to_degrees() < ACC_TOL_DEG_S2,
+                "leg {} joint {j}: finite differences {:.4}°/s², reported {:.4}°/s²",
+                i + 1,
+                fd_acc[i][j].to_degrees(),
+                acc.to_degrees()
+            );
+            let reported = plan.report().peak_rates[i][j];
+            let gap = (fd[i][j] - reported).to_degrees();
+            assert!(
+                gap.abs() < RATE_TOL_DEG_S,
+                "leg {} joint {j}: finite differences {:.5}°/s, reported {:.5}°/s",
+                i + 1,
+                fd[i][j].to_degrees(),
+                reported.to_degrees()
+            );
+        }
+    }
+}
+
+/// Measured: the largest gap is 1.8e-6 °/s (leg 1's femur).
+const RATE_TOL_DEG_S: f64 = 1e-5;
+/// Measured: the largest gap is 0.014 °/s² (leg 6's femur; the second difference's own error
+/// at a 0.1 ms step is of that order).
+const ACC_TOL_DEG_S2: f64 = 0.03;
+
+/// The report says where and when: the smallest margin is the margin the plan samples at its
+/// reported instant, and no denser sample finds a smaller one beyond the refinement's reach;
+/// the smallest joint clearance is that of the reported leg and joint at the reported instant,
+/// and the smallest of every support and follower joint on the grid; each peak rate is the
+/// rate at its reported instant; and every instant of the grid and the profile's knots was
+/// checked.
+#[test]
+fn the_report_says_where_and_when() {
+    let plan = paper_plan();
+    let r = plan.report();
+    let robot = plan.robot();
+    let at = |t: f64| plan.sample(t).expect("every instant maps");
+    assert!((at(r.min_margin_time).margin - r.min_margin).abs() < 1e-12);
+    let leg = &robot.legs()[r.min_clearance_leg - 1];
+    let j = r.min_clearance_joint.index();
+    let q = at(r.min_clearance_time).legs[r.min_clearance_leg - 1].joints[j];
+    let cl = leg.limits().get(r.min_clearance_joint).clearance(q);
+    assert!(
+        (cl - r.min_clearance).abs() < 1e-12,
+        "{cl} against {}",
+        r.min_clearance
+    );
+    for i in 0..6 {
+        if plan.roles()[i] == LegRole::Air {
+            continue;
+        }
+        for j in 0..3 {
+            let rate = at(r.peak_rate_times[i][j]).legs[i].rates[j].abs();
+            assert!(
+                (rate - r.peak_rates[i][j]).abs() <= 1e-9 * r.peak_rates[i][j],
+                "leg {} joint {j}: {rate} at the peak's instant, peak {}",
+                i + 1,
+                r.peak_rates[i][j]
+            );
+        }
+    }
+    // The dense check, on a grid that is not the validation's (2001 instants).
+    let n = 7919;
+    let mut min_margin = f64::INFINITY;
+    let mut min_clearance = f64::INFINITY;
+    for k in 0..=n {
+        let s = at(plan.period() * k as f64 / n as f64);
+        min_margin = min_margin.min(s.margin);
+        for (i, leg) in robot.legs().iter().enumerate() {
+            if plan.roles()[i] != LegRole::Air {
+                min_clearance = min_clearance.min(leg.limit_clearance(&s.legs[i].joints));
+            }
+        }
+    }
+    assert!(
+        min_margin >= r.min_margin - 1e-12,
+        "{min_margin} below {}",
+        r.min_margin
+    );
+    assert!(
+        (min_clearance - r.min_clearance).abs() < CLEARANCE_TOL,
+        "dense {min_clearance}, reported {}",
+        r.min_clearance
+    );
+    use hexapose::profile::Profile;
+    let knots = plan.profile().knots().as_slice().len();
+    assert!(
+        r.checked_instants >= 2001 && r.checked_instants <= 2001 + knots,
+        "{} instants",
+        r.checked_instants
+    );
+}
+
+/// Measured: the dense grid finds the same smallest clearance (a gap of 0); 1 µrad of headroom.
+const CLEARANCE_TOL: f64 = 1e-6;
 
 #[test]
 fn stability_margin_is_4_63_cm_and_holds_within_1_mm() {
