@@ -26,6 +26,10 @@ use crate::stability::{Plane, SupportPolygon};
 /// How many local extrema of each sampled quantity are refined between samples.
 pub(super) const TROUGHS: usize = 4;
 
+/// Golden-section steps for each refined extremum: they shrink its bracket (two sample spacings)
+/// by 0.618²⁸ ≈ 1.4·10⁻⁶, and a smooth peak's value is then off by the square of that.
+pub(super) const GOLDEN_STEPS: usize = 28;
+
 /// Builds and validates a plan (the planner's steps 1-4).
 pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     config: &PlannerConfig<T, N>,
@@ -315,6 +319,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
     // Peaks of |dq/dτ| are the troughs of −|dq/dτ|; each leg's clearance has its own troughs.
     let mut troughs = [[Troughs::<T, TROUGHS>::new(); 3]; N];
     let mut clearances = [Troughs::<T, TROUGHS>::new(); N];
+    let mut acc_troughs = [[Troughs::<T, TROUGHS>::new(); 3]; N];
     let mut rate_peaks = [[T::zero(); 3]; N];
     let mut acc_peaks = [[T::zero(); 3]; N];
     let mut failure = None;
@@ -336,6 +341,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
             };
             for j in 0..3 {
                 troughs[i][j].push(tau, -m.rates[j].abs());
+                acc_troughs[i][j].push(tau, -acc[j].abs());
                 acc_peaks[i][j] = acc_peaks[i][j].max(acc[j].abs());
             }
             clearances[i].push(tau, plan.robot.legs()[i].limit_clearance(&m.joints));
@@ -354,9 +360,19 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
                 Ok(m) => -m.rates[j].abs(),
                 Err(_) => T::zero(),
             };
-            if let Some((tau, neg)) = troughs[i][j].refine(f, 40) {
+            if let Some((tau, neg)) = troughs[i][j].refine(f, GOLDEN_STEPS) {
                 rate_peaks[i][j] = -neg;
                 plan.rate_peak_taus[i][j] = tau;
+            }
+            // The acceleration peaks too (the period rule uses them where a joint has an
+            // acceleration limit).
+            let g = |tau: T| {
+                let at = plan.instant(unit, tau);
+                plan.leg_with_acceleration(&at, i)
+                    .map_or(T::zero(), |(_, a)| -a[j].abs())
+            };
+            if let Some((_, neg)) = acc_troughs[i][j].refine(g, GOLDEN_STEPS) {
+                acc_peaks[i][j] = acc_peaks[i][j].max(-neg);
             }
         }
     }
@@ -375,7 +391,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
             Ok(m) => leg.limit_clearance(&m.joints),
             Err(_) => T::max_value().unwrap_or(T::one()),
         };
-        if let Some((tau, cl)) = clearances[i].refine(f, 40) {
+        if let Some((tau, cl)) = clearances[i].refine(f, GOLDEN_STEPS) {
             if cl < lowest.0 {
                 let q = plan
                     .eval_leg(unit, tau, i)

@@ -6,7 +6,7 @@
 //! then the report is filled.
 
 use crate::error::{f64_of, Error};
-use crate::planner::build::TROUGHS;
+use crate::planner::build::{GOLDEN_STEPS, TROUGHS};
 use crate::planner::extrema::Troughs;
 use crate::planner::plan::PosturePlan;
 use crate::planner::LegRole;
@@ -78,7 +78,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
             .margin_at(&snapshot.trajectory, tau * period)
             .unwrap_or(T::max_value().unwrap_or(T::one()))
     };
-    if let Some((tau, m)) = margins.refine(margin_at, 40) {
+    if let Some((tau, m)) = margins.refine(margin_at, GOLDEN_STEPS) {
         if m < report.min_margin {
             report.min_margin = m;
             report.min_margin_time = tau * period;
