@@ -250,3 +250,33 @@ fn the_random_cases_reach_both_outcomes() {
         "{proven} proven ({knee_up} knee-up), {refused} refused"
     );
 }
+
+/// In f32 the proofs carry f32's rounding margins (4096 ε per angle, about 5·10⁻⁴ rad), and the
+/// paper's plan is still proven, at its natural and at its shortest period.
+#[test]
+fn the_paper_case_is_proven_in_f32() {
+    for period in [
+        hexapose::PeriodChoice::Natural,
+        hexapose::PeriodChoice::Shortest,
+    ] {
+        let config = PlannerConfig::<f32, 6> {
+            period,
+            ..PlannerConfig::default()
+        };
+        let plan = PosturePlanner::new(config)
+            .plan(&PlanRequest::<f32, 6>::paper_section5())
+            .expect("the paper's case plans in f32");
+        let r = plan.report();
+        for i in 0..6 {
+            if plan.roles()[i] == LegRole::Air {
+                continue;
+            }
+            let cert = r.certificates[i].expect("proven");
+            assert!(cert.min_clearance > 0.0);
+            for j in 0..3 {
+                assert!(r.rate_bounds[i][j] >= r.peak_rates[i][j]);
+                assert!(r.rate_bounds[i][j] <= r.rate_limits[i][j] * (1.0 + 1e-5));
+            }
+        }
+    }
+}
