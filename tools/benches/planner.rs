@@ -1,15 +1,21 @@
-//! The whole method on the paper's Section 5 case: planning (judgement along the path,
-//! follower footholds, the exact shortest-period analysis and validation at 2000 instants), and
-//! sampling the plan at 1 kHz with all 18 joint angles and rates, the attitude and the margin.
+//! The whole method on the paper's Section 5 case: planning (the proven judgement along the
+//! path, follower footholds, the period analysis and the rate proof, the margin at 512 instants),
+//! at its natural and its shortest period; the same on a fixed set of 32 varied maneuvers
+//! (`support/maneuvers.rs`); planning on ring robots of 6 and 96 legs (the cost should grow
+//! linearly with the legs); and sampling the plan at 1 kHz with all 18 joint angles and rates,
+//! the attitude and the margin.
 //!
 //! Run with `cargo bench -p hexapose-tools --bench planner`. Sampling throughput is reported in
 //! samples per second.
+
+#[path = "support/maneuvers.rs"]
+mod maneuvers;
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use hexapose::{HexapodPlanner, PlanRequest};
+use hexapose::{HexapodPlanner, PeriodChoice, PlanRequest, PlannerConfig, PosturePlanner};
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("planner");
@@ -22,6 +28,30 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("plan_section5/f32", |b| {
         b.iter(|| p32.plan(black_box(&req32)).unwrap().period())
+    });
+    let shortest = PosturePlanner::new(PlannerConfig {
+        period: PeriodChoice::Shortest,
+        ..PlannerConfig::default()
+    });
+    g.bench_function("plan_section5_shortest/f64", |b| {
+        b.iter(|| shortest.plan(black_box(&req64)).unwrap().period())
+    });
+    for (name, config, req) in maneuvers::maneuvers() {
+        let planner = PosturePlanner::new(config);
+        planner.plan(&req).unwrap_or_else(|e| panic!("{name}: {e}"));
+        g.bench_function(format!("maneuver/{name}"), |b| {
+            b.iter(|| planner.plan(black_box(&req)).unwrap().period())
+        });
+    }
+    let (robot6, req6) = maneuvers::ring::<6>();
+    let ring6 = PosturePlanner::new(PlannerConfig::new(robot6));
+    g.bench_function("ring/6", |b| {
+        b.iter(|| ring6.plan(black_box(&req6)).unwrap().period())
+    });
+    let (robot96, req96) = maneuvers::ring::<96>();
+    let ring96 = PosturePlanner::new(PlannerConfig::new(robot96));
+    g.bench_function("ring/96", |b| {
+        b.iter(|| ring96.plan(black_box(&req96)).unwrap().period())
     });
 
     let plan64 = p64.plan(&req64).unwrap();
