@@ -9,12 +9,12 @@ use hexapose::{
 };
 
 /// One maneuver: its name, the configuration and the request.
-pub type Maneuver = (String, PlannerConfig<f64, 6>, PlanRequest<f64, 6>);
+pub(crate) type Maneuver = (String, PlannerConfig<f64, 6>, PlanRequest<f64, 6>);
 
 /// 32 maneuvers: the paper robot from the Section 5 stance (leg 1 a follower) and from a
 /// six-legged stance, and the corner-mounted hexapod from a six-legged stance; each at four
 /// targets, with a profile and period choice that vary along the list.
-pub fn maneuvers() -> Vec<Maneuver> {
+pub(crate) fn maneuvers() -> Vec<Maneuver> {
     let profiles = [
         AnyProfile::paper(),
         AnyProfile::jerk_limited(1.0, 4.0, 20.0).expect("valid"),
@@ -92,7 +92,7 @@ pub fn maneuvers() -> Vec<Maneuver> {
 }
 
 /// A ring robot of `N` identical legs around a 0.1 m body, for the scaling bench.
-pub fn ring<const N: usize>() -> (Robot<f64, N>, PlanRequest<f64, N>) {
+pub(crate) fn ring<const N: usize>() -> (Robot<f64, N>, PlanRequest<f64, N>) {
     let specs: [LegSpec<f64>; N] = core::array::from_fn(|k| {
         let a = core::f64::consts::TAU * (k as f64 + 0.5) / N as f64;
         LegSpec {
