@@ -12,18 +12,26 @@
 #                                    # alongside): a baseline build of about 75 s, then 2.4 s a
 #                                    # mutant that builds (2.0 s build + 0.35 s tests, in the
 #                                    # opt-level 1 `mutants` profile), 1.5 s one that does not.
-#   scripts/mutants.sh               # every method function: roles.rs, control.rs check_reading,
-#                                    # update_correction and air_leg, stability.rs
-#                                    # pressure_centre (113 mutants, about 5 minutes, estimated from
-#                                    # the per-mutant cost; 11 minutes measured at opt-level 2), then a
-#                                    # sample of the whole crate (43 mutants, about 3 minutes).
+#   scripts/mutants.sh               # every mutant of the method functions (METHOD_RE below:
+#                                    # Algorithm 1's judgement, the controller's IMU check, PI
+#                                    # correction and air legs, the pressure centre and the
+#                                    # support margin, the IK and its family choice, the period
+#                                    # rule, the extremum refinement, the angular acceleration that
+#                                    # feeds the margin's inertial term, the plan's sampler, the
+#                                    # validation and the input checks), then a seeded random
+#                                    # sample of SAMPLE_SIZE mutants of the method's modules.
 #   MUTANTS_SEED=7 scripts/mutants.sh    # another sample
+#   scripts/mutants.sh --sample      # the sample only
 #
-# cargo-mutants has no seeded random sample; the sample is one round-robin shard of the
-# crate's mutants (every 100th, in source order, from an offset), the offset being
-# MUTANTS_SEED mod 100 (default 20261213 -> shard 13/100, 43 of the 4307 mutants). The sample is
-# a survey, not a gate: its missed mutants are reported, the exit status is that of the method
-# functions.
+# cargo-mutants has no random sampling. The sample is drawn here: `cargo mutants --list` over
+# the method's modules (kinematics, attitude, mapping, stability, planner, control, profile),
+# each mutant given a key from a 32-bit linear congruential generator (Numerical Recipes'
+# constants) seeded with MUTANTS_SEED (default 20261213), sorted by key, the first SAMPLE_SIZE
+# (default 300) kept, and run as one anchored `--re` alternation of their exact names. The same
+# seed on the same tree draws the same mutants. cargo-mutants 27.1.0 also runs every
+# field-deletion mutant of the listed files whatever `--re` says (7 here), so they are left out
+# of the draw and run with it. The sample is a survey, not a gate: its missed mutants are
+# reported, the exit status is that of the method functions.
 #
 # Each run copies the tree (and target/, so the dependencies are not rebuilt) to a temporary
 # directory; the mutated sources never touch the checkout. The output goes to
@@ -54,18 +62,44 @@ if $ci; then
     exit 0
 fi
 
-start=$(date +%s)
-status=0
-cargo mutants "${common[@]}" \
-    --file src/planner/roles.rs --file src/control.rs --file src/stability.rs \
-    --re 'planner/roles\.rs|::check_reading|::update_correction|::air_leg|pressure_centre' \
-    -o mutants.out-method || status=$?
-echo "mutants (method functions): exit $status in $(( $(date +%s) - start )) s"
+# The functions that carry the method (regexes over the mutant names).
+METHOD_FILES=(src/planner/roles.rs src/control.rs src/stability.rs src/kinematics.rs
+    src/planner/timing.rs src/profile/period.rs src/planner/extrema.rs src/planner/plan.rs
+    src/attitude.rs src/planner/validate.rs src/mapping.rs)
+METHOD_RE='planner/roles\.rs|::check_reading|::update_correction|::air_leg|pressure_centre'
+METHOD_RE+='|support_margin|Leg<T>::solve|Leg<T>::check_limits|planner/timing\.rs'
+METHOD_RE+='|profile/period\.rs|planner/extrema\.rs|PosturePlan<T, N, P>::eval'
+METHOD_RE+='|angular_acceleration|planner/validate\.rs|check_finite|MassProperties<T>::validate'
 
+status=0
+if [[ ${1:-} != --sample ]]; then
+    start=$(date +%s)
+    file_args=()
+    for f in "${METHOD_FILES[@]}"; do file_args+=(--file "$f"); done
+    cargo mutants "${common[@]}" "${file_args[@]}" --re "$METHOD_RE" \
+        -o mutants.out-method || status=$?
+    echo "mutants (method functions): exit $status in $(( $(date +%s) - start )) s"
+fi
+
+# The seeded sample of the method's modules.
 seed=${MUTANTS_SEED:-20261213}
-shard=$(( seed % 100 ))
+size=${SAMPLE_SIZE:-300}
+sample_args=()
+for f in src/kinematics.rs src/attitude.rs src/mapping.rs src/stability.rs src/control.rs \
+    src/control/*.rs src/planner/*.rs src/profile/*.rs; do
+    sample_args+=(--file "$f")
+done
+mkdir -p mutants.out-sample
+cargo mutants --list --no-shuffle --package hexapose "${sample_args[@]}" \
+    > mutants.out-sample/pool.txt
+grep -v ': delete field ' mutants.out-sample/pool.txt \
+    | awk -v seed="$seed" 'BEGIN { s = seed % 4294967296 }
+        { s = (1664525 * s + 1013904223) % 4294967296; printf "%010.0f\t%s\n", s, $0 }' \
+    | LC_ALL=C sort | awk -v n="$size" -F '\t' 'NR <= n { print $2 }' > mutants.out-sample/drawn.txt
+re="^($(sed 's/[][\.*+?(){}|^$]/\\&/g' mutants.out-sample/drawn.txt | paste -sd'|'))\$"
+echo "mutants (sample): seed $seed, $(wc -l < mutants.out-sample/drawn.txt) of $(wc -l < mutants.out-sample/pool.txt) drawn"
 start=$(date +%s)
-cargo mutants "${common[@]}" --shard "$shard/100" --sharding round-robin \
-    -o mutants.out-sample || echo "mutants (sample): some mutants missed, see mutants.out-sample/mutants.out/missed.txt"
-echo "mutants (sample, shard $shard/100): $(( $(date +%s) - start )) s"
+cargo mutants "${common[@]}" "${sample_args[@]}" --re "$re" -o mutants.out-sample \
+    || echo "mutants (sample): some mutants missed, see mutants.out-sample/mutants.out/missed.txt"
+echo "mutants (sample, seed $seed): $(( $(date +%s) - start )) s"
 exit "$status"
