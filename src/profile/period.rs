@@ -152,6 +152,14 @@ mod tests {
         )
         .unwrap();
         assert_relative_eq!(t, 3.0);
+        // The acceleration rule divides the peak by the limit under the square root:
+        // √(8 / 2) = 2 at a 1 s reference.
+        let t = shortest_period(
+            1.0f64,
+            [PeakAtReference::rate(0.1, 1.0).with_acceleration(8.0, 2.0)],
+        )
+        .unwrap();
+        assert_relative_eq!(t, 2.0);
         // A faster reference than necessary gives a factor below one.
         let t = shortest_period(2.0f32, [PeakAtReference::rate(0.25, 1.0)]).unwrap();
         assert_relative_eq!(t, 0.5);
@@ -179,5 +187,7 @@ mod tests {
         assert!(shortest_period(0.0, [PeakAtReference::rate(1.0, 1.0)]).is_err());
         assert!(shortest_period(1.0, [PeakAtReference::rate(1.0, 0.0)]).is_err());
         assert!(shortest_period(1e300, [PeakAtReference::rate(1e300, 1e-300)]).is_err());
+        // A period that underflows to zero is refused, not returned.
+        assert!(shortest_period(1e-200, [PeakAtReference::rate(1e-200, 1.0)]).is_err());
     }
 }
