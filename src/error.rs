@@ -215,6 +215,18 @@ pub enum Error {
         /// The required threshold (m).
         threshold: f64,
     },
+    /// A foot in the air would come down to the ground (or within the configured clearance of
+    /// it) somewhere on the path: the leg holds its joints, and the body's turn carries the foot.
+    GroundContact {
+        /// The leg (1-based).
+        leg: usize,
+        /// The foot's height above the ground plane there (m).
+        height: f64,
+        /// The clearance required (m).
+        clearance: f64,
+        /// Where on the path, s ∈ [0, 1].
+        at_s: f64,
+    },
     /// No reachable, in-limit foothold exists on the ground plane for a follower leg.
     NoFoothold {
         /// The follower leg (1-based).
@@ -322,6 +334,17 @@ impl fmt::Display for Error {
                 f,
                 "stability margin {margin:.6} m at t = {time:.6} s is below the threshold {threshold:.6} m"
             ),
+            Error::GroundContact {
+                leg,
+                height,
+                clearance,
+                at_s,
+            } => write!(
+                f,
+                "leg {leg}: its foot is in the air, but the body's turn brings it to {height:.6} m \
+                 above the ground at s = {at_s:.4} of the path, not above the {clearance:.6} m \
+                 clearance: lift the leg higher, or count it as grounded"
+            ),
             Error::NoFoothold { leg } => write!(
                 f,
                 "leg {leg}: no reachable in-limit foothold on the ground plane for this follower leg"
@@ -379,7 +402,7 @@ impl Error {
             | Error::Singular { leg, .. }
             | Error::HalfTurn { leg, .. }
             | Error::InvalidRobot { leg, .. } => leg,
-            Error::NoFoothold { leg } => Some(leg),
+            Error::NoFoothold { leg } | Error::GroundContact { leg, .. } => Some(leg),
             _ => None,
         }
     }

@@ -122,11 +122,14 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
         sign * 0.5 * (lo + hi),
     );
     let mut grounded = [true; N];
+    let mut joints = [q; N];
     if let Some(a) = c.air_leg.filter(|&a| a < N && N > 3) {
+        // Lifted: the femur raised by 0.5 rad, so the foot is clear of the ground.
         grounded[a] = false;
+        joints[a].y += 0.5;
     }
     let request = PlanRequest {
-        joints: [q; N],
+        joints,
         grounded,
         from: Attitude::zero(),
         to: Attitude::from_degrees(c.to),

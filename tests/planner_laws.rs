@@ -39,6 +39,16 @@ fn check_dense_with(
         Err(
             Error::TooFewSupportLegs { .. } | Error::Unstable { .. } | Error::NoFoothold { .. },
         ) => return Ok(None),
+        // A foot in the air brought down to the ground: only when it really is.
+        Err(Error::GroundContact {
+            height, clearance, ..
+        }) => {
+            prop_assert!(
+                height <= clearance,
+                "refused at {height} m above the ground"
+            );
+            return Ok(None);
+        }
         // A given period may be too short, but only if it is shorter than the shortest one.
         Err(e @ Error::JointLimit { .. }) if matches!(config.period, PeriodChoice::Fixed(_)) => {
             let PeriodChoice::Fixed(p) = config.period else {
@@ -131,7 +141,9 @@ proptest! {
     ) {
         let mut grounded = [true; 6];
         if drop_leg < 6 { grounded[drop_leg] = false; }
-        let req = stance_request(Vector3::new(0.0, femur, knee), from, to, grounded);
+        let mut req = stance_request(Vector3::new(0.0, femur, knee), from, to, grounded);
+        // The leg in the air is lifted clear of the ground (its femur raised by 0.4 rad).
+        if drop_leg < 6 { req.joints[drop_leg].y += 0.4; }
         check_dense(paper_prototype(), req, PeriodChoice::Shortest)?;
     }
 

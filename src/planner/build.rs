@@ -116,10 +116,28 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             peak_accelerations: [[T::zero(); 3]; N],
             shortest_period: T::zero(),
             checked_instants: 0,
+            min_air_height: None,
             certificates: judgement.map(|j| j.certificate),
         },
         branches: core::array::from_fn(|i| robot.legs()[i].branch(&stance.held[i])),
     };
+
+    // Feet in the air stay above the ground along the whole path.
+    for i in 0..N {
+        if roles[i] == LegRole::Air {
+            let low = prove_air_height(
+                &plan.held_feet[i],
+                i + 1,
+                &plane,
+                plan.trajectory.path(),
+                config.air_clearance,
+                config.path_samples,
+            )?;
+            if plan.report.min_air_height.is_none_or(|(h, _)| low < h) {
+                plan.report.min_air_height = Some((low, i + 1));
+            }
+        }
+    }
 
     // The analysis runs in normalised time τ = t/T: the same path at period 1.
     let unit = plan.trajectory.with_period(T::one())?;
@@ -518,4 +536,62 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
         |tau| plan.heel_point(unit, tau, i),
         goal,
     )
+}
+
+/// Proves that a foot held at `foot` in the body frame stays more than `clearance` above
+/// `plane` while the body turns along `path` (the body at the origin): its height
+/// `h(s) = n·(R(E(s))·f − p₀)` changes at most `L = (|Δα| + |Δβ| + |Δγ|)·|f|` per unit of s, so
+/// on an interval of half-width `h` around `m` it is at least `h(m) − h·L`. Intervals are halved
+/// until that bound clears, or a midpoint does not (the refusal names it). Returns the proven
+/// lower bound of the height.
+fn prove_air_height<T: Real>(
+    foot: &Vector3<T>,
+    leg: usize,
+    plane: &Plane<T>,
+    path: &AttitudePath<T>,
+    clearance: T,
+    start: usize,
+) -> Result<T, Error> {
+    let delta = path.delta();
+    let eps = T::default_epsilon();
+    let slope = (delta.yaw.abs() + delta.pitch.abs() + delta.roll.abs())
+        * foot.norm()
+        * (T::one() + c::<T>(64.0) * eps);
+    let round = c::<T>(64.0) * eps * (foot.norm() + plane.point.norm());
+    let height = |s: T| plane.height_of(&(path.at(s).matrix() * foot));
+    let start = start.clamp(1, 4096);
+    let n: T = c(start as f64);
+    let mut lowest = T::max_value().unwrap_or(T::one());
+    let mut stack = [(T::zero(), T::zero()); 48];
+    for k in 0..start {
+        let mut depth = 1;
+        stack[0] = (c::<T>(k as f64) / n, c::<T>((k + 1) as f64) / n);
+        while depth > 0 {
+            depth -= 1;
+            let (a, b) = stack[depth];
+            let m = (a + b) / c::<T>(2.0);
+            let h_m = height(m);
+            let refuse = || Error::GroundContact {
+                leg,
+                height: f64_of(h_m),
+                clearance: f64_of(clearance),
+                at_s: f64_of(m),
+            };
+            if h_m <= clearance || !h_m.is_finite() {
+                return Err(refuse());
+            }
+            let low = h_m - (b - a) / c::<T>(2.0) * slope - round;
+            if low > clearance {
+                lowest = lowest.min(low);
+                continue;
+            }
+            if b - a < c::<T>(1e-9) || depth + 2 > stack.len() {
+                return Err(refuse());
+            }
+            stack[depth] = (m, b);
+            stack[depth + 1] = (a, m);
+            depth += 2;
+        }
+    }
+    Ok(lowest)
 }

@@ -133,6 +133,10 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     pub swing_height: T,
     /// The follower foot's path shape.
     pub swing_shape: SwingShape,
+    /// The height (m) every foot in the air must stay above the ground plane, everywhere on the
+    /// path (proven, like the joint limits); a request whose air foot would come down to it is
+    /// refused with [`Error::GroundContact`]. Default 0: never at or into the ground.
+    pub air_clearance: T,
     /// Intervals of the path `s ∈ [0, 1]` the support-leg proof starts from, and samples of
     /// normalised time for the period analysis (refined between samples by golden-section
     /// search). Default 64; allowed [`PATH_SAMPLES`], so that no setting makes planning take
@@ -164,6 +168,7 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
             ground: Ground::Fitted,
             swing_height: c(0.03),
             swing_shape: SwingShape::Quintic,
+            air_clearance: T::zero(),
             path_samples: 64,
             validation_samples: 512,
         }
@@ -190,6 +195,13 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
                 "swing height",
                 "must be finite and not negative",
                 self.swing_height,
+            ));
+        }
+        if !is_finite(self.air_clearance) || self.air_clearance < T::zero() {
+            return Err(bad(
+                "air clearance",
+                "must be finite and not negative",
+                self.air_clearance,
             ));
         }
         if !PATH_SAMPLES.contains(&self.path_samples) {

@@ -109,6 +109,10 @@ pub struct ValidationReport<T: Real, const N: usize> {
     pub shortest_period: T,
     /// At how many instants the stability margin was checked.
     pub checked_instants: usize,
+    /// For the legs in the air, a proven lower bound of the smallest height of any of their
+    /// feet above the ground plane along the whole path (m), and the leg (1-based); `None`
+    /// when no leg is in the air.
+    pub min_air_height: Option<(T, usize)>,
     /// For each support and follower leg, the proof that it stays reachable, regular and
     /// inside its joint limits everywhere along the plan, not only at the checked instants
     /// ([`certify`](super::certify)): support legs along the path `s`, followers along
