@@ -8,7 +8,7 @@ use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::mapping::{BodyPose, Stance};
 use crate::planner::certify::{
     certify_leg, prove_rates, swing_acceleration_bounds, swing_jerk_bounds, swing_speed_bounds,
-    LegCertificate, Motion, RateFailure, RateGoal, SwingFoot,
+    LegCertificate, Motion, RateFailure, RateGoal, SwingFoot, VISIT_BUDGET,
 };
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
@@ -563,11 +563,13 @@ fn prove_air_height<T: Real>(
     let n: T = c(start as f64);
     let mut lowest = T::max_value().unwrap_or(T::one());
     let mut stack = [(T::zero(), T::zero()); 48];
+    let mut visits = 0usize;
     for k in 0..start {
         let mut depth = 1;
         stack[0] = (c::<T>(k as f64) / n, c::<T>((k + 1) as f64) / n);
         while depth > 0 {
             depth -= 1;
+            visits += 1;
             let (a, b) = stack[depth];
             let m = (a + b) / c::<T>(2.0);
             let h_m = height(m);
@@ -585,7 +587,7 @@ fn prove_air_height<T: Real>(
                 lowest = lowest.min(low);
                 continue;
             }
-            if b - a < c::<T>(1e-9) || depth + 2 > stack.len() {
+            if b - a < c::<T>(1e-9) || depth + 2 > stack.len() || visits > start + VISIT_BUDGET {
                 return Err(refuse());
             }
             stack[depth] = (m, b);

@@ -44,6 +44,11 @@ pub const START_INTERVALS: usize = 32;
 /// The most starting intervals a proof takes (more are clamped to this).
 const MAX_START: usize = 1 << 16;
 
+/// How many intervals beyond its starting ones a leg's angle proof may look at before it gives
+/// up (the leg is then not proven: a follower, or no foothold): it bounds the time a proof can
+/// take where a path runs along a limit within the bounds' slack.
+pub const VISIT_BUDGET: usize = 1 << 15;
+
 /// Intervals narrower than this (in `x`) are not halved further.
 pub const MIN_WIDTH: f64 = 1e-9;
 
@@ -207,11 +212,13 @@ pub(crate) fn certify_leg<T: Real>(
     let start = start.clamp(1, MAX_START);
     let n: T = c(start as f64);
     let mut stack = [(T::zero(), T::zero()); MAX_DEPTH + 1];
+    let mut visits = 0usize;
     for k in 0..start {
         let mut depth = 1;
         stack[0] = (c::<T>(k as f64) / n, c::<T>((k + 1) as f64) / n);
         while depth > 0 {
             depth -= 1;
+            visits += 1;
             let (a, b) = stack[depth];
             let m = (a + b) / c::<T>(2.0);
             let h = (b - a) / c::<T>(2.0);
@@ -280,7 +287,7 @@ pub(crate) fn certify_leg<T: Real>(
             if proven {
                 continue;
             }
-            if b - a < min_width || depth + 2 > stack.len() {
+            if b - a < min_width || depth + 2 > stack.len() || visits > start + VISIT_BUDGET {
                 return Err(fail(match wrapped {
                     // Within rounding of half a turn from where the joint was measured.
                     Some(joint) => Error::HalfTurn {
@@ -406,7 +413,7 @@ pub(crate) fn swing_speed_bounds<T: Real>(shape: SwingShape) -> (T, T) {
     }
 }
 
-/// How many proven intervals a leg's rate proof may use: past it, a proof against fixed limits
+/// How many intervals a leg's rate proof may look at: past it, a proof against fixed limits
 /// gives up (the plan is refused), and a proof for the shortest period accepts looser bounds.
 pub const RATE_INTERVAL_BUDGET: usize = 1 << 14;
 
@@ -459,6 +466,8 @@ pub(crate) fn prove_rates<T: Real>(
         stack[0] = (c::<T>(k as f64) / n, c::<T>((k + 1) as f64) / n);
         while depth > 0 {
             depth -= 1;
+            // Every interval looked at counts against the budget, proven or not.
+            used += 1;
             let (a, b) = stack[depth];
             let m = (a + b) / two;
             let h = (b - a) / two;
@@ -557,7 +566,6 @@ pub(crate) fn prove_rates<T: Real>(
                 }
             }
             if done {
-                used += 1;
                 continue;
             }
             if b - a < min_width || depth + 2 > stack.len() || used >= RATE_INTERVAL_BUDGET {
