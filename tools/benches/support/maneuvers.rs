@@ -32,7 +32,7 @@ pub(crate) fn maneuvers() -> Vec<Maneuver> {
     let section5_targets = [
         [5.0, 18.0, 10.0],
         [3.0, 15.0, 8.0],
-        [6.0, 16.0, 12.0],
+        [5.0, 17.0, 9.0],
         [4.0, 19.0, 9.0],
     ];
     let standing_targets = [
