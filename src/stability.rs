@@ -296,6 +296,18 @@ pub fn pressure_centre<T: Real>(
     motion: &BodyMotion<T>,
     g: T,
 ) -> Result<Vector3<T>, Error> {
+    let finite = motion.rotation.iter().all(|x| x.is_finite())
+        && all_finite(&motion.position)
+        && all_finite(&motion.omega)
+        && all_finite(&motion.omega_dot)
+        && all_finite(&motion.acceleration)
+        && g.is_finite();
+    if !finite {
+        return Err(Error::NonFinite {
+            what: "body motion or gravity",
+            leg: None,
+        });
+    }
     let r = motion.rotation;
     let b = r * mass.com_offset;
     let com = motion.position + b;
@@ -313,7 +325,15 @@ pub fn pressure_centre<T: Real>(
         });
     }
     let h = plane.height_of(&com);
-    Ok(com - (f * h + plane.normal.cross(&h_dot)) / nf)
+    let p = com - (f * h + plane.normal.cross(&h_dot)) / nf;
+    // Finite inputs can still overflow (a huge spin): never a NaN inside an Ok.
+    if !all_finite(&p) {
+        return Err(Error::NonFinite {
+            what: "centre of pressure",
+            leg: None,
+        });
+    }
+    Ok(p)
 }
 
 /// The signed distance (m) from `point` (on or near `plane`) to the boundary of the convex hull
@@ -322,7 +342,8 @@ pub fn pressure_centre<T: Real>(
 ///
 /// # Errors
 /// [`Error::TooFewSupportLegs`] for fewer than three used feet; [`Error::Degenerate`] when their
-/// projections are collinear.
+/// projections are collinear; [`Error::NonFinite`] for a NaN or infinite point (it has no
+/// margin: it used to come out as the largest one, "maximally stable").
 ///
 /// # Example
 /// ```
@@ -341,6 +362,12 @@ pub fn support_margin<T: Real, const N: usize>(
     used: &[bool; N],
     point: &Vector3<T>,
 ) -> Result<T, Error> {
+    if !all_finite(point) {
+        return Err(Error::NonFinite {
+            what: "point",
+            leg: None,
+        });
+    }
     Ok(SupportPolygon::new(plane, feet, used)?.margin(point))
 }
 
@@ -433,8 +460,12 @@ impl<T: Real, const N: usize> SupportPolygon<T, N> {
     }
 
     /// The signed distance from `point` (projected on the plane) to the polygon's boundary:
-    /// positive inside, negative outside (m).
+    /// positive inside, negative outside (m); NaN for a NaN or infinite point.
     pub fn margin(&self, point: &Vector3<T>) -> T {
+        if !all_finite(point) {
+            // No margin: NaN, which every check treats as a failure (never the largest margin).
+            return T::zero() / T::zero();
+        }
         let p = self.to_plane(point);
         let h = self.len;
         let mut inside = true;
@@ -514,6 +545,37 @@ fn convex_hull<T: Real, const N: usize>(pts: &[Vector2<T>]) -> ([Vector2<T>; N],
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_non_finite_point_or_motion_has_no_margin() {
+        let feet = [
+            Vector3::new(-1.0, -1.0, 0.0),
+            Vector3::new(1.0, -1.0, 0.0),
+            Vector3::new(0.0, 1.0, 0.0),
+        ];
+        let plane = Plane::horizontal(0.0);
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let p = Vector3::new(bad, 0.0, 0.0);
+            assert!(matches!(
+                support_margin(&plane, &feet, &[true; 3], &p),
+                Err(Error::NonFinite { .. })
+            ));
+            let poly = SupportPolygon::new(&plane, &feet, &[true; 3]).expect("a triangle");
+            assert!(poly.margin(&p).is_nan());
+            let mut motion = BodyMotion::at_rest(nalgebra::Matrix3::identity());
+            motion.omega.y = bad;
+            let mass = MassProperties::paper_default();
+            assert!(matches!(
+                pressure_centre(&plane, &mass, &motion, 9.81),
+                Err(Error::NonFinite { .. })
+            ));
+            let rest = BodyMotion::at_rest(nalgebra::Matrix3::identity());
+            assert!(matches!(
+                pressure_centre(&plane, &mass, &rest, bad),
+                Err(Error::NonFinite { .. })
+            ));
+        }
+    }
+
     use super::*;
     use approx::assert_relative_eq;
 
