@@ -227,6 +227,16 @@ pub enum Error {
         /// Where on the path, s ∈ [0, 1].
         at_s: f64,
     },
+    /// A grounded foot is not on the ground plane the caller gave: the plane and the measured
+    /// feet disagree by more than the configured tolerance.
+    OffGround {
+        /// The leg (1-based).
+        leg: usize,
+        /// The foot's signed distance from the plane, along its normal (m).
+        distance: f64,
+        /// The tolerance allowed (m).
+        tolerance: f64,
+    },
     /// No reachable, in-limit foothold exists on the ground plane for a follower leg.
     NoFoothold {
         /// The follower leg (1-based).
@@ -345,6 +355,16 @@ impl fmt::Display for Error {
                  above the ground at s = {at_s:.4} of the path, not above the {clearance:.6} m \
                  clearance: lift the leg higher, or count it as grounded"
             ),
+            Error::OffGround {
+                leg,
+                distance,
+                tolerance,
+            } => write!(
+                f,
+                "leg {leg}: the grounded foot is {distance:.6} m from the given ground plane \
+                 (tolerance {tolerance:.6} m): the plane and the measured feet disagree; measure \
+                 the plane again, or let the planner fit it through the feet"
+            ),
             Error::NoFoothold { leg } => write!(
                 f,
                 "leg {leg}: no reachable in-limit foothold on the ground plane for this follower leg"
@@ -402,7 +422,9 @@ impl Error {
             | Error::Singular { leg, .. }
             | Error::HalfTurn { leg, .. }
             | Error::InvalidRobot { leg, .. } => leg,
-            Error::NoFoothold { leg } | Error::GroundContact { leg, .. } => Some(leg),
+            Error::NoFoothold { leg }
+            | Error::GroundContact { leg, .. }
+            | Error::OffGround { leg, .. } => Some(leg),
             _ => None,
         }
     }

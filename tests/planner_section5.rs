@@ -352,15 +352,45 @@ fn refusals_are_typed() {
         PosturePlanner::new(strict).plan(&req),
         Err(Error::Unstable { threshold, .. }) if threshold == 0.05
     ));
-    // No reachable foothold: the given ground is far below the robot.
+    // No reachable foothold: the given ground is far below the robot (accepted only with a
+    // tolerance that lets the plane miss the grounded feet by that much).
     let deep = PlannerConfig {
         ground: Ground::Given(Plane::horizontal(-0.5)),
+        ground_tolerance: 1.0,
         ..PlannerConfig::default()
     };
     assert!(matches!(
         PosturePlanner::new(deep).plan(&req),
         Err(Error::NoFoothold { leg: 1 })
     ));
+    // A given ground 5 cm below the grounded feet, or 20 cm above them, disagrees with them:
+    // refused, naming the first grounded leg and how far its foot is from the plane.
+    let feet = hexapose::Stance::measure(
+        &hexapose::paper_prototype(),
+        &req.joints,
+        req.grounded,
+        &hexapose::BodyPose::from_attitude(req.from),
+    )
+    .expect("finite")
+    .feet;
+    for offset in [-0.05, 0.20] {
+        let z = feet[0].z + offset;
+        let given = PlannerConfig {
+            ground: Ground::Given(Plane::horizontal(z)),
+            ..PlannerConfig::default()
+        };
+        match PosturePlanner::new(given).plan(&req) {
+            Err(Error::OffGround {
+                leg: 1,
+                distance,
+                tolerance,
+            }) => {
+                assert!((distance + offset).abs() < 1e-12, "{distance} for {offset}");
+                assert_eq!(tolerance, 0.01);
+            }
+            other => panic!("offset {offset}: {other:?}"),
+        }
+    }
     // Non-finite input.
     let mut r = req;
     r.joints[2].y = f64::NAN;

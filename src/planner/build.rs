@@ -59,7 +59,20 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
 
     // The ground plane and the support polygon.
     let plane = match config.ground {
-        Ground::Given(p) => Plane::new(p.normal, p.point)?,
+        Ground::Given(p) => {
+            let plane = Plane::new(p.normal, p.point)?;
+            for (i, foot) in stance.feet.iter().enumerate() {
+                let d = plane.height_of(foot);
+                if request.grounded[i] && (d.abs() > config.ground_tolerance || !d.is_finite()) {
+                    return Err(Error::OffGround {
+                        leg: i + 1,
+                        distance: f64_of(d),
+                        tolerance: f64_of(config.ground_tolerance),
+                    });
+                }
+            }
+            plane
+        }
         Ground::Fitted => {
             let mut pts = [Vector3::zeros(); N];
             let mut n = 0;

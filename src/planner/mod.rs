@@ -80,7 +80,8 @@ pub enum PeriodChoice<T> {
 pub enum Ground<T: Real> {
     /// The plane through the support feet (least squares for more than three).
     Fitted,
-    /// A plane the caller knows (from a map or a terrain sensor).
+    /// A plane the caller knows (from a map or a terrain sensor). Every grounded foot must lie
+    /// on it within [`PlannerConfig::ground_tolerance`], or the request is refused.
     Given(Plane<T>),
 }
 
@@ -128,6 +129,10 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     pub gravity: T,
     /// The ground plane.
     pub ground: Ground<T>,
+    /// How far (m) a grounded foot may be from a [`Ground::Given`] plane: a given plane that
+    /// misses a grounded foot by more is refused with [`Error::OffGround`], since a follower
+    /// would land that far into the real ground or above it. Default 0.01 m.
+    pub ground_tolerance: T,
     /// How high a follower foot lifts at mid-swing, along the ground normal (m). Default 0.03 m;
     /// zero drags the foot as the paper does.
     pub swing_height: T,
@@ -166,6 +171,7 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
             mass: MassProperties::paper_default(),
             gravity: c(9.81),
             ground: Ground::Fitted,
+            ground_tolerance: c(0.01),
             swing_height: c(0.03),
             swing_shape: SwingShape::Quintic,
             air_clearance: T::zero(),
@@ -195,6 +201,13 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
                 "swing height",
                 "must be finite and not negative",
                 self.swing_height,
+            ));
+        }
+        if !is_finite(self.ground_tolerance) || self.ground_tolerance < T::zero() {
+            return Err(bad(
+                "ground tolerance",
+                "must be finite and not negative",
+                self.ground_tolerance,
             ));
         }
         if !is_finite(self.air_clearance) || self.air_clearance < T::zero() {
