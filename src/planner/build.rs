@@ -8,7 +8,7 @@ use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::mapping::{BodyPose, Stance};
 use crate::planner::certify::{
     certify_leg, prove_rates, swing_acceleration_bounds, swing_jerk_bounds, swing_speed_bounds,
-    LegCertificate, Motion, RateFailure, RateGoal, SwingFoot, VISIT_BUDGET,
+    turn_rate_bound, LegCertificate, Motion, RateFailure, RateGoal, SwingFoot, VISIT_BUDGET,
 };
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
@@ -531,7 +531,7 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
         _ => (plan.stance.feet[i].norm(), T::zero(), T::zero(), None),
     };
     let motion = Motion {
-        turn: delta.yaw.abs() + delta.pitch.abs() + delta.roll.abs(),
+        turn: turn_rate_bound(&delta),
         s1: profile.peak_velocity(),
         // A profile whose velocity steps (the linear baseline) moves at a constant rate between
         // its steps at the two ends.
@@ -567,9 +567,7 @@ fn prove_air_height<T: Real>(
 ) -> Result<T, Error> {
     let delta = path.delta();
     let eps = T::default_epsilon();
-    let slope = (delta.yaw.abs() + delta.pitch.abs() + delta.roll.abs())
-        * foot.norm()
-        * (T::one() + c::<T>(64.0) * eps);
+    let slope = turn_rate_bound(&delta) * foot.norm() * (T::one() + c::<T>(64.0) * eps);
     let round = c::<T>(64.0) * eps * (foot.norm() + plane.point.norm());
     let height = |s: T| plane.height_of(&(path.at(s).matrix() * foot));
     let start = start.clamp(1, 4096);

@@ -135,7 +135,7 @@ pub fn certify_support<T: Real, const N: usize>(
 
 /// `|ω|` per unit of path: each Euler rate turns the body about a unit axis (R = Rz·Rx·Ry), so
 /// `|ω| ≤ |α̇| + |β̇| + |γ̇|`.
-fn turn_rate_bound<T: Real>(delta: &Attitude<T>) -> T {
+pub(crate) fn turn_rate_bound<T: Real>(delta: &Attitude<T>) -> T {
     delta.yaw.abs() + delta.pitch.abs() + delta.roll.abs()
 }
 

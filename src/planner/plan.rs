@@ -496,11 +496,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         i: usize,
     ) -> Result<(Vector3<T>, Vector3<T>), Error> {
         let at = self.instant(unit, tau);
-        let (motion, _) = self.leg_at(&at, i)?;
-        let foot = match (self.roles[i], &self.swings[i]) {
-            (LegRole::Follower, Some(sw)) => sw.at(at.tau).0,
-            _ => self.stance.feet[i],
-        };
+        let (motion, foot) = self.leg_at(&at, i)?;
         let p = at.rotation.transpose() * foot - self.robot.legs()[i].mount();
         Ok((p, motion.rates))
     }
