@@ -102,7 +102,7 @@ fn main() -> ExitCode {
 
 fn compare(args: &Args) -> Result<(), String> {
     let request = PlanRequest::<f64, 6>::paper_section5();
-    let smooth = PosturePlanner::new(PlannerConfig::default())
+    let smooth = PosturePlanner::new(PlannerConfig::paper())
         .plan(&request)
         .map_err(|e| e.to_string())?;
     let period = smooth.period();
@@ -143,7 +143,7 @@ fn compare(args: &Args) -> Result<(), String> {
         let config = PlannerConfig {
             profile: profile.map_err(|e| format!("{name}: {e}"))?,
             period: period_choice,
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         };
         let plan = PosturePlanner::new(config)
             .plan(&request)

@@ -182,7 +182,7 @@ fn plan(args: &Args) -> Result<Plan, String> {
     let config = PlannerConfig {
         profile,
         period,
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     };
     PosturePlanner::new(config)
         .plan(&args.request)

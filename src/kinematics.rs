@@ -334,7 +334,7 @@ impl<T: Real> Leg<T> {
     /// use hexapose::nalgebra::Vector3;
     /// // A coxa that turns 200° each way, standing at 170°.
     /// let mut spec = *hexapose::paper_prototype::<f64>().legs()[1].spec();
-    /// spec.limits.coxa = hexapose::JointLimits::from_degrees(-200.0, 200.0, 300.0);
+    /// spec.limits.coxa = hexapose::JointLimits::from_degrees(hexapose::DegreeLimits { min_deg: -200.0, max_deg: 200.0, max_rate_deg_s: 300.0 });
     /// let leg = hexapose::Leg::new(spec)?;
     /// let q = Vector3::new(170f64.to_radians(), 0.2, -1.4);
     /// let branch = leg.branch(&q);
@@ -982,7 +982,13 @@ mod tests {
     #[test]
     fn the_solution_carries_the_jacobian_of_its_joints() {
         use crate::robot::{JointLimits, LegLimits, LegSpec, LinkLengths, Side};
-        let wide = |lo: f64, hi: f64| JointLimits::from_degrees(lo, hi, 300.0);
+        let wide = |lo: f64, hi: f64| {
+            JointLimits::from_degrees(crate::robot::DegreeLimits {
+                min_deg: lo,
+                max_deg: hi,
+                max_rate_deg_s: 300.0,
+            })
+        };
         for (femur, tibia) in [(1.0, 1.5), (0.07, 0.13), (1.2, 0.9)] {
             let leg = Leg::new(LegSpec {
                 mount: [0.1, 0.2, 0.0],

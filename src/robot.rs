@@ -102,20 +102,38 @@ fn no_limit<T>() -> Option<T> {
     None
 }
 
+/// A joint's limits in degrees, for [`JointLimits::from_degrees`]: the fields are named so that a
+/// call reads as what it means.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DegreeLimits {
+    /// Lowest angle (°).
+    pub min_deg: f64,
+    /// Highest angle (°).
+    pub max_deg: f64,
+    /// Largest rate magnitude (°/s).
+    pub max_rate_deg_s: f64,
+}
+
 impl<T: Real> JointLimits<T> {
-    /// Limits from degrees: `[min, max]` in degrees and a rate limit in degrees per second.
+    /// Limits from degrees, each field named so that the bounds and the rate cannot be swapped
+    /// unnoticed; no acceleration limit (set [`JointLimits::max_acceleration`] afterwards).
     ///
     /// # Example
     /// ```
-    /// let l = hexapose::JointLimits::<f64>::from_degrees(-30.0, 30.0, 300.0);
+    /// use hexapose::{DegreeLimits, JointLimits};
+    /// let l = JointLimits::<f64>::from_degrees(DegreeLimits {
+    ///     min_deg: -30.0,
+    ///     max_deg: 30.0,
+    ///     max_rate_deg_s: 300.0,
+    /// });
     /// hexapose::approx::assert_relative_eq!(l.max, 30f64.to_radians());
     /// assert!(l.max_acceleration.is_none());
     /// ```
-    pub fn from_degrees(min_deg: f64, max_deg: f64, max_rate_deg_s: f64) -> Self {
+    pub fn from_degrees(limits: DegreeLimits) -> Self {
         JointLimits {
-            min: c(min_deg.to_radians()),
-            max: c(max_deg.to_radians()),
-            max_rate: c(max_rate_deg_s.to_radians()),
+            min: c(limits.min_deg.to_radians()),
+            max: c(limits.max_deg.to_radians()),
+            max_rate: c(limits.max_rate_deg_s.to_radians()),
             max_acceleration: None,
         }
     }
@@ -238,9 +256,9 @@ impl<T: Real> Leg<T> {
     ///     side: Side::Right,
     ///     links: LinkLengths { coxa: 0.06, femur: 0.07, tibia: 0.13 },
     ///     limits: LegLimits {
-    ///         coxa: JointLimits::from_degrees(-30.0, 30.0, 300.0),
-    ///         femur: JointLimits::from_degrees(-90.0, 90.0, 300.0),
-    ///         tibia: JointLimits::from_degrees(-150.0, 0.0, 300.0),
+    ///         coxa: JointLimits::from_degrees(hexapose::DegreeLimits { min_deg: -30.0, max_deg: 30.0, max_rate_deg_s: 300.0 }),
+    ///         femur: JointLimits::from_degrees(hexapose::DegreeLimits { min_deg: -90.0, max_deg: 90.0, max_rate_deg_s: 300.0 }),
+    ///         tibia: JointLimits::from_degrees(hexapose::DegreeLimits { min_deg: -150.0, max_deg: 0.0, max_rate_deg_s: 300.0 }),
     ///     },
     /// };
     /// let leg = Leg::new(spec)?;

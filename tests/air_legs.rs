@@ -20,7 +20,7 @@ fn standing() -> PlanRequest<f64, 6> {
 fn an_air_leg_standing_on_the_ground_is_refused() {
     let mut req = standing();
     req.grounded[3] = false;
-    match PosturePlanner::new(PlannerConfig::default()).plan(&req) {
+    match PosturePlanner::new(PlannerConfig::paper()).plan(&req) {
         Err(Error::GroundContact {
             leg: 4,
             height,
@@ -49,7 +49,7 @@ fn an_air_leg_the_body_lowers_onto_the_ground_is_refused() {
         q.y += 1e-4;
     }
     req.joints[1] = q;
-    let config = PlannerConfig::default();
+    let config = PlannerConfig::paper();
     // Which way lowers leg 2 (front right)? Try both rolls and pitches; one must.
     let mut refused = None;
     for to in [
@@ -77,7 +77,7 @@ fn an_air_leg_the_body_lowers_onto_the_ground_is_refused() {
 #[test]
 fn the_paper_case_reports_how_high_its_air_feet_stay() {
     let req = PlanRequest::<f64, 6>::paper_section5();
-    let plan = PosturePlanner::new(PlannerConfig::default())
+    let plan = PosturePlanner::new(PlannerConfig::paper())
         .plan(&req)
         .expect("plans");
     let (low, leg) = plan.report().min_air_height.expect("two legs in the air");
@@ -100,7 +100,7 @@ fn the_paper_case_reports_how_high_its_air_feet_stay() {
     );
     let strict = PlannerConfig {
         air_clearance: lowest + 0.001,
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     };
     assert!(matches!(
         PosturePlanner::new(strict).plan(&req),

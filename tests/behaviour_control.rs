@@ -381,8 +381,16 @@ fn a_leg_in_the_air_holds_its_measured_joints() {
 fn a_leg_in_the_air_stays_in_its_measured_family() {
     use hexapose::{JointLimits, PeriodChoice, PlanRequest, PlannerConfig, PosturePlanner};
     let mut specs = hexapose::paper_prototype::<f64>().specs();
-    specs[3].limits.coxa = JointLimits::from_degrees(-180.0, 180.0, 300.0);
-    specs[3].limits.tibia = JointLimits::from_degrees(-170.0, 0.0, 300.0);
+    specs[3].limits.coxa = JointLimits::from_degrees(hexapose::DegreeLimits {
+        min_deg: -180.0,
+        max_deg: 180.0,
+        max_rate_deg_s: 300.0,
+    });
+    specs[3].limits.tibia = JointLimits::from_degrees(hexapose::DegreeLimits {
+        min_deg: -170.0,
+        max_deg: 0.0,
+        max_rate_deg_s: 300.0,
+    });
     let robot = hexapose::Robot::new(specs).unwrap();
     let held = Vector3::new(12f64, -90.0, -150.0).map(f64::to_radians);
     let leg = &robot.legs()[3];

@@ -20,7 +20,7 @@ fn fast_config() -> PlannerConfig<f64, 6> {
     PlannerConfig {
         period: PeriodChoice::Shortest,
         mass: heavy(),
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     }
 }
 

@@ -81,7 +81,11 @@ fn a_coxa_turning_past_half_a_turn_of_its_zero_does_not_wrap() {
     for range in [180.0, 200.0] {
         let mut specs = paper_prototype::<f64>().specs();
         for s in &mut specs {
-            s.limits.coxa = JointLimits::from_degrees(-range, range, 300.0);
+            s.limits.coxa = JointLimits::from_degrees(hexapose::DegreeLimits {
+                min_deg: -range,
+                max_deg: range,
+                max_rate_deg_s: 300.0,
+            });
         }
         let robot = Robot::new(specs).expect("valid");
         let mut req = standing();
@@ -117,7 +121,11 @@ fn a_coxa_turning_past_half_a_turn_of_its_zero_does_not_wrap() {
 fn a_coxa_measured_beyond_half_a_turn_starts_where_it_is() {
     let mut specs = paper_prototype::<f64>().specs();
     for s in &mut specs {
-        s.limits.coxa = JointLimits::from_degrees(-200.0, 200.0, 300.0);
+        s.limits.coxa = JointLimits::from_degrees(hexapose::DegreeLimits {
+            min_deg: -200.0,
+            max_deg: 200.0,
+            max_rate_deg_s: 300.0,
+        });
     }
     let robot = Robot::new(specs).expect("valid");
     let mut req = standing();
@@ -136,8 +144,16 @@ fn a_coxa_measured_beyond_half_a_turn_starts_where_it_is() {
 #[test]
 fn a_knee_up_leg_is_planned_knee_up() {
     let mut specs = paper_prototype::<f64>().specs();
-    specs[2].limits.tibia = JointLimits::from_degrees(0.0, 150.0, 300.0);
-    specs[2].limits.femur = JointLimits::from_degrees(-120.0, 30.0, 300.0);
+    specs[2].limits.tibia = JointLimits::from_degrees(hexapose::DegreeLimits {
+        min_deg: 0.0,
+        max_deg: 150.0,
+        max_rate_deg_s: 300.0,
+    });
+    specs[2].limits.femur = JointLimits::from_degrees(hexapose::DegreeLimits {
+        min_deg: -120.0,
+        max_deg: 30.0,
+        max_rate_deg_s: 300.0,
+    });
     let robot = Robot::new(specs).expect("valid");
     let mut req = standing();
     // Femur down, knee bent back up: the foot under the hip, at the others' height.
@@ -171,9 +187,21 @@ fn a_knee_up_leg_is_planned_knee_up() {
 #[test]
 fn a_foot_behind_its_coxa_axis_stays_behind() {
     let mut specs = paper_prototype::<f64>().specs();
-    specs[3].limits.coxa = JointLimits::from_degrees(-150.0, 150.0, 300.0);
-    specs[3].limits.femur = JointLimits::from_degrees(-110.0, 90.0, 300.0);
-    specs[3].limits.tibia = JointLimits::from_degrees(-160.0, 0.0, 300.0);
+    specs[3].limits.coxa = JointLimits::from_degrees(hexapose::DegreeLimits {
+        min_deg: -150.0,
+        max_deg: 150.0,
+        max_rate_deg_s: 300.0,
+    });
+    specs[3].limits.femur = JointLimits::from_degrees(hexapose::DegreeLimits {
+        min_deg: -110.0,
+        max_deg: 90.0,
+        max_rate_deg_s: 300.0,
+    });
+    specs[3].limits.tibia = JointLimits::from_degrees(hexapose::DegreeLimits {
+        min_deg: -160.0,
+        max_deg: 0.0,
+        max_rate_deg_s: 300.0,
+    });
     let robot = Robot::new(specs).expect("valid");
     let mut req = standing();
     let leg = &robot.legs()[3];
@@ -247,7 +275,11 @@ fn a_joint_that_would_turn_half_a_turn_is_not_a_support_leg() {
     use hexapose::{AttitudePath, BodyPose, Stance};
     let mut specs = paper_prototype::<f64>().specs();
     for s in &mut specs {
-        s.limits.coxa = JointLimits::from_degrees(-350.0, 350.0, 300.0);
+        s.limits.coxa = JointLimits::from_degrees(hexapose::DegreeLimits {
+            min_deg: -350.0,
+            max_deg: 350.0,
+            max_rate_deg_s: 300.0,
+        });
         // Every heel on the yaw axis, so a yaw turns the coxas and moves no foot.
         s.mount = [0.0, 0.0, 0.0];
     }

@@ -37,7 +37,7 @@ fn sampled_clearance(
 
 #[test]
 fn the_paper_case_is_proven_with_few_intervals_and_its_bound_holds() {
-    let plan = PosturePlanner::new(PlannerConfig::default())
+    let plan = PosturePlanner::new(PlannerConfig::paper())
         .plan(&PlanRequest::<f64, 6>::paper_section5())
         .expect("the paper's case plans");
     let report = plan.report();
@@ -95,7 +95,11 @@ fn a_limit_broken_between_the_fewest_samples_is_found_by_the_proof() {
     specs[0].limits.femur.max = 25.1185f64.to_radians();
     specs[0].limits.tibia.min = (-102.4662f64).to_radians();
     for spec in &mut specs[1..] {
-        spec.limits.coxa = JointLimits::from_degrees(-45.0, 45.0, 300.0);
+        spec.limits.coxa = JointLimits::from_degrees(hexapose::DegreeLimits {
+            min_deg: -45.0,
+            max_deg: 45.0,
+            max_rate_deg_s: 300.0,
+        });
     }
     let robot = Robot::new(specs).expect("valid limits");
     let mut joints = [Vector3::new(0.0, 0.2, -1.6); 6];
@@ -154,12 +158,28 @@ fn random_case() -> impl Strategy<
                 s.links.coxa = links.0;
                 s.links.femur = links.1;
                 s.links.tibia = links.2;
-                s.limits.coxa = JointLimits::from_degrees(-coxa, coxa, 300.0);
-                s.limits.femur = JointLimits::from_degrees(-femur, femur, 300.0);
+                s.limits.coxa = JointLimits::from_degrees(hexapose::DegreeLimits {
+                    min_deg: -coxa,
+                    max_deg: coxa,
+                    max_rate_deg_s: 300.0,
+                });
+                s.limits.femur = JointLimits::from_degrees(hexapose::DegreeLimits {
+                    min_deg: -femur,
+                    max_deg: femur,
+                    max_rate_deg_s: 300.0,
+                });
                 s.limits.tibia = if knee_up {
-                    JointLimits::from_degrees(0.0, 170.0, 300.0)
+                    JointLimits::from_degrees(hexapose::DegreeLimits {
+                        min_deg: 0.0,
+                        max_deg: 170.0,
+                        max_rate_deg_s: 300.0,
+                    })
                 } else {
-                    JointLimits::from_degrees(-170.0, 0.0, 300.0)
+                    JointLimits::from_degrees(hexapose::DegreeLimits {
+                        min_deg: -170.0,
+                        max_deg: 0.0,
+                        max_rate_deg_s: 300.0,
+                    })
                 };
             }
             let robot = Robot::new(specs).expect("valid");
@@ -261,7 +281,7 @@ fn the_paper_case_is_proven_in_f32() {
     ] {
         let config = PlannerConfig::<f32, 6> {
             period,
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         };
         let plan = PosturePlanner::new(config)
             .plan(&PlanRequest::<f32, 6>::paper_section5())

@@ -199,7 +199,7 @@ fn planner_report_has_no_nan_accelerations() {
     let config = PlannerConfig {
         profile: AnyProfile::linear(2.0).expect("valid period"),
         period: PeriodChoice::Shortest,
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     };
     let plan = PosturePlanner::new(config)
         .plan(&PlanRequest::paper_section5())

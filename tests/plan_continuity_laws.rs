@@ -67,9 +67,17 @@ fn case() -> impl Strategy<Value = Case> {
 /// A ring robot of `N` legs from the case, standing with every foot at the same height.
 fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanRequest<f64, N>)> {
     let tibia = if c.knee_up {
-        JointLimits::from_degrees(0.0, 170.0, 300.0)
+        JointLimits::from_degrees(hexapose::DegreeLimits {
+            min_deg: 0.0,
+            max_deg: 170.0,
+            max_rate_deg_s: 300.0,
+        })
     } else {
-        JointLimits::from_degrees(-170.0, 0.0, 300.0)
+        JointLimits::from_degrees(hexapose::DegreeLimits {
+            min_deg: -170.0,
+            max_deg: 0.0,
+            max_rate_deg_s: 300.0,
+        })
     };
     let specs: [LegSpec<f64>; N] = core::array::from_fn(|k| {
         let a = core::f64::consts::TAU * (k as f64 + 0.5) / N as f64;
@@ -83,8 +91,16 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
                 tibia: c.links.2,
             },
             limits: LegLimits {
-                coxa: JointLimits::from_degrees(-c.coxa_deg, c.coxa_deg, 300.0),
-                femur: JointLimits::from_degrees(-80.0, 80.0, 300.0),
+                coxa: JointLimits::from_degrees(hexapose::DegreeLimits {
+                    min_deg: -c.coxa_deg,
+                    max_deg: c.coxa_deg,
+                    max_rate_deg_s: 300.0,
+                }),
+                femur: JointLimits::from_degrees(hexapose::DegreeLimits {
+                    min_deg: -80.0,
+                    max_deg: 80.0,
+                    max_rate_deg_s: 300.0,
+                }),
                 tibia,
             },
         }

@@ -236,7 +236,7 @@ fn maneuvers_with_a_follower_stay_within_limits() {
             } else {
                 PeriodChoice::Natural
             },
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         };
         if let Some(n) = check_dense_with(config, req).expect("dense check") {
             followers += n;

@@ -199,7 +199,7 @@ fn the_report_says_where_and_when() {
     );
     use hexapose::profile::Profile;
     let knots = plan.profile().knots().as_slice().len();
-    let samples = PlannerConfig::<f64, 6>::default().validation_samples;
+    let samples = PlannerConfig::<f64, 6>::paper().validation_samples;
     assert!(
         r.checked_instants > samples && r.checked_instants <= samples + 1 + knots,
         "{} instants",
@@ -250,7 +250,7 @@ fn follower_foothold_is_on_the_ground_reachable_and_in_limits() {
 fn the_shortest_period_is_tight() {
     let config = PlannerConfig::<f64, 6> {
         period: PeriodChoice::Shortest,
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     };
     let req = PlanRequest::paper_section5();
     let plan = PosturePlanner::new(config).plan(&req).expect("plans");
@@ -285,7 +285,7 @@ fn the_shortest_period_is_tight() {
     // 1% shorter breaks a rate limit, and the refusal says where and when.
     let tight = PlannerConfig {
         period: PeriodChoice::Fixed(0.99 * t_min),
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     };
     match PosturePlanner::new(tight).plan(&req) {
         Err(Error::JointLimit {
@@ -346,7 +346,7 @@ fn refusals_are_typed() {
     // The margin below the threshold.
     let strict = PlannerConfig {
         stability_threshold: 0.05,
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     };
     assert!(matches!(
         PosturePlanner::new(strict).plan(&req),
@@ -357,7 +357,7 @@ fn refusals_are_typed() {
     let deep = PlannerConfig {
         ground: Ground::Given(Plane::horizontal(-0.5)),
         ground_tolerance: 1.0,
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     };
     assert!(matches!(
         PosturePlanner::new(deep).plan(&req),
@@ -377,7 +377,7 @@ fn refusals_are_typed() {
         let z = feet[0].z + offset;
         let given = PlannerConfig {
             ground: Ground::Given(Plane::horizontal(z)),
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         };
         match PosturePlanner::new(given).plan(&req) {
             Err(Error::OffGround {
@@ -416,28 +416,28 @@ fn refusals_are_typed() {
     for bad in [
         PlannerConfig {
             gravity: 0.0,
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         },
         PlannerConfig {
             swing_height: f64::NAN,
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         },
         PlannerConfig {
             period: PeriodChoice::Fixed(-1.0),
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         },
         PlannerConfig {
             path_samples: 2,
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         },
         // Past the documented ranges, which bound how long planning can take.
         PlannerConfig {
             path_samples: 4097,
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         },
         PlannerConfig {
             validation_samples: 100_001,
-            ..PlannerConfig::default()
+            ..PlannerConfig::paper()
         },
     ] {
         assert!(matches!(
@@ -499,7 +499,7 @@ fn an_offset_load_moves_the_margin_with_the_attitude() {
     mass.com_offset = Vector3::new(0.0, 0.0, 0.04); // a load 4 cm above the rotation centre
     let config = PlannerConfig::<f64, 6> {
         mass,
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     };
     let plan = PosturePlanner::new(config)
         .plan(&PlanRequest::paper_section5())

@@ -240,9 +240,16 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
     }
 }
 
-impl<T: Real> Default for PlannerConfig<T, 6> {
-    /// [`PlannerConfig::new`] for [`paper_prototype`].
-    fn default() -> Self {
+impl<T: Real> PlannerConfig<T, 6> {
+    /// [`PlannerConfig::new`] for [`paper_prototype`], the paper's robot. There is no
+    /// `Default`: a configuration always names its robot.
+    ///
+    /// # Example
+    /// ```
+    /// let config = hexapose::PlannerConfig::<f64, 6>::paper();
+    /// assert_eq!(config.robot, hexapose::paper_prototype());
+    /// ```
+    pub fn paper() -> Self {
         PlannerConfig::new(paper_prototype())
     }
 }
@@ -328,7 +335,7 @@ impl<T: Real, const N: usize> PosturePlanner<T, N> {
     /// # Example
     /// ```
     /// use hexapose::{PlanRequest, PlannerConfig, PosturePlanner, LegRole};
-    /// let planner = PosturePlanner::new(PlannerConfig::default());
+    /// let planner = PosturePlanner::new(PlannerConfig::paper());
     /// let plan = planner.plan(&PlanRequest::<f64, 6>::paper_section5())?;
     /// assert_eq!(plan.roles()[0], LegRole::Follower);
     /// hexapose::approx::assert_relative_eq!(plan.period(), 1.98889, epsilon = 1e-5);
@@ -388,6 +395,6 @@ impl<T: Real, const N: usize> PosturePlanner<T, N> {
 impl<T: Real> HexapodPlanner<T> {
     /// A planner for the paper's prototype with the default configuration.
     pub fn paper() -> Self {
-        PosturePlanner::new(PlannerConfig::default())
+        PosturePlanner::new(PlannerConfig::paper())
     }
 }

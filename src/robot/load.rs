@@ -176,7 +176,7 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// let text = format!("[[legs]]{leg}").repeat(6);
     /// let robot = Hexapod::<f64>::from_toml_str(&text)?;
     /// let limits = robot.legs()[0].limits();
-    /// assert_eq!(limits.coxa, JointLimits::from_degrees(-30.0, 30.0, 300.0));
+    /// assert_eq!(limits.coxa, JointLimits::from_degrees(hexapose::DegreeLimits { min_deg: -30.0, max_deg: 30.0, max_rate_deg_s: 300.0 }));
     /// assert_eq!(limits.femur.max_acceleration, Some(3000f64.to_radians()));
     /// assert_eq!(limits.tibia.min, (-150f64).to_radians());
     ///

@@ -23,7 +23,13 @@ fn leg<T: Real>(
     links_m: [f64; 3],
     limits_deg: [[f64; 2]; 3],
 ) -> LegSpec<T> {
-    let lim = |l: [f64; 2]| JointLimits::from_degrees(l[0], l[1], PRESET_SERVO_RATE_DEG_S);
+    let lim = |l: [f64; 2]| {
+        JointLimits::from_degrees(super::DegreeLimits {
+            min_deg: l[0],
+            max_deg: l[1],
+            max_rate_deg_s: PRESET_SERVO_RATE_DEG_S,
+        })
+    };
     LegSpec {
         mount: mount_m.map(c),
         mount_yaw: c(mount_yaw_deg.to_radians()),

@@ -27,7 +27,7 @@ pub(crate) fn plans() -> &'static [Plan; 4] {
             PosturePlanner::new(PlannerConfig {
                 profile,
                 period,
-                ..PlannerConfig::default()
+                ..PlannerConfig::paper()
             })
             .plan(&request)
             .expect("the Section 5 maneuver plans")

@@ -31,7 +31,7 @@ fn bench(c: &mut Criterion) {
     });
     let shortest = PosturePlanner::new(PlannerConfig {
         period: PeriodChoice::Shortest,
-        ..PlannerConfig::default()
+        ..PlannerConfig::paper()
     });
     g.bench_function("plan_section5_shortest/f64", |b| {
         b.iter(|| shortest.plan(black_box(&req64)).unwrap().period())

@@ -145,7 +145,7 @@ impl Data {
     fn new(points: usize) -> Result<Self, String> {
         let period = AnyProfile::<f64>::paper().duration();
         let request = PlanRequest::paper_section5();
-        let config = PlannerConfig::default();
+        let config = PlannerConfig::paper();
         let plan = |profile: Result<AnyProfile<f64>, hexapose::Error>| {
             let profile = profile.map_err(|e| e.to_string())?;
             PosturePlanner::new(PlannerConfig { profile, ..config })

@@ -105,9 +105,21 @@ pub(crate) fn ring<const N: usize>() -> (Robot<f64, N>, PlanRequest<f64, N>) {
                 tibia: 0.13,
             },
             limits: LegLimits {
-                coxa: JointLimits::from_degrees(-45.0, 45.0, 300.0),
-                femur: JointLimits::from_degrees(-80.0, 80.0, 300.0),
-                tibia: JointLimits::from_degrees(-160.0, 0.0, 300.0),
+                coxa: JointLimits::from_degrees(hexapose::DegreeLimits {
+                    min_deg: -45.0,
+                    max_deg: 45.0,
+                    max_rate_deg_s: 300.0,
+                }),
+                femur: JointLimits::from_degrees(hexapose::DegreeLimits {
+                    min_deg: -80.0,
+                    max_deg: 80.0,
+                    max_rate_deg_s: 300.0,
+                }),
+                tibia: JointLimits::from_degrees(hexapose::DegreeLimits {
+                    min_deg: -160.0,
+                    max_deg: 0.0,
+                    max_rate_deg_s: 300.0,
+                }),
             },
         }
     });
