@@ -277,7 +277,7 @@ fn table(plan: &Plan, rate: f64) -> Result<String, String> {
         }
     }
     let _ = writeln!(o);
-    for s in plan.samples(rate) {
+    for s in plan.samples(rate).map_err(|e| e.to_string())? {
         let s = s.map_err(|e| e.to_string())?;
         let e = s.attitude.to_degrees();
         let _ = write!(o, "{:7.3} {:7.2} {:7.2} {:7.2}", s.time, e[0], e[1], e[2]);
@@ -312,7 +312,7 @@ fn csv(plan: &Plan, rate: f64) -> Result<String, String> {
         }
     }
     let _ = writeln!(o, "{header}");
-    for s in plan.samples(rate) {
+    for s in plan.samples(rate).map_err(|e| e.to_string())? {
         let s = s.map_err(|e| e.to_string())?;
         let e = s.attitude.to_degrees();
         let d = s.attitude_rates.to_degrees();
@@ -337,7 +337,7 @@ fn csv(plan: &Plan, rate: f64) -> Result<String, String> {
 }
 
 fn json(plan: &Plan, rate: f64) -> Result<String, String> {
-    let samples: Result<Vec<_>, _> = plan.samples(rate).collect();
+    let samples: Result<Vec<_>, _> = plan.samples(rate).map_err(|e| e.to_string())?.collect();
     let samples = samples.map_err(|e| e.to_string())?;
     let value = serde_json::json!({
         "units": "SI: s, rad, rad/s, m",

@@ -188,7 +188,7 @@ fn planning_and_sampling<T: Real>() -> (usize, usize) {
     let (plan, plan_allocs) = allocations_in(|| planner.plan(&req).expect("plans"));
     let ((), sample_allocs) = allocations_in(|| {
         let rate: T = nalgebra::convert(1000.0);
-        for s in plan.samples(rate) {
+        for s in plan.samples(rate).expect("a positive rate") {
             black_box(s.expect("valid"));
         }
     });

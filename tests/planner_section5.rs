@@ -455,7 +455,11 @@ fn sampling_is_clamped_and_nan_is_refused() {
     assert_eq!(before, start);
     assert!(plan.sample(f64::NAN).is_err());
     // The iterator runs from 0 to T inclusive.
-    let times: Vec<f64> = plan.samples(10.0).map(|s| s.expect("valid").time).collect();
+    let times: Vec<f64> = plan
+        .samples(10.0)
+        .expect("a positive rate")
+        .map(|s| s.expect("valid").time)
+        .collect();
     assert_eq!(times.first(), Some(&0.0));
     assert_eq!(times.last(), Some(&plan.period()));
     assert_eq!(times.len(), 21);

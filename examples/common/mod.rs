@@ -188,7 +188,7 @@ fn report<const N: usize>(demo: &Demo<N>, args: &Args) -> Result<String, String>
         let _ = write!(o, " {:>23}", format!("leg {} q1 q2 q3", i + 1));
     }
     let _ = writeln!(o);
-    for s in plan.samples(args.rate) {
+    for s in plan.samples(args.rate).map_err(|e| e.to_string())? {
         let s = s.map_err(|e| e.to_string())?;
         let e = s.attitude.to_degrees();
         let e = e.map(shown);

@@ -48,7 +48,8 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     }
 
     // Step 1: Algorithm 1 along the whole path.
-    let path = AttitudePath::new(request.from, request.to)?;
+    let target = request.target();
+    let path = AttitudePath::new(request.from, target)?;
     let judgement = judge(robot, &stance, &path, config.path_samples);
     let roles = judgement.map(|j| j.role);
     let support = roles.map(|r| r == LegRole::Support);
@@ -161,7 +162,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             continue;
         }
         let leg = &robot.legs()[i];
-        let (cands, n) = footholds(leg, i + 1, &plane, &request.to, &plan.branches[i])?;
+        let (cands, n) = footholds(leg, i + 1, &plane, &target, &plan.branches[i])?;
         let mut chosen = None;
         for &(target, _) in cands.iter().take(n) {
             plan.swings[i] = Some(Swing {

@@ -5,7 +5,8 @@
 //! leg 1 cannot be reproduced. This crate uses a documented approximation instead: the point of
 //! the ground plane, near the leg's mid-range foot position, whose inverse kinematics at E_a is
 //! deepest inside the joint limits. The score of a point is the smallest joint clearance divided
-//! by that joint's half-range (1 at the centre of every range, 0 on a limit). A 31 × 31 grid
+//! by that joint's half-range (1 at the centre of every range, 0 on a limit). A 31 × 31 grid,
+//! aligned with the body's heading so that it turns with the body,
 //! spanning the leg's full reach is searched, then an 11 × 11 grid around the best cell. So the
 //! foothold is the best of a grid, not the exact optimum: measured on every leg of the three
 //! presets, on a level and a tilted ground, at level and at the Section 5 target attitude, its
@@ -203,9 +204,18 @@ pub fn footholds<T: Real>(
     let centre = plane.project_vertically(&(r * leg.foot_in_body(&mid)));
     let links = leg.links();
     let reach = links.coxa + links.femur + links.tibia;
-    // A basis of the plane.
+    // A basis of the plane aligned with the body's heading at the target, so that the grid,
+    // and with it the foothold, turns with the body: a turn about the vertical gives the same
+    // foothold in the body frame whatever the heading.
     let n = plane.normal;
-    let u = (Vector3::x() - n * n.x).normalize();
+    let heading = r * Vector3::x();
+    let mut u = heading - n * n.dot(&heading);
+    if u.norm() < c(0.1) {
+        // The body's x axis is nearly along the normal: take its y axis instead.
+        let side = r * Vector3::y();
+        u = side - n * n.dot(&side);
+    }
+    let u = u.normalize();
     let v = n.cross(&u);
     let mut best = [(Vector3::zeros(), -T::one()); CANDIDATES];
     let mut count = 0;

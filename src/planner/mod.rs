@@ -30,7 +30,9 @@ pub mod roles;
 pub mod timing;
 mod validate;
 
-pub use plan::{FootState, PlanSample, PosturePlan, Samples, ValidationReport, LIMIT_SLACK};
+pub use plan::{
+    FootState, PlanSample, PosturePlan, Samples, ValidationReport, LIMIT_SLACK, MAX_SAMPLES,
+};
 
 /// What a grounded or airborne leg does during the adjustment.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -263,11 +265,43 @@ pub struct PlanRequest<T: Real, const N: usize> {
     pub grounded: [bool; N],
     /// The measured attitude E_f.
     pub from: Attitude<T>,
-    /// The target attitude E_a.
+    /// The target attitude E_a. A yaw in (−180°, 180°] is reached the short way round (from
+    /// 179° to −179° is a 2° turn, not 358°); a yaw outside that range is taken as given, so
+    /// an unwrapped target (181°, or 540° for a turn and a half) asks for exactly that turn.
+    /// See [`PlanRequest::target`].
     pub to: Attitude<T>,
 }
 
 impl<T: Real, const N: usize> PlanRequest<T, N> {
+    /// The attitude the plan ends at: [`to`](Self::to), with a yaw in (−180°, 180°] moved by a
+    /// whole turn to within half a turn of the start's yaw (the short way round); any other
+    /// yaw, and the pitch and roll, as given.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Attitude, PlanRequest};
+    /// let mut req = PlanRequest::<f64, 6>::paper_section5();
+    /// req.from = Attitude::from_degrees([179.0, 0.0, 0.0]);
+    /// req.to = Attitude::from_degrees([-179.0, 0.0, 0.0]);
+    /// hexapose::approx::assert_relative_eq!(req.target().to_degrees()[0], 181.0, epsilon = 1e-9);
+    /// req.to = Attitude::from_degrees([-181.0, 0.0, 0.0]); // unwrapped: taken as given
+    /// hexapose::approx::assert_relative_eq!(req.target().to_degrees()[0], -181.0, epsilon = 1e-9);
+    /// ```
+    pub fn target(&self) -> Attitude<T> {
+        let pi = T::pi();
+        let turn = T::two_pi();
+        let mut to = self.to;
+        if to.yaw > -pi && to.yaw <= pi {
+            let d = to.yaw - self.from.yaw;
+            if d > pi {
+                to.yaw -= turn * ((d - pi) / turn).ceil();
+            } else if d < -pi {
+                to.yaw += turn * ((-d - pi) / turn).ceil();
+            }
+        }
+        to
+    }
+
     fn validate(&self) -> Result<(), Error> {
         self.from.check_finite("start attitude")?;
         self.to.check_finite("target attitude")?;

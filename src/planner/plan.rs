@@ -317,28 +317,44 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
 
     /// Samples at `rate` Hz from t = 0 to t = T inclusive (the last sample is at exactly T).
     ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] for a rate that is not positive and finite (it would yield
+    /// only the final pose, and a streaming loop would jump to the end), or one that gives more
+    /// than [`MAX_SAMPLES`] samples over the plan's period.
+    ///
     /// # Example
     /// ```
     /// use hexapose::{HexapodPlanner, PlanRequest};
     /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
-    /// let n = plan.samples(100.0).count();
+    /// let n = plan.samples(100.0)?.count();
     /// assert_eq!(n, 200); // 0, 0.01, ..., 1.98, then T = 1.98889
+    /// assert!(plan.samples(0.0).is_err());
     /// # Ok::<(), hexapose::Error>(())
     /// ```
-    pub fn samples(&self, rate: T) -> Samples<'_, T, N, P> {
-        let steps = if rate.is_finite() && rate > T::zero() {
-            let n = (self.period() * rate).floor();
-            f64_of(n).min(1e9) as usize
-        } else {
-            0
-        };
-        Samples {
-            plan: self,
-            rate,
-            k: 0,
-            steps,
-            last_done: false,
+    pub fn samples(&self, rate: T) -> Result<Samples<'_, T, N, P>, Error> {
+        let rate_hz = f64_of(rate);
+        if !(rate_hz.is_finite() && rate_hz > 0.0) {
+            return Err(Error::InvalidParameter {
+                name: "sample rate",
+                reason: "must be positive and finite (Hz)",
+                value: rate_hz,
+            });
         }
+        let count = (f64_of(self.period()) * rate_hz).floor();
+        if !(count < MAX_SAMPLES as f64) {
+            return Err(Error::InvalidParameter {
+                name: "sample rate",
+                reason: "gives more than 10^9 samples over the plan's period (Hz): lower it",
+                value: rate_hz,
+            });
+        }
+        Ok(Samples {
+            plan: self,
+            rate: rate_hz,
+            k: 0,
+            steps: count as usize,
+            last_done: false,
+        })
     }
 
     /// A follower's foot position, velocity and acceleration at `t` (s), or `None` for a leg
@@ -583,11 +599,16 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     }
 }
 
+/// The most samples [`PosturePlan::samples`] yields over one plan (10⁹): a rate that would give
+/// more is refused rather than cut short with a gap before the end.
+pub const MAX_SAMPLES: usize = 1_000_000_000;
+
 /// An iterator over a plan's samples at a fixed rate; see [`PosturePlan::samples`].
 #[derive(Debug)]
 pub struct Samples<'a, T: Real, const N: usize, P> {
     plan: &'a PosturePlan<T, N, P>,
-    rate: T,
+    /// The rate (Hz), in `f64` so that the grid `k / rate` stays exact in `f32` plans too.
+    rate: f64,
     k: usize,
     steps: usize,
     last_done: bool,
@@ -601,7 +622,7 @@ impl<T: Real, const N: usize, P: Profile<T>> Iterator for Samples<'_, T, N, P> {
             return None;
         }
         if self.k <= self.steps {
-            let t = c::<T>(self.k as f64) / self.rate;
+            let t = c::<T>(self.k as f64 / self.rate);
             self.k += 1;
             // Skip a grid point that lands within rounding of T: the final sample is T itself.
             let period = self.plan.period();
@@ -612,5 +633,13 @@ impl<T: Real, const N: usize, P: Profile<T>> Iterator for Samples<'_, T, N, P> {
         }
         self.last_done = true;
         Some(self.plan.sample(self.plan.period()))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        if self.last_done {
+            return (0, Some(0));
+        }
+        // At most the grid points left and the final sample; at least the final sample.
+        (1, Some(self.steps.saturating_sub(self.k) + 2))
     }
 }

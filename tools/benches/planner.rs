@@ -56,13 +56,13 @@ fn bench(c: &mut Criterion) {
 
     let plan64 = p64.plan(&req64).unwrap();
     let plan32 = p32.plan(&req32).unwrap();
-    let n64 = plan64.samples(1000.0).count();
-    let n32 = plan32.samples(1000.0f32).count();
+    let n64 = plan64.samples(1000.0).unwrap().count();
+    let n32 = plan32.samples(1000.0f32).unwrap().count();
     g.throughput(Throughput::Elements(n64 as u64));
     g.bench_function("sample_1khz/f64", |b| {
         b.iter(|| {
             let mut acc = 0.0;
-            for s in black_box(&plan64).samples(1000.0) {
+            for s in black_box(&plan64).samples(1000.0).unwrap() {
                 let s = s.unwrap();
                 acc += s.margin + s.legs[5].rates.z;
             }
@@ -73,7 +73,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("sample_1khz/f32", |b| {
         b.iter(|| {
             let mut acc = 0.0f32;
-            for s in black_box(&plan32).samples(1000.0) {
+            for s in black_box(&plan32).samples(1000.0).unwrap() {
                 let s = s.unwrap();
                 acc += s.margin + s.legs[5].rates.z;
             }
