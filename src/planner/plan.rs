@@ -341,7 +341,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
             });
         }
         let count = (f64_of(self.period()) * rate_hz).floor();
-        if !(count < MAX_SAMPLES as f64) {
+        if count.is_nan() || count >= MAX_SAMPLES as f64 {
             return Err(Error::InvalidParameter {
                 name: "sample rate",
                 reason: "gives more than 10^9 samples over the plan's period (Hz): lower it",
