@@ -9,6 +9,10 @@ use core::fmt;
 
 use crate::hal::Device;
 
+mod why;
+
+pub use why::{Blocked, BlockedLegs, Cause, LegSet};
+
 /// One joint of a three-joint leg.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -72,6 +76,17 @@ pub enum LimitKind {
     Rate,
     /// The joint acceleration (rad/s²).
     Acceleration,
+}
+
+impl LimitKind {
+    /// The unit its values are printed in: `°`, `°/s` or `°/s²` (they are stored in radians).
+    pub const fn unit(self) -> &'static str {
+        match self {
+            LimitKind::Angle => "°",
+            LimitKind::Rate => "°/s",
+            LimitKind::Acceleration => "°/s²",
+        }
+    }
 }
 
 impl fmt::Display for LimitKind {
@@ -205,8 +220,12 @@ pub enum Error {
         count: usize,
         /// How many are needed.
         required: usize,
+        /// Why grounded legs could not support, where the planner judged them (empty where the
+        /// count has no judgement behind it, such as too few points for a plane).
+        blocked: BlockedLegs,
     },
     /// The centre of pressure comes closer to the support polygon's edge than the threshold.
+    /// At `time` 0 the measured stance itself is not stable enough.
     Unstable {
         /// When it happens (s).
         time: f64,
@@ -214,6 +233,8 @@ pub enum Error {
         margin: f64,
         /// The required threshold (m).
         threshold: f64,
+        /// The legs whose feet span the support polygon.
+        support: LegSet,
     },
     /// A foot in the air would come down to the ground (or within the configured clearance of
     /// it) somewhere on the path: the leg holds its joints, and the body's turn carries the foot.
@@ -260,15 +281,6 @@ pub enum Error {
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        struct LegTag(Option<usize>);
-        impl fmt::Display for LegTag {
-            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-                match self.0 {
-                    Some(leg) => write!(f, "leg {leg}: "),
-                    None => Ok(()),
-                }
-            }
-        }
         match *self {
             Error::NonFinite { what, leg } => {
                 write!(f, "{}{what} is not finite (NaN or infinite)", LegTag(leg))
@@ -280,8 +292,12 @@ impl fmt::Display for Error {
                 max,
             } => write!(
                 f,
-                "{}target out of reach: femur-to-foot distance {distance:.6} m is outside [{min:.6}, {max:.6}] m",
-                LegTag(leg)
+                "{}target out of reach: the femur-to-foot distance {} is outside the leg's span \
+                 [{}, {}]",
+                LegTag(leg),
+                Metres(distance),
+                Metres(min),
+                Metres(max)
             ),
             Error::JointLimit {
                 leg,
@@ -291,19 +307,34 @@ impl fmt::Display for Error {
                 bound,
                 time,
             } => {
-                write!(
-                    f,
-                    "{}{joint} {kind} {value:.6} breaks its limit {bound:.6}",
-                    LegTag(leg)
-                )?;
-                match time {
-                    Some(t) => write!(f, " at t = {t:.6} s"),
-                    None => Ok(()),
+                let (v, b) = (Degrees(value, kind.unit()), Degrees(bound, kind.unit()));
+                match kind {
+                    LimitKind::Angle => {
+                        write!(f, "{}{joint} {v} is past its limit {b}", LegTag(leg))?
+                    }
+                    _ => write!(f, "{}{joint} {kind} {v} is past its limit {b}", LegTag(leg))?,
+                }
+                if let Some(t) = time {
+                    write!(f, " at t = {}", Seconds(t))?;
+                }
+                match (kind, time) {
+                    (LimitKind::Angle, Some(0.0)) => f.write_str(
+                        ": the leg is measured outside its limits; check the servo's zero \
+                         offset and direction, or the limits",
+                    ),
+                    (LimitKind::Angle, _) => {
+                        f.write_str(": plan a smaller change, or another set of grounded legs")
+                    }
+                    _ => f.write_str(": lengthen the period, or plan at the shortest period"),
                 }
             }
-            Error::Singular { leg, value, reason } => {
-                write!(f, "{}singular leg Jacobian ({reason}, {value:.3e})", LegTag(leg))
-            }
+            Error::Singular { leg, value, reason } => write!(
+                f,
+                "{}singular leg Jacobian ({reason}, {}): the joint rates of a foot velocity \
+                 are not defined there",
+                LegTag(leg),
+                Compact(value, 3)
+            ),
             Error::HalfTurn {
                 leg,
                 joint,
@@ -311,10 +342,12 @@ impl fmt::Display for Error {
                 reached,
             } => write!(
                 f,
-                "{}{joint} would turn half a turn or more from its measured {measured:.6} rad \
-                 (it reaches {reached:.6} rad); a plan follows each leg's branch only within \
-                 half a turn: split the adjustment into smaller ones",
-                LegTag(leg)
+                "{}{joint} would turn half a turn or more from its measured {} (it reaches {}); \
+                 a plan follows each leg's branch only within half a turn: split the \
+                 adjustment into smaller ones",
+                LegTag(leg),
+                Degrees(measured, "°"),
+                Degrees(reached, "°")
             ),
             Error::InvalidRobot {
                 leg,
@@ -323,27 +356,77 @@ impl fmt::Display for Error {
                 value,
             } => write!(
                 f,
-                "{}invalid robot description: {field} {reason} (got {value})",
-                LegTag(leg)
+                "{}invalid robot description: {field} {reason} (got {})",
+                LegTag(leg),
+                Compact(value, 6)
             ),
             Error::InvalidParameter {
                 name,
                 reason,
                 value,
-            } => write!(f, "invalid parameter {name}: {reason} (got {value})"),
-            Error::Degenerate { what } => write!(f, "degenerate geometry: {what}"),
-            Error::TooFewSupportLegs { count, required } => write!(
+            } => write!(
                 f,
-                "only {count} support legs, but a stable stance needs at least {required}"
+                "invalid parameter {name}: {reason} (got {})",
+                Compact(value, 6)
             ),
+            Error::Degenerate { what } => write!(f, "degenerate geometry: {what}"),
+            Error::TooFewSupportLegs {
+                count,
+                required,
+                blocked,
+            } => {
+                let legs = if count == 1 { "leg" } else { "legs" };
+                write!(
+                    f,
+                    "only {count} support {legs}, but a stable stance needs at least {required}"
+                )?;
+                if blocked.is_empty() {
+                    return f.write_str(": ground more legs");
+                }
+                f.write_str(". ")?;
+                for (k, b) in blocked.iter().enumerate() {
+                    if k > 0 {
+                        f.write_str("; ")?;
+                    }
+                    write!(f, "{b}")?;
+                }
+                if blocked.more() > 0 {
+                    write!(f, "; and {} more", blocked.more())?;
+                }
+                f.write_str(". Plan a smaller change (or in steps), or ground other legs")
+            }
             Error::Unstable {
                 time,
                 margin,
                 threshold,
-            } => write!(
-                f,
-                "stability margin {margin:.6} m at t = {time:.6} s is below the threshold {threshold:.6} m"
-            ),
+                support,
+            } => {
+                if time == 0.0 {
+                    write!(
+                        f,
+                        "the measured stance is not stable enough: its stability margin is {}, \
+                         below the threshold {}",
+                        Metres(margin),
+                        Metres(threshold)
+                    )?;
+                } else {
+                    write!(
+                        f,
+                        "stability margin {} at t = {} is below the threshold {}",
+                        Metres(margin),
+                        Seconds(time),
+                        Metres(threshold)
+                    )?;
+                }
+                if !support.is_empty() {
+                    write!(f, " (support polygon of legs {support})")?;
+                }
+                if time == 0.0 {
+                    f.write_str(": ground more legs, or spread the feet")
+                } else {
+                    f.write_str(": lengthen the period, or plan a smaller change")
+                }
+            }
             Error::GroundContact {
                 leg,
                 height,
@@ -351,9 +434,11 @@ impl fmt::Display for Error {
                 at_s,
             } => write!(
                 f,
-                "leg {leg}: its foot is in the air, but the body's turn brings it to {height:.6} m \
-                 above the ground at s = {at_s:.4} of the path, not above the {clearance:.6} m \
-                 clearance: lift the leg higher, or count it as grounded"
+                "leg {leg}: its foot is in the air, but the body's turn brings it to {} above \
+                 the ground at s = {at_s:.4} of the path, not above the {} clearance: lift the \
+                 leg higher, or count it as grounded",
+                Metres(height),
+                Metres(clearance)
             ),
             Error::OffGround {
                 leg,
@@ -361,20 +446,80 @@ impl fmt::Display for Error {
                 tolerance,
             } => write!(
                 f,
-                "leg {leg}: the grounded foot is {distance:.6} m from the given ground plane \
-                 (tolerance {tolerance:.6} m): the plane and the measured feet disagree; measure \
-                 the plane again, or let the planner fit it through the feet"
+                "leg {leg}: the grounded foot is {} from the given ground plane (tolerance {}): \
+                 the plane and the measured feet disagree; measure the plane again, or let the \
+                 planner fit it through the feet",
+                Metres(distance),
+                Metres(tolerance)
             ),
             Error::NoFoothold { leg } => write!(
                 f,
-                "leg {leg}: no reachable in-limit foothold on the ground plane for this follower leg"
+                "leg {leg}: no reachable in-limit foothold on the ground plane for this \
+                 follower leg: ground it, or plan a smaller change"
             ),
             Error::StaleSensor { age, max_age } => write!(
                 f,
-                "stale sensor reading: age {age:.6} s (allowed 0 to {max_age:.6} s)"
+                "stale sensor reading: age {} (allowed 0 to {})",
+                Seconds(age),
+                Seconds(max_age)
             ),
             Error::Driver { device, fault } => write!(f, "{device} driver: {fault}"),
         }
+    }
+}
+
+/// `leg N: ` before a message, or nothing.
+struct LegTag(Option<usize>);
+
+impl fmt::Display for LegTag {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.0 {
+            Some(leg) => write!(f, "leg {leg}: "),
+            None => Ok(()),
+        }
+    }
+}
+
+/// A number with `decimals` decimals, or in scientific notation when that would print a long
+/// run of digits (beyond a million, or below 10⁻⁴), so no message holds a 300-digit number.
+struct Compact(f64, usize);
+
+impl fmt::Display for Compact {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let (x, d) = (self.0, self.1);
+        let a = x.abs();
+        if x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&a) {
+            write!(f, "{x:.3e}")
+        } else {
+            write!(f, "{x:.d$}")
+        }
+    }
+}
+
+/// A value in radians (or rad/s, rad/s²) printed in degrees with `unit` (`°`, `°/s`, `°/s²`).
+struct Degrees(f64, &'static str);
+
+impl fmt::Display for Degrees {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}{}", Compact(self.0.to_degrees(), 2), self.1)
+    }
+}
+
+/// A length (m), to a tenth of a millimetre.
+struct Metres(f64);
+
+impl fmt::Display for Metres {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} m", Compact(self.0, 4))
+    }
+}
+
+/// A time (s), to a millisecond.
+struct Seconds(f64);
+
+impl fmt::Display for Seconds {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} s", Compact(self.0, 3))
     }
 }
 
@@ -469,13 +614,138 @@ mod tests {
         let texts = [
             "leg 3: target attitude is not finite",
             "leg 1: target out of reach",
-            "leg 6: tibia rate 1.200000 breaks its limit 0.900000 at t = 0.500000 s",
+            "leg 6: tibia rate 68.75°/s is past its limit 51.57°/s at t = 0.500 s",
             "leg 2: singular leg Jacobian (straight knee",
         ];
         for (e, t) in cases.iter().zip(texts) {
             let s = std::format!("{e}");
             assert!(s.starts_with(t), "{s:?} should start with {t:?}");
         }
+    }
+
+    #[test]
+    fn angles_print_in_degrees_and_rates_with_units() {
+        let angle = Error::JointLimit {
+            leg: Some(2),
+            joint: Joint::Femur,
+            kind: LimitKind::Angle,
+            value: 1.747_581,
+            bound: 1.745_329,
+            time: Some(0.598),
+        };
+        assert!(std::format!("{angle}")
+            .starts_with("leg 2: femur 100.13° is past its limit 100.00° at t = 0.598 s: "));
+        let accel = Error::JointLimit {
+            leg: None,
+            joint: Joint::Coxa,
+            kind: LimitKind::Acceleration,
+            value: 10.0,
+            bound: 5.0,
+            time: None,
+        };
+        assert!(std::format!("{accel}")
+            .starts_with("coxa acceleration 572.96°/s² is past its limit 286.48°/s²"));
+        // At t = 0 the measured pose is outside the limits: the message says so.
+        let measured = Error::JointLimit {
+            leg: Some(2),
+            joint: Joint::Femur,
+            kind: LimitKind::Angle,
+            value: 1.747_581,
+            bound: 1.745_329,
+            time: Some(0.0),
+        };
+        assert!(std::format!("{measured}").contains("measured outside its limits"));
+    }
+
+    #[test]
+    fn huge_and_tiny_values_print_compactly() {
+        let e = Error::InvalidParameter {
+            name: "gravity",
+            reason: "must be positive",
+            value: -1e300,
+        };
+        assert_eq!(
+            std::format!("{e}"),
+            "invalid parameter gravity: must be positive (got -1.000e300)"
+        );
+        let e = Error::InvalidRobot {
+            leg: Some(1),
+            field: "femur length",
+            reason: "too short",
+            value: 5e-324,
+        };
+        assert!(std::format!("{e}").ends_with("(got 4.941e-324)"), "{e}");
+        let e = Error::InvalidParameter {
+            name: "n",
+            reason: "r",
+            value: 0.25,
+        };
+        assert!(std::format!("{e}").ends_with("(got 0.250000)"));
+    }
+
+    #[test]
+    fn too_few_support_legs_names_each_blocked_leg() {
+        let mut blocked = BlockedLegs::NONE;
+        blocked.push(Blocked {
+            leg: 2,
+            at_s: 0.871,
+            attitude: [0.0, 0.2, 0.1],
+            cause: Cause::OutOfReach {
+                distance: 0.207,
+                min: 0.06,
+                max: 0.2,
+            },
+        });
+        blocked.push(Blocked {
+            leg: 5,
+            at_s: 0.598,
+            attitude: [0.0, 0.1, 0.0],
+            cause: Cause::JointLimit {
+                joint: Joint::Femur,
+                value: 1.747_581,
+                bound: 1.745_329,
+            },
+        });
+        let e = Error::TooFewSupportLegs {
+            count: 1,
+            required: 3,
+            blocked,
+        };
+        let text = std::format!("{e}");
+        assert!(text.starts_with("only 1 support leg, but a stable stance needs at least 3. "));
+        assert!(text.contains("leg 2 cannot support from s = 0.871 (yaw 0.00°, pitch 11.46°, roll 5.73°): out of reach (femur to foot 0.2070 m, span [0.0600 m, 0.2000 m])"), "{text}");
+        assert!(
+            text.contains("leg 5 cannot support from s = 0.598"),
+            "{text}"
+        );
+        assert!(text.contains("femur at 100.13°, limit 100.00°"), "{text}");
+    }
+
+    #[test]
+    fn an_unstable_start_says_it_is_the_measured_stance() {
+        let support: LegSet = [1, 2, 6].into_iter().collect();
+        let start = Error::Unstable {
+            time: 0.0,
+            margin: 0.004,
+            threshold: 0.01,
+            support,
+        };
+        let text = std::format!("{start}");
+        assert!(
+            text.starts_with("the measured stance is not stable enough"),
+            "{text}"
+        );
+        assert!(
+            text.contains("0.0040 m") && text.contains("legs 1, 2, 6"),
+            "{text}"
+        );
+        let later = Error::Unstable {
+            time: 0.5,
+            margin: 0.004,
+            threshold: 0.01,
+            support,
+        };
+        assert!(std::format!("{later}").starts_with("stability margin 0.0040 m at t = 0.500 s"));
     }
 
     #[test]

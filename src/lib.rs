@@ -153,7 +153,7 @@ pub use profile::{
 
 pub use control::{ControllerConfig, Phase, PostureController, StepReport};
 
-pub use error::{DriverFault, Error, Joint, LimitKind};
+pub use error::{Blocked, BlockedLegs, Cause, DriverFault, Error, Joint, LegSet, LimitKind};
 pub use scalar::Real;
 
 #[cfg(doctest)]

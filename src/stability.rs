@@ -95,6 +95,7 @@ impl<T: Real> Plane<T> {
             return Err(Error::TooFewSupportLegs {
                 count: points.len(),
                 required: 3,
+                blocked: crate::error::BlockedLegs::NONE,
             });
         }
         if !points.iter().all(all_finite) {
@@ -426,6 +427,7 @@ impl<T: Real, const N: usize> SupportPolygon<T, N> {
             return Err(Error::TooFewSupportLegs {
                 count: n,
                 required: 3,
+                blocked: crate::error::BlockedLegs::NONE,
             });
         }
         let (hull, len) = convex_hull::<T, N>(&pts[..n]);

@@ -266,11 +266,13 @@ fn every_error_variant_prints_with_extreme_values() {
             Error::TooFewSupportLegs {
                 count: 0,
                 required: 3,
+                blocked: hexapose::BlockedLegs::NONE,
             },
             Error::Unstable {
                 time: v,
                 margin: v,
                 threshold: v,
+                support: hexapose::LegSet::EMPTY,
             },
             Error::NoFoothold { leg: 0 },
             Error::StaleSensor { age: v, max_age: v },

@@ -106,3 +106,81 @@ fn an_unwrapped_target_yaw_is_taken_as_given() {
     assert!((req.target().to_degrees()[0] + 536.0).abs() < 1e-12);
     assert!(HexapodPlanner::<f64>::paper().plan(&req).is_err());
 }
+
+#[test]
+fn too_few_support_legs_says_why_each_grounded_leg_failed() {
+    // Before: "only 0 support legs, but a stable stance needs at least 3", and nothing else.
+    use hexapose::{Attitude, Cause, LegRole};
+    let planner = HexapodPlanner::<f64>::paper();
+    let mut req = PlanRequest::<f64, 6>::paper_section5();
+    req.to = Attitude::from_degrees([0.0, 80.0, 0.0]);
+    let err = planner.plan(&req).expect_err("no leg follows an 80° pitch");
+    let Error::TooFewSupportLegs {
+        count,
+        required,
+        blocked,
+    } = err
+    else {
+        panic!("{err:?}")
+    };
+    assert_eq!(required, 3);
+    let robot = hexapose::paper_prototype::<f64>();
+    let stance = hexapose::Stance::measure(
+        &robot,
+        &req.joints,
+        req.grounded,
+        &hexapose::BodyPose::from_attitude(req.from),
+    )
+    .expect("measured");
+    let path = hexapose::AttitudePath::new(req.from, req.to).expect("a path");
+    let judged = hexapose::planner::roles::judge(&robot, &stance, &path, 64);
+    let followers: Vec<usize> = (0..6)
+        .filter(|&i| judged[i].role == LegRole::Follower)
+        .map(|i| i + 1)
+        .collect();
+    assert_eq!(count + followers.len(), 4, "4 grounded legs");
+    let named: Vec<usize> = blocked.iter().map(|b| b.leg).collect();
+    assert_eq!(named, followers[..named.len()]);
+    assert_eq!(named.len() + blocked.more(), followers.len());
+    for b in blocked.iter() {
+        let j = &judged[b.leg - 1];
+        assert_eq!(b.at_s, j.at_s, "leg {}", b.leg);
+        // The attitude is the path's at that point.
+        let pitch = 5f64.to_radians() + (80f64 - 5.0).to_radians() * b.at_s;
+        assert!((b.attitude[1] - pitch).abs() < 1e-12, "leg {}", b.leg);
+        assert_ne!(b.cause, Cause::Other, "leg {}", b.leg);
+    }
+    let text = err.to_string();
+    for leg in &named {
+        assert!(
+            text.contains(&format!("leg {leg} cannot support from s = ")),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn an_unstable_start_names_its_support_legs() {
+    // Before: "stability margin 0.046 m at t = 0.000000 s is below the threshold 0.1 m", which
+    // did not say that the measured stance itself fails, nor on which legs it stands.
+    use hexapose::{LegSet, PlannerConfig, PosturePlanner};
+    let strict = PlannerConfig {
+        stability_threshold: 0.1,
+        ..PlannerConfig::paper()
+    };
+    let err = PosturePlanner::new(strict)
+        .plan(&PlanRequest::paper_section5())
+        .expect_err("a 10 cm margin is more than this stance has");
+    let Error::Unstable { time, support, .. } = err else {
+        panic!("{err:?}")
+    };
+    assert_eq!(time, 0.0);
+    assert_eq!(support, [2, 3, 6].into_iter().collect::<LegSet>());
+    let text = err.to_string();
+    assert!(
+        text.starts_with("the measured stance is not stable enough"),
+        "{text}"
+    );
+    assert!(text.contains("legs 2, 3, 6"), "{text}");
+}
+

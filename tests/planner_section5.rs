@@ -333,7 +333,8 @@ fn refusals_are_typed() {
         planner.plan(&r),
         Err(Error::TooFewSupportLegs {
             count: 2,
-            required: 3
+            required: 3,
+            ..
         })
     ));
     // A target no leg can follow.

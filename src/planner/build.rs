@@ -4,7 +4,7 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{f64_of, Error, Joint, LimitKind};
+use crate::error::{f64_of, Blocked, BlockedLegs, Cause, Error, Joint, LimitKind};
 use crate::mapping::{BodyPose, Stance};
 use crate::planner::certify::{
     certify_leg, prove_rates, swing_acceleration_bounds, swing_jerk_bounds, swing_speed_bounds,
@@ -55,7 +55,23 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     let support = roles.map(|r| r == LegRole::Support);
     let count = support.iter().filter(|&&s| s).count();
     if count < 3 {
-        return Err(Error::TooFewSupportLegs { count, required: 3 });
+        let mut blocked = BlockedLegs::NONE;
+        for (i, j) in judgement.iter().enumerate() {
+            if let (LegRole::Follower, Some(reason)) = (j.role, &j.reason) {
+                let e = path.at(j.at_s);
+                blocked.push(Blocked {
+                    leg: i + 1,
+                    at_s: f64_of(j.at_s),
+                    attitude: [f64_of(e.yaw), f64_of(e.pitch), f64_of(e.roll)],
+                    cause: Cause::from(reason),
+                });
+            }
+        }
+        return Err(Error::TooFewSupportLegs {
+            count,
+            required: 3,
+            blocked,
+        });
     }
 
     // The ground plane and the support polygon.
@@ -303,6 +319,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
                 time,
                 margin,
                 threshold,
+                support,
             }) => {
                 let e = plan.trajectory.attitude(c(time));
                 let static_ok = plan.static_margin(&e).is_ok_and(|m| m >= plan.threshold);
@@ -315,6 +332,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
                     time,
                     margin,
                     threshold,
+                    support,
                 });
             }
             Err(e) => return Err(e),

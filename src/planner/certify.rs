@@ -357,6 +357,8 @@ pub(crate) enum RateGoal<T> {
 /// Why a rate proof failed: the mapping's error, or a joint whose rate breaks the goal at τ
 /// (`value` per unit τ), or one that could not be brought under it within the budget.
 #[derive(Clone, Copy, Debug)]
+// The mapping error is the large variant; it is returned once per failed proof, not stored.
+#[allow(clippy::large_enum_variant)]
 pub(crate) enum RateFailure<T> {
     /// The leg did not map (out of reach, singular, a limit).
     Mapping(Error),

@@ -5,7 +5,7 @@
 //! dense instants plus every profile knot, with each trough of the margin refined between them;
 //! then the report is filled.
 
-use crate::error::{f64_of, Error};
+use crate::error::{f64_of, Error, LegSet};
 use crate::planner::build::{GOLDEN_STEPS, TROUGHS};
 use crate::planner::extrema::Troughs;
 use crate::planner::plan::PosturePlan;
@@ -66,6 +66,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
                 time: f64_of(t),
                 margin: f64_of(margin),
                 threshold: f64_of(snapshot.threshold),
+                support: support_legs(snapshot),
             });
         }
     });
@@ -88,9 +89,16 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
                 time: f64_of(tau * period),
                 margin: f64_of(m),
                 threshold: f64_of(snapshot.threshold),
+                support: support_legs(snapshot),
             });
         }
     }
     plan.report = report;
     Ok(())
+}
+
+/// The plan's support legs, whose feet span its support polygon.
+fn support_legs<T: Real, const N: usize, P>(plan: &PosturePlan<T, N, P>) -> LegSet {
+    let support = plan.roles.map(|r| r == LegRole::Support);
+    LegSet::from_flags(&support)
 }

@@ -87,7 +87,11 @@ impl<const N: usize> SimRobot<N> {
         }
         let count = grounded.iter().filter(|&&g| g).count();
         if count < 3 {
-            return Err(Error::TooFewSupportLegs { count, required: 3 });
+            return Err(Error::TooFewSupportLegs {
+                count,
+                required: 3,
+                blocked: crate::error::BlockedLegs::NONE,
+            });
         }
         let feet = robot.feet_in_world(&joints, &BodyPose::from_attitude(attitude));
         let mut contacts = [None; N];
