@@ -340,7 +340,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
                 value: rate_hz,
             });
         }
-        let count = (f64_of(self.period()) * rate_hz).floor();
+        let count = f64_of((self.period() * rate).floor());
         if count.is_nan() || count >= MAX_SAMPLES as f64 {
             return Err(Error::InvalidParameter {
                 name: "sample rate",
