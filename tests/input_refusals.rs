@@ -183,4 +183,3 @@ fn an_unstable_start_names_its_support_legs() {
     );
     assert!(text.contains("legs 2, 3, 6"), "{text}");
 }
-

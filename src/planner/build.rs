@@ -26,9 +26,13 @@ use crate::stability::{Plane, SupportPolygon};
 /// How many local extrema of each sampled quantity are refined between samples.
 pub(super) const TROUGHS: usize = 4;
 
-/// Golden-section steps for each refined extremum: they shrink its bracket (two sample spacings)
-/// by 0.618²⁸ ≈ 1.4·10⁻⁶, and a smooth peak's value is then off by the square of that.
-pub(super) const GOLDEN_STEPS: usize = 28;
+/// Each refined extremum is located to this fraction of its bracket (two sample spacings), as
+/// golden-section search would after 28 steps; a smooth peak's value is then off by about the
+/// square of that.
+pub(super) const REFINE_TOLERANCE: f64 = 1.4e-6;
+
+/// The most evaluations Brent's method spends on one extremum; a smooth one takes a handful.
+pub(super) const REFINE_STEPS: usize = 56;
 
 /// Builds and validates a plan (the planner's steps 1-4).
 pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
@@ -410,7 +414,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
                 Ok(m) => -m.rates[j].abs(),
                 Err(_) => T::zero(),
             };
-            if let Some((tau, neg)) = troughs[i][j].refine(f, GOLDEN_STEPS) {
+            if let Some((tau, neg)) = troughs[i][j].refine(f, c(REFINE_TOLERANCE), REFINE_STEPS) {
                 rate_peaks[i][j] = -neg;
                 plan.rate_peak_taus[i][j] = tau;
             }
@@ -421,7 +425,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
                 plan.leg_with_acceleration(&at, i)
                     .map_or(T::zero(), |(_, a)| -a[j].abs())
             };
-            if let Some((_, neg)) = acc_troughs[i][j].refine(g, GOLDEN_STEPS) {
+            if let Some((_, neg)) = acc_troughs[i][j].refine(g, c(REFINE_TOLERANCE), REFINE_STEPS) {
                 acc_peaks[i][j] = acc_peaks[i][j].max(-neg);
             }
         }
@@ -441,7 +445,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
             Ok(m) => leg.limit_clearance(&m.joints),
             Err(_) => T::max_value().unwrap_or(T::one()),
         };
-        if let Some((tau, cl)) = clearances[i].refine(f, GOLDEN_STEPS) {
+        if let Some((tau, cl)) = clearances[i].refine(f, c(REFINE_TOLERANCE), REFINE_STEPS) {
             if cl < lowest.0 {
                 let q = plan
                     .eval_leg(unit, tau, i)

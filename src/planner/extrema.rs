@@ -1,5 +1,5 @@
 //! Extrema of a sampled function: every local minimum of the samples, bracketed by its
-//! neighbours and refined by golden-section search.
+//! neighbours and refined by Brent's method (parabolic steps, golden-section steps as fallback).
 //!
 //! The planner finds peaks (joint rates, as minima of `−|q̇|`) and troughs (joint-limit
 //! clearances) along a path by sampling it, and the true extremum can lie between two samples.
@@ -12,46 +12,125 @@
 
 use crate::scalar::{c, Real};
 
-/// Golden-section search for the minimum of `f` on `[lo, hi]`: returns `(x, f(x))` of the best
-/// point visited, ends included.
-pub(crate) fn golden_min<T: Real>(f: impl Fn(T) -> T, lo: T, hi: T, iterations: usize) -> (T, T) {
-    let inv_phi: T = c(0.618_033_988_749_894_8);
-    let (mut a, mut b) = (lo, hi);
-    let mut best = (lo, f(lo));
-    let fh = f(hi);
-    if fh < best.1 {
-        best = (hi, fh);
+/// A bracket of a minimum: three points `(x, f(x))` with `lo.0 ≤ mid.0 ≤ hi.0` and `mid` the
+/// lowest of the three, so that a minimum of `f` lies in `[lo.0, hi.0]`. `mid` may coincide with
+/// an end when the lowest sample is at the end of the range.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Bracket<T> {
+    pub(crate) lo: (T, T),
+    pub(crate) mid: (T, T),
+    pub(crate) hi: (T, T),
+}
+
+/// Brent's method for the minimum of `f` in a bracket: parabolic steps through the three best
+/// points where they stay inside the bracket and shrink it fast enough, golden-section steps
+/// otherwise. It starts from the bracket's three points (no evaluation spent on them), stops
+/// when the best point is known to within `rel·(hi − lo)` or after `max_steps` evaluations, and
+/// returns `(x, f(x))` of the best point seen, the bracket's own points included.
+///
+/// On a smooth minimum it converges superlinearly (the parabola through the three samples is
+/// already close), a handful of evaluations where golden-section search needs 28 to shrink a
+/// bracket by 10⁻⁶; elsewhere it falls back to golden-section steps.
+pub(crate) fn brent_min<T: Real>(
+    f: impl Fn(T) -> T,
+    bracket: Bracket<T>,
+    rel: T,
+    max_steps: usize,
+) -> (T, T) {
+    let golden: T = c(0.381_966_011_250_105_2); // (3 − √5)/2
+    let half: T = c(0.5);
+    let two: T = c(2.0);
+    let Bracket { lo, mid, hi } = bracket;
+    let mut best = lo;
+    for p in [mid, hi] {
+        if p.1 < best.1 {
+            best = p;
+        }
     }
-    let mut x1 = b - (b - a) * inv_phi;
-    let mut x2 = a + (b - a) * inv_phi;
-    let mut f1 = f(x1);
-    let mut f2 = f(x2);
-    for _ in 0..iterations {
-        if f1 < best.1 {
-            best = (x1, f1);
+    let (mut a, mut b) = (lo.0, hi.0);
+    if b.partial_cmp(&a) != Some(core::cmp::Ordering::Greater) {
+        return best;
+    }
+    let tol = (b - a) * rel;
+    // x: the best point of the search; w: the second best; v: the previous w. e: the step
+    // before last (a parabolic step must be shorter than half of it); d: the last step.
+    let (mut x, mut fx, mut w, mut fw, mut v, mut fv, mut e);
+    if mid.0 > a && mid.0 < b {
+        // Start from the samples: the parabola through them is the first step.
+        (x, fx) = mid;
+        let (near, far) = if lo.1 <= hi.1 { (lo, hi) } else { (hi, lo) };
+        (w, fw, v, fv) = (near.0, near.1, far.0, far.1);
+        e = b - a;
+    } else {
+        x = a + golden * (b - a);
+        fx = f(x);
+        if fx < best.1 {
+            best = (x, fx);
         }
-        if f2 < best.1 {
-            best = (x2, f2);
+        (w, fw, v, fv) = (x, fx, x, fx);
+        e = T::zero();
+    }
+    let mut d = T::zero();
+    for _ in 0..max_steps {
+        let m = (a + b) * half;
+        if (x - m).abs() <= two * tol - (b - a) * half {
+            break;
         }
-        if f1 < f2 {
-            b = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = b - (b - a) * inv_phi;
-            f1 = f(x1);
+        let mut parabolic = false;
+        if e.abs() > tol {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = two * (q - r);
+            if q > T::zero() {
+                p = -p;
+            } else {
+                q = -q;
+            }
+            if p.abs() < (half * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
+                e = d;
+                d = p / q;
+                let u = x + d;
+                if u - a < two * tol || b - u < two * tol {
+                    d = if m >= x { tol } else { -tol };
+                }
+                parabolic = true;
+            }
+        }
+        if !parabolic {
+            e = if x >= m { a - x } else { b - x };
+            d = golden * e;
+        }
+        let u = if d.abs() >= tol {
+            x + d
+        } else if d >= T::zero() {
+            x + tol
         } else {
-            a = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = a + (b - a) * inv_phi;
-            f2 = f(x2);
+            x - tol
+        };
+        let fu = f(u);
+        if fu < best.1 {
+            best = (u, fu);
         }
-    }
-    if f1 < best.1 {
-        best = (x1, f1);
-    }
-    if f2 < best.1 {
-        best = (x2, f2);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
     }
     best
 }
@@ -66,8 +145,8 @@ pub(crate) fn golden_min<T: Real>(f: impl Fn(T) -> T, lo: T, hi: T, iterations: 
 pub(crate) struct Troughs<T, const K: usize> {
     before: Option<(T, T)>,
     last: Option<(T, T)>,
-    /// `(lo, hi, sample value)`, sorted by sample value, the first `len` in use.
-    brackets: [(T, T, T); K],
+    /// The brackets, sorted by their middle sample's value, the first `len` in use.
+    brackets: [Bracket<T>; K],
     len: usize,
     /// The lowest sample pushed, `(x, value)`.
     lowest: Option<(T, T)>,
@@ -79,7 +158,11 @@ impl<T: Real, const K: usize> Troughs<T, K> {
         Self {
             before: None,
             last: None,
-            brackets: [(T::zero(), T::zero(), T::zero()); K],
+            brackets: [Bracket {
+                lo: (T::zero(), T::zero()),
+                mid: (T::zero(), T::zero()),
+                hi: (T::zero(), T::zero()),
+            }; K],
             len: 0,
             lowest: None,
         }
@@ -96,8 +179,12 @@ impl<T: Real, const K: usize> Troughs<T, K> {
         if let Some((x1, v1)) = self.last {
             let fell = self.before.is_none_or(|(_, v0)| v1 < v0);
             if fell && v1 <= value {
-                let lo = self.before.map_or(x1, |(x0, _)| x0);
-                self.keep(lo, x, v1);
+                let mid = (x1, v1);
+                self.keep(Bracket {
+                    lo: self.before.unwrap_or(mid),
+                    mid,
+                    hi: (x, value),
+                });
             }
         }
         self.before = self.last;
@@ -110,19 +197,24 @@ impl<T: Real, const K: usize> Troughs<T, K> {
         self.lowest
     }
 
-    /// The lowest value of `f` found by golden-section search (`iterations` steps) in every
-    /// kept bracket, counting the samples themselves and the last sample as a candidate. Returns
-    /// `(x, f(x))`, or `None` when nothing was pushed.
-    pub(crate) fn refine(&self, f: impl Fn(T) -> T, iterations: usize) -> Option<(T, T)> {
+    /// The lowest value of `f` found by Brent's method ([`brent_min`], to `rel` of each bracket,
+    /// at most `max_steps` evaluations each) in every kept bracket, counting the samples
+    /// themselves and the last sample as a candidate. Returns `(x, f(x))`, or `None` when
+    /// nothing was pushed.
+    pub(crate) fn refine(&self, f: impl Fn(T) -> T, rel: T, max_steps: usize) -> Option<(T, T)> {
         let mut all = *self;
-        if let (Some((x0, v0)), Some((x1, v1))) = (self.before, self.last) {
-            if v1 < v0 {
-                all.keep(x0, x1, v1);
+        if let (Some(before), Some(last)) = (self.before, self.last) {
+            if last.1 < before.1 {
+                all.keep(Bracket {
+                    lo: before,
+                    mid: last,
+                    hi: last,
+                });
             }
         }
         let mut best = self.lowest?;
-        for &(lo, hi, _) in &all.brackets[..all.len] {
-            let (x, v) = golden_min(&f, lo, hi, iterations);
+        for bracket in &all.brackets[..all.len] {
+            let (x, v) = brent_min(&f, *bracket, rel, max_steps);
             if v < best.1 {
                 best = (x, v);
             }
@@ -130,10 +222,11 @@ impl<T: Real, const K: usize> Troughs<T, K> {
         Some(best)
     }
 
-    fn keep(&mut self, lo: T, hi: T, value: T) {
+    fn keep(&mut self, bracket: Bracket<T>) {
         // Insertion into the sorted, fixed-size list; a value no lower than K kept ones drops.
+        let value = bracket.mid.1;
         let mut at = self.len;
-        while at > 0 && value < self.brackets[at - 1].2 {
+        while at > 0 && value < self.brackets[at - 1].mid.1 {
             at -= 1;
         }
         if at >= K {
@@ -145,7 +238,7 @@ impl<T: Real, const K: usize> Troughs<T, K> {
             self.brackets[k] = self.brackets[k - 1];
             k -= 1;
         }
-        self.brackets[at] = (lo, hi, value);
+        self.brackets[at] = bracket;
         self.len = (self.len + 1).min(K);
     }
 }
@@ -154,18 +247,46 @@ impl<T: Real, const K: usize> Troughs<T, K> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn golden_section_finds_a_parabola_minimum() {
-        let (x, fx) = golden_min(|x: f64| (x - 0.3) * (x - 0.3) + 1.0, 0.0, 1.0, 60);
-        assert!((x - 0.3).abs() < 1e-7, "{x}");
-        assert!((fx - 1.0).abs() < 1e-12);
+    /// A bracket of `f` on `[lo, hi]` around `mid`.
+    fn bracket(f: impl Fn(f64) -> f64, lo: f64, mid: f64, hi: f64) -> Bracket<f64> {
+        Bracket {
+            lo: (lo, f(lo)),
+            mid: (mid, f(mid)),
+            hi: (hi, f(hi)),
+        }
     }
 
-    /// The search returns the best point it visited, ends included: on functions whose minimum
-    /// is at either end, inside, or where the bracket's probes mislead it, the returned value is
-    /// the lowest of every evaluation, and the returned `x` was evaluated to it.
     #[test]
-    fn golden_section_returns_the_best_point_it_visited() {
+    fn brent_finds_a_smooth_minimum_in_few_steps() {
+        use core::cell::Cell;
+        type Case = (fn(f64) -> f64, f64);
+        let smooth: [Case; 3] = [
+            (|x| (x - 0.3) * (x - 0.3) + 1.0, 0.3),
+            (
+                |x| -(3.0 * x + 0.2).sin(),
+                (core::f64::consts::FRAC_PI_2 - 0.2) / 3.0,
+            ),
+            (|x| (x - 0.55).powi(4) + (x - 0.55).powi(2), 0.55),
+        ];
+        for (f, at) in smooth {
+            let n = Cell::new(0);
+            let counted = |x: f64| {
+                n.set(n.get() + 1);
+                f(x)
+            };
+            let (x, fx) = brent_min(counted, bracket(f, 0.0, 0.5, 1.0), 1.4e-6, 100);
+            assert!((x - at).abs() < 3e-6, "{x} against {at}");
+            assert!((fx - f(at)).abs() < 1e-11);
+            // Golden-section search needs 28 steps for 1.4·10⁻⁶ of the bracket.
+            assert!(n.get() <= 10, "{} evaluations", n.get());
+        }
+    }
+
+    /// The search returns the best point it saw, the bracket's own included: on functions whose
+    /// minimum is at either end, inside, or where the parabola misleads it, the returned value is
+    /// the lowest of every evaluation and of the bracket, and the returned `x` was one of them.
+    #[test]
+    fn brent_returns_the_best_point_it_saw() {
         use core::cell::RefCell;
         let fs: [fn(f64) -> f64; 6] = [
             |x| x,
@@ -176,26 +297,35 @@ mod tests {
             |x| if x < 0.61 { 1.0 - x } else { 0.2 + x },
         ];
         for f in fs {
-            for iterations in [0, 1, 2, 5, 30] {
-                let seen = RefCell::new(Vec::new());
-                let logged = |x: f64| {
-                    let v = f(x);
-                    seen.borrow_mut().push((x, v));
-                    v
-                };
-                let (x, v) = golden_min(logged, 0.0, 1.0, iterations);
-                let seen = seen.into_inner();
-                let lowest = seen.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
-                assert_eq!(v, lowest, "{iterations} iterations: {seen:?}");
-                assert!(seen.contains(&(x, v)));
+            for mid in [0.0, 0.4, 1.0] {
+                for steps in [0, 1, 2, 5, 30] {
+                    let b = bracket(f, 0.0, mid, 1.0);
+                    let seen = RefCell::new(std::vec![b.lo, b.mid, b.hi]);
+                    let logged = |x: f64| {
+                        let v = f(x);
+                        seen.borrow_mut().push((x, v));
+                        v
+                    };
+                    let (x, v) = brent_min(logged, b, 1e-6, steps);
+                    let seen = seen.into_inner();
+                    let lowest = seen.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+                    assert_eq!(v, lowest, "mid {mid}, {steps} steps: {seen:?}");
+                    assert!(seen.contains(&(x, v)));
+                    assert!(
+                        seen.len() <= 3 + steps + 1,
+                        "at most one evaluation per step"
+                    );
+                }
             }
         }
     }
 
     #[test]
-    fn golden_section_keeps_the_ends() {
-        let (x, _) = golden_min(|x: f64| x, 0.2, 1.0, 30);
+    fn brent_keeps_the_ends() {
+        let (x, _) = brent_min(|x: f64| x, bracket(|x| x, 0.2, 0.2, 1.0), 1e-6, 30);
         assert_eq!(x, 0.2);
+        let (x, _) = brent_min(|x: f64| -x, bracket(|x| -x, 0.2, 1.0, 1.0), 1e-6, 30);
+        assert_eq!(x, 1.0);
     }
 
     /// Two troughs whose true depths differ by 1e-4, with the grid favouring the shallower one:
@@ -218,10 +348,11 @@ mod tests {
         let (x_low, _) = t.lowest().unwrap();
         assert!((x_low - 0.3125).abs() < 1e-12, "{x_low}");
         let step = 1.0 / n as f64;
-        let (_, near_lowest) = golden_min(two_troughs, x_low - step, x_low + step, 40);
+        let near = bracket(two_troughs, x_low - step, x_low, x_low + step);
+        let (_, near_lowest) = brent_min(two_troughs, near, 1e-9, 40);
         assert!(near_lowest > -1.0001 + 1e-5);
         // … and the tracker still finds the deeper one.
-        let (x, v) = t.refine(two_troughs, 40).unwrap();
+        let (x, v) = t.refine(two_troughs, 1e-9, 40).unwrap();
         assert!((x - 0.695_312_5).abs() < 1e-6, "{x}");
         assert!((v + 1.0001).abs() < 1e-10);
     }
@@ -234,7 +365,7 @@ mod tests {
             let x = k as f64 / 10.0;
             t.push(x, -x);
         }
-        let (x, v) = t.refine(|x| -x, 20).unwrap();
+        let (x, v) = t.refine(|x| -x, 1e-9, 20).unwrap();
         assert_eq!((x, v), (1.0, -1.0));
         // A constant counts once, at its left end, and the answer is that constant.
         let mut t = Troughs::<f64, 2>::new();
@@ -242,9 +373,9 @@ mod tests {
             t.push(k as f64, 3.0);
         }
         assert_eq!(t.len, 1);
-        assert_eq!(t.refine(|_| 3.0, 10), Some((0.0, 3.0)));
+        assert_eq!(t.refine(|_| 3.0, 1e-9, 10), Some((0.0, 3.0)));
         // Nothing pushed, nothing found.
-        assert_eq!(Troughs::<f64, 2>::new().refine(|x| x, 10), None);
+        assert_eq!(Troughs::<f64, 2>::new().refine(|x| x, 1e-9, 10), None);
     }
 
     #[test]
@@ -256,7 +387,7 @@ mod tests {
         assert_eq!(t.lowest(), Some((0.5, 1.0)));
         let mut t = Troughs::<f64, 2>::new();
         t.push(0.0, f64::NAN);
-        assert_eq!(t.refine(|_| f64::NAN, 5), None);
+        assert_eq!(t.refine(|_| f64::NAN, 1e-9, 5), None);
     }
 
     /// The kept brackets are sorted by depth, each with its own trough's bracket, however the
@@ -274,13 +405,14 @@ mod tests {
         t.push(x, 0.0);
         assert_eq!(t.len, 4);
         // Trough k (depth d_k) is at k + 0.5, bracketed by [k, k + 1].
+        let kept = t.brackets.map(|b| (b.lo.0, b.mid.0, b.hi.0, b.mid.1));
         assert_eq!(
-            t.brackets,
+            kept,
             [
-                (1.0, 2.0, -5.0),
-                (3.0, 4.0, -4.0),
-                (4.0, 5.0, -3.0),
-                (2.0, 3.0, -2.0)
+                (1.0, 1.5, 2.0, -5.0),
+                (3.0, 3.5, 4.0, -4.0),
+                (4.0, 4.5, 5.0, -3.0),
+                (2.0, 2.5, 3.0, -2.0)
             ]
         );
     }
@@ -295,7 +427,7 @@ mod tests {
             let x = k as f64 / 10.0;
             t.push(x, f(x));
         }
-        let (x, v) = t.refine(f, 40).unwrap();
+        let (x, v) = t.refine(f, 1e-9, 40).unwrap();
         assert!((x - 0.97).abs() < 1e-6, "{x}");
         assert!(v < 1e-12);
     }
@@ -312,7 +444,7 @@ mod tests {
         }
         t.push(x, 0.0);
         assert_eq!(t.len, 2);
-        assert_eq!(t.brackets[0].2, -5.0);
-        assert_eq!(t.brackets[1].2, -4.0);
+        assert_eq!(t.brackets[0].mid.1, -5.0);
+        assert_eq!(t.brackets[1].mid.1, -4.0);
     }
 }

@@ -145,7 +145,7 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     /// refused with [`Error::GroundContact`]. Default 0: never at or into the ground.
     pub air_clearance: T,
     /// Intervals of the path `s ∈ [0, 1]` the support-leg proof starts from, and samples of
-    /// normalised time for the period analysis (refined between samples by golden-section
+    /// normalised time for the period analysis (refined between samples by Brent's
     /// search). Default 64; allowed [`PATH_SAMPLES`], so that no setting makes planning take
     /// long.
     pub path_samples: usize,

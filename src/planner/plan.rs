@@ -17,7 +17,7 @@ use crate::scalar::{c, Real};
 use crate::stability::{pressure_centre, BodyMotion, MassProperties, Plane, SupportPolygon};
 
 /// The relative slack allowed on a rate or acceleration limit at validation: 1 ppm, which
-/// covers the golden-section peak search and nothing more. The shortest period is rounded up by
+/// covers the peak search between samples and nothing more. The shortest period is rounded up by
 /// the same amount.
 pub const LIMIT_SLACK: f64 = 1e-6;
 

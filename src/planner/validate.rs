@@ -6,12 +6,12 @@
 //! then the report is filled.
 
 use crate::error::{f64_of, Error, LegSet};
-use crate::planner::build::{GOLDEN_STEPS, TROUGHS};
+use crate::planner::build::{REFINE_STEPS, REFINE_TOLERANCE, TROUGHS};
 use crate::planner::extrema::Troughs;
 use crate::planner::plan::PosturePlan;
 use crate::planner::LegRole;
 use crate::profile::Profile;
-use crate::scalar::Real;
+use crate::scalar::{c, Real};
 
 /// Checks the plan's margin at its period at dense instants plus the profile knots, and fills
 /// the report.
@@ -79,7 +79,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
             .margin_at(&snapshot.trajectory, tau * period)
             .unwrap_or(T::max_value().unwrap_or(T::one()))
     };
-    if let Some((tau, m)) = margins.refine(margin_at, GOLDEN_STEPS) {
+    if let Some((tau, m)) = margins.refine(margin_at, c(REFINE_TOLERANCE), REFINE_STEPS) {
         if m < report.min_margin {
             report.min_margin = m;
             report.min_margin_time = tau * period;
