@@ -10,7 +10,9 @@
 //! With the `json` or `toml` feature, `Robot::load` reads a robot file and `Robot::save`
 //! writes one.
 //!
-//! Lengths (`mount`, `links`) are always metres. Angles are radians under their plain names
+//! Lengths (`mount`, `links`) are always metres: a link is 1 mm ([`MIN_LENGTH`]) to 5 m
+//! ([`MAX_LENGTH`]) long (a coxa may also be 0), a mount coordinate within 5 m of the body
+//! centre, so a file in millimetres is refused with a message that asks whether it is. Angles are radians under their plain names
 //! (`mount_yaw`, and per joint `min`, `max`, `max_rate` in rad/s, `max_acceleration` in
 //! rad/s²), or degrees under the same name with the unit added: `mount_yaw_deg`, `min_deg`,
 //! `max_deg`, `max_rate_deg_s`, `max_acceleration_deg_s2`. Each angle is given once, in either
@@ -41,10 +43,17 @@ pub use presets::{
 #[cfg_attr(docsrs, doc(cfg(any(feature = "json", feature = "toml"))))]
 pub use shape::ShapeProblem;
 pub use spec::{
-    Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG, MAX_LENGTH,
+    Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG, MAX_LENGTH, MIN_LENGTH,
 };
 
-/// Which side of the body a leg is on. It fixes the side sign σ of [model: frames and legs](crate::model#frames-and-legs).
+/// Which side of the body a leg is on. It fixes the side sign σ of [model: frames and legs](crate::model#frames-and-legs),
+/// so that θ1 > 0 swings the foot forward.
+///
+/// A leg whose heel is more than 1 mm off the centre line (`|x| > 1 mm`) and which points out
+/// to the same side (its mount yaw within 60° of straight out, `|cos ψ| ≥ 0.5`) must have that
+/// side: a `Right` leg mounted on the left and pointing left would swing its foot backward for
+/// θ1 > 0, and is refused. A leg on the centre line, or pointing more nearly fore or aft, may
+/// have either side.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
@@ -194,7 +203,9 @@ pub struct LegSpec<T> {
     /// The direction the leg points at θ1 = 0, counter-clockwise from +x (rad): ψ of [model: frames and legs](crate::model#frames-and-legs).
     /// The paper's left legs have ψ = π and its right legs ψ = 0.
     pub mount_yaw: T,
-    /// The side of the body, which fixes the sign of θ1 (θ1 > 0 swings the foot forward).
+    /// The side of the body, which fixes the sign of θ1 (θ1 > 0 swings the foot forward). It
+    /// must agree with `mount` and `mount_yaw` for a leg that is clearly on one side (see
+    /// [`Side`]).
     pub side: Side,
     /// The link lengths.
     pub links: LinkLengths<T>,
@@ -242,10 +253,11 @@ impl<T: Real> TryFrom<LegSpec<T>> for Leg<T> {
 impl<T: Real> Leg<T> {
     /// Validates a leg description.
     ///
-    /// Rejects non-finite values, mount coordinates or link lengths beyond
-    /// [`MAX_LENGTH`] (1000 m), non-positive link lengths, `min > max` limits, non-positive
-    /// rate or acceleration limits, and a mount yaw outside `[-2π, 2π]`, each with
-    /// [`Error::InvalidRobot`] naming the field.
+    /// Rejects non-finite values, mount coordinates beyond [`MAX_LENGTH`] (5 m) from the body
+    /// centre, link lengths beyond it or below [`MIN_LENGTH`] (1 mm; a coxa may be 0), a side
+    /// that disagrees with where the leg is mounted and points (see [`Side`]), `min > max`
+    /// limits, non-positive rate or acceleration limits, and a mount yaw outside `[-2π, 2π]`,
+    /// each with [`Error::InvalidRobot`] naming the field.
     ///
     /// # Example
     /// ```

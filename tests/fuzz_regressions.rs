@@ -58,7 +58,10 @@ fn absurd_lengths_are_refused() {
     let mut spec = paper_prototype::<f64>().specs()[0];
     spec.mount[1] = -2.0e3;
     assert!(Leg::new(spec).is_err());
-    spec.mount[1] = -999.0;
+    // No legged robot has a heel more than 5 m from its body centre.
+    spec.mount[1] = -5.5;
+    assert!(Leg::new(spec).is_err());
+    spec.mount[1] = -5.0;
     assert!(Leg::new(spec).is_ok());
 }
 
@@ -286,10 +289,11 @@ fn every_error_variant_prints_with_extreme_values() {
 }
 
 /// Found by the CI fuzz run after the IK lost its normalising square root: links of 1.36e-19 m
-/// in f32 made k1² + k2² underflow, and the solution's Jacobian came out infinite.
+/// in f32 made k1² + k2² underflow, and the solution's Jacobian came out infinite. Links
+/// shorter than 1 mm, which no leg has, are now refused, and so are such joint limits.
 #[test]
-fn tiny_f32_links_keep_a_finite_solution() {
-    use hexapose::{JointLimits, Leg, LegLimits, LegSpec, LinkLengths, Side};
+fn tiny_f32_links_are_refused() {
+    use hexapose::{Error, JointLimits, Leg, LegLimits, LegSpec, LinkLengths, Side};
     let l = 1.356_315_6e-19_f32;
     let wide = JointLimits {
         min: -3.27451,
@@ -317,19 +321,18 @@ fn tiny_f32_links_keep_a_finite_solution() {
             tibia: wide,
         },
     };
-    let leg = Leg::new(spec).expect("valid, if absurd");
-    if let Ok(sol) = leg.solve(&nalgebra::Vector3::new(
-        1.177_296_6e-19,
-        0.0,
-        3.672_488_4e-20,
-    )) {
-        assert!(sol.joints.iter().all(|x| x.is_finite()));
-        assert!(
-            sol.jacobian(&leg).iter().all(|x| x.is_finite()),
-            "{:?}",
-            sol.jacobian(&leg)
-        );
-    }
+    let report = hexapose::RobotSpec::new([spec]).validate_all();
+    let paths: Vec<String> = report.problems().map(|p| p.path().to_string()).collect();
+    assert!(
+        ["links.coxa", "links.femur", "links.tibia"]
+            .iter()
+            .all(|f| paths.contains(&format!("legs[0].{f}"))),
+        "{paths:?}"
+    );
+    assert!(matches!(
+        Leg::new(spec),
+        Err(Error::InvalidRobot { field, .. }) if field.ends_with("length") || field == "side"
+    ));
 }
 
 /// Found by the CI fuzz run: f32 jerk-limited limits 45 decades apart (v = 2.8e-11,

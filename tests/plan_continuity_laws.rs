@@ -84,7 +84,12 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
         LegSpec {
             mount: [0.08 * a.cos(), 0.08 * a.sin(), 0.0],
             mount_yaw: a,
-            side: Side::Right,
+            // θ1 > 0 swings every foot forward: the legs pointing left are left legs.
+            side: if a.cos() < 0.0 {
+                Side::Left
+            } else {
+                Side::Right
+            },
             links: LinkLengths {
                 coxa: c.links.0,
                 femur: c.links.1,
@@ -138,7 +143,12 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
         sign * 0.5 * (lo + hi),
     );
     let mut grounded = [true; N];
-    let mut joints = [q; N];
+    // The same coxa turn about the ring on every leg: counter-clockwise seen from above, which
+    // is θ1 > 0 on the right legs and θ1 < 0 on the left ones.
+    let mut joints: [Vector3<f64>; N] = core::array::from_fn(|k| {
+        let sigma = robot.legs()[k].side_sign();
+        Vector3::new(sigma * q.x, q.y, q.z)
+    });
     if let Some(a) = c.air_leg.filter(|&a| a < N && N > 3) {
         // Lifted: the femur raised by 0.5 rad, so the foot is clear of the ground.
         grounded[a] = false;

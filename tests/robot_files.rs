@@ -544,14 +544,20 @@ mod loaders {
             // Each leg draws its own values from the same numbers, shifted.
             let k0 = |k: usize| (k + 3 * i) % 22;
             s.mount = [
-                v(k0(0), -1e3, 1e3),
+                v(k0(0), -5.0, 5.0),
                 v(k0(1), -1.0, 1.0),
                 v(k0(2), -0.1, 0.1),
             ];
             s.mount_yaw = v(k0(3), -std::f64::consts::TAU, std::f64::consts::TAU);
-            s.links.coxa = v(k0(4), 0.0, 1.0);
-            s.links.femur = v(k0(5), 1e-300, 1.0);
-            s.links.tibia = v(k0(6), 1e-300, 1e3);
+            // The side the leg points to, which a leg pointing out to a side must have.
+            s.side = if s.mount_yaw.cos() < 0.0 {
+                hexapose::Side::Left
+            } else {
+                hexapose::Side::Right
+            };
+            s.links.coxa = v(k0(4), 1e-3, 1.0);
+            s.links.femur = v(k0(5), 1e-3, 1.0);
+            s.links.tibia = v(k0(6), 1e-3, 5.0);
             for (j, lim) in [&mut s.limits.coxa, &mut s.limits.femur, &mut s.limits.tibia]
                 .into_iter()
                 .enumerate()

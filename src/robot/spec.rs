@@ -25,7 +25,7 @@
 
 use core::fmt;
 
-use super::{Leg, LegSpec, Robot};
+use super::{Leg, LegSpec, Robot, Side};
 use crate::error::{f64_of, Error, Joint};
 use crate::scalar::{c, is_finite, Real};
 
@@ -33,16 +33,40 @@ use crate::scalar::{c, is_finite, Real};
 pub(crate) mod file_form;
 
 /// How many checks [`RobotSpec::validate_all`] makes on each leg, so the largest number of
-/// problems one leg can have: 3 mount coordinates, the mount yaw, 3 link lengths and, for each of
-/// the 3 joints, min, max, the range, the rate limit and the acceleration limit.
-pub const CHECKS_PER_LEG: usize = 22;
+/// problems one leg can have: 3 mount coordinates, the mount yaw, the side, 3 link lengths and,
+/// for each of the 3 joints, min, max, the range, the rate limit and the acceleration limit.
+pub const CHECKS_PER_LEG: usize = 23;
 
-/// The largest mount coordinate or link length accepted (m): far beyond any legged robot, and
-/// far enough from `f32`'s range that no kinematic product overflows. Found by fuzzing: links of
-/// 3.4e38 m passed validation in `f32` and the forward kinematics overflowed.
-pub const MAX_LENGTH: f64 = 1e3;
+/// The shortest link accepted (m): 1 mm, shorter than any real leg's link. The coxa may also be
+/// exactly 0 (the femur on the heel axis). A femur of 5e-324 m is refused.
+pub const MIN_LENGTH: f64 = 1e-3;
 
-const TOO_LONG: &str = "must not exceed 1000 m in magnitude";
+/// The longest link and the farthest mount coordinate from the body centre accepted (m): 5 m,
+/// beyond any legged robot. Lengths are metres, so a length in millimetres (a femur of 70 for
+/// 7 cm) is refused, with a message that asks whether it is.
+pub const MAX_LENGTH: f64 = 5.0;
+
+/// How far off the centre line (m) a heel must be before its side is checked against the
+/// direction it is mounted in.
+const CENTRE_LINE: f64 = 1e-3;
+
+/// A leg points out to a side when its mount yaw is within 60° of straight out to it
+/// (`|cos ψ| ≥ 0.5`); a leg pointing more nearly fore or aft may have either side.
+const SIDEWAYS_COS: f64 = 0.5;
+
+const MOUNT_TOO_FAR: &str = "is farther than 5 m from the body centre, which no leg's heel is: \
+     is it in millimetres? lengths are in metres";
+const LINK_TOO_LONG: &str =
+    "is longer than 5 m, which no leg's link is: is it in millimetres? lengths are in metres";
+const LINK_TOO_SHORT: &str = "is shorter than 1 mm, which no leg's link is; lengths are in metres";
+const COXA_TOO_SHORT: &str = "is shorter than 1 mm but not 0, which no leg's link is (0 puts the \
+     femur on the heel axis); lengths are in metres";
+const RIGHT_ON_THE_LEFT: &str = "is `right`, but the heel is left of the centre line (x < 0) \
+     and the leg points left (the value is its mount yaw, rad), so θ1 > 0 would swing the foot \
+     backward: set `side` to `left` (or correct `mount` and `mount_yaw`)";
+const LEFT_ON_THE_RIGHT: &str = "is `left`, but the heel is right of the centre line (x > 0) \
+     and the leg points right (the value is its mount yaw, rad), so θ1 > 0 would swing the foot \
+     backward: set `side` to `right` (or correct `mount` and `mount_yaw`)";
 
 /// One check's finding: where, the older [`Error::InvalidRobot`] field name, why, and the value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,9 +96,28 @@ const ACC_PATHS: [&str; 3] = [
     "limits.tibia.max_acceleration",
 ];
 
+/// The side a leg's heel and mount yaw clearly put it on: its heel more than [`CENTRE_LINE`]
+/// off the centre line and the leg pointing out to the same side ([`SIDEWAYS_COS`]); `None`
+/// for a leg on the centre line, pointing fore or aft, or mounted on one side and pointing to
+/// the other.
+fn mounted_side<T: Real>(spec: &LegSpec<T>) -> Option<Side> {
+    let x = spec.mount[0];
+    let out = spec.mount_yaw.cos();
+    if !is_finite(x) || !is_finite(out) {
+        None
+    } else if x < -c::<T>(CENTRE_LINE) && out <= -c::<T>(SIDEWAYS_COS) {
+        Some(Side::Left)
+    } else if x > c::<T>(CENTRE_LINE) && out >= c::<T>(SIDEWAYS_COS) {
+        Some(Side::Right)
+    } else {
+        None
+    }
+}
+
 /// Check number `k` (0-based, below [`CHECKS_PER_LEG`]) of a leg description; `None` when it
 /// passes. This is the one definition of a valid leg: [`Leg::new`] reports the first finding,
-/// [`RobotSpec::validate_all`] all of them.
+/// [`RobotSpec::validate_all`] all of them. The checks follow the order of the fields in a
+/// file: mount, mount yaw, side, links, limits.
 fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
     let found = |path, field, reason, value: T| {
         Some(Finding {
@@ -90,7 +133,7 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
             if !is_finite(m) {
                 found(MOUNT_PATHS[k], MOUNT_FIELDS[k], "is not finite", m)
             } else if m.abs() > c(MAX_LENGTH) {
-                found(MOUNT_PATHS[k], MOUNT_FIELDS[k], TOO_LONG, m)
+                found(MOUNT_PATHS[k], MOUNT_FIELDS[k], MOUNT_TOO_FAR, m)
             } else {
                 None
             }
@@ -108,28 +151,41 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
                 )
             }
         }
-        4..=6 => {
-            let i = k - 4;
+        4 => match (mounted_side(spec), spec.side) {
+            (Some(Side::Left), Side::Right) => {
+                found("side", "side", RIGHT_ON_THE_LEFT, spec.mount_yaw)
+            }
+            (Some(Side::Right), Side::Left) => {
+                found("side", "side", LEFT_ON_THE_RIGHT, spec.mount_yaw)
+            }
+            _ => None,
+        },
+        5..=7 => {
+            let i = k - 5;
             let l = [spec.links.coxa, spec.links.femur, spec.links.tibia][i];
             if !is_finite(l) {
                 found(LINK_PATHS[i], LINK_FIELDS[i], "is not finite", l)
             } else if l > c(MAX_LENGTH) {
-                found(LINK_PATHS[i], LINK_FIELDS[i], TOO_LONG, l)
+                found(LINK_PATHS[i], LINK_FIELDS[i], LINK_TOO_LONG, l)
             } else if i == 0 && l < T::zero() {
-                // A zero coxa length is a real design (the femur on the heel axis).
                 found(LINK_PATHS[i], LINK_FIELDS[i], "must not be negative", l)
+            } else if i == 0 && l > T::zero() && l < c(MIN_LENGTH) {
+                // A zero coxa length is a real design (the femur on the heel axis).
+                found(LINK_PATHS[i], LINK_FIELDS[i], COXA_TOO_SHORT, l)
             } else if i > 0 && l <= T::zero() {
                 // Femur and tibia must be positive for the knee triangle to exist.
                 found(LINK_PATHS[i], LINK_FIELDS[i], "must be positive", l)
+            } else if i > 0 && l < c(MIN_LENGTH) {
+                found(LINK_PATHS[i], LINK_FIELDS[i], LINK_TOO_SHORT, l)
             } else {
                 None
             }
         }
-        7..=21 => {
-            let j = (k - 7) / 5;
+        8..=22 => {
+            let j = (k - 8) / 5;
             let joint = Joint::from_index(j)?;
             let lim = spec.limits.get(joint);
-            match (k - 7) % 5 {
+            match (k - 8) % 5 {
                 0 if !is_finite(lim.min) => {
                     found(MIN_PATHS[j], LIMIT_FIELDS[j], "min must be finite", lim.min)
                 }
@@ -257,13 +313,14 @@ impl Problem {
 
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}: {} (got {})",
-            self.path(),
-            self.finding.reason,
-            self.finding.value
-        )
+        write!(f, "{}: {} (got ", self.path(), self.finding.reason)?;
+        let v = self.finding.value;
+        // A tiny value in exponent form: `5e-324`, not 323 zeros and a 5.
+        if v != 0.0 && v.abs() < 1e-4 {
+            write!(f, "{v:e})")
+        } else {
+            write!(f, "{v})")
+        }
     }
 }
 
@@ -331,9 +388,10 @@ impl<T: Real, const N: usize> RobotSpec<T, N> {
 
     /// Checks every field of every leg and reports all the problems (an empty report when the
     /// description is valid). The rules are those of [`Leg::new`]: finite values, mount
-    /// coordinates and link lengths within [`MAX_LENGTH`] (1000 m), non-negative coxa and
-    /// positive femur and tibia lengths, `min ≤ max` within two turns, positive finite
-    /// rate and acceleration limits, a mount yaw within `[-2π, 2π]`.
+    /// coordinates within [`MAX_LENGTH`] (5 m) of the body centre, link lengths from
+    /// [`MIN_LENGTH`] (1 mm; a coxa may also be 0) to [`MAX_LENGTH`], a side that agrees with
+    /// where the leg is mounted and points ([`Side`](super::Side)), `min ≤ max` within two
+    /// turns, positive finite rate and acceleration limits, a mount yaw within `[-2π, 2π]`.
     pub fn validate_all(&self) -> RobotReport<T, N> {
         let count = self
             .legs
@@ -504,9 +562,10 @@ mod tests {
         leg.limits.tibia.max_rate = -3.0;
         leg.limits.tibia.max_acceleration = Some(0.0);
         let report = spec.validate_all();
-        // Of the 22 checks, the finiteness of the femur's and tibia's ends passes, and the coxa
-        // range is not judged when its ends are not finite: 17 findings.
-        assert_eq!(report.len(), CHECKS_PER_LEG - 5);
+        // Of the 23 checks, the side passes (it is not judged with a mount that is not
+        // finite), the finiteness of the femur's and tibia's ends passes, and the coxa range is
+        // not judged when its ends are not finite: 17 findings.
+        assert_eq!(report.len(), CHECKS_PER_LEG - 6);
         let lines: Vec<_> = report.problems().map(|p| p.to_string()).collect();
         assert_eq!(lines.len(), report.len());
         assert!(lines.iter().all(|l| l.starts_with("legs[2].")), "{lines:?}");

@@ -98,7 +98,12 @@ pub(crate) fn ring<const N: usize>() -> (Robot<f64, N>, PlanRequest<f64, N>) {
         LegSpec {
             mount: [0.1 * a.cos(), 0.1 * a.sin(), 0.0],
             mount_yaw: a,
-            side: Side::Right,
+            // θ1 > 0 swings every foot forward: the legs pointing left are left legs.
+            side: if a.cos() < 0.0 {
+                Side::Left
+            } else {
+                Side::Right
+            },
             links: LinkLengths {
                 coxa: 0.05,
                 femur: 0.08,

@@ -1,0 +1,244 @@
+//! Parameters no real robot has are refused, each with the field, the value and what to do:
+//! link lengths and mounts beyond what a legged robot has (lengths in millimetres read as
+//! metres, a femur of 5e-324 m), a side that disagrees with where the leg is mounted and points.
+
+use hexapose::robot::MAX_LENGTH;
+
+/// The shortest link accepted (m), `hexapose::robot::MIN_LENGTH`.
+const MIN_LENGTH: f64 = 1e-3;
+use hexapose::{
+    corner_hexapod, paper_prototype, quadruped, Error, Hexapod, LegSpec, Robot, RobotSpec, Side,
+};
+
+/// The problems of a description, one line each, as a file's report prints them.
+fn report_lines<const N: usize>(specs: [LegSpec<f64>; N]) -> Vec<String> {
+    RobotSpec::new(specs)
+        .validate_all()
+        .problems()
+        .map(|p| p.to_string())
+        .collect()
+}
+
+/// The first problem of a description, as `Robot::new` reports it.
+fn first_error<const N: usize>(specs: [LegSpec<f64>; N]) -> (Option<usize>, &'static str, String) {
+    match Robot::new(specs) {
+        Err(e @ Error::InvalidRobot { leg, field, .. }) => (leg, field, e.to_string()),
+        other => panic!("expected an invalid robot, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_subnormal_femur_is_refused() {
+    let mut specs = paper_prototype::<f64>().specs();
+    specs[1].links.femur = 5e-324;
+    let (leg, field, text) = first_error(specs);
+    assert_eq!((leg, field), (Some(2), "femur length"));
+    assert!(text.contains("1 mm"), "{text}");
+    assert_eq!(
+        report_lines(specs),
+        [
+            "legs[1].links.femur: is shorter than 1 mm, which no leg's link is; lengths are in \
+          metres (got 5e-324)"
+        ]
+    );
+}
+
+#[test]
+fn links_in_millimetres_are_refused_with_the_unit_named() {
+    let mut specs = paper_prototype::<f64>().specs();
+    for s in &mut specs {
+        s.links.coxa = 60.0;
+        s.links.femur = 70.0;
+        s.links.tibia = 130.0;
+    }
+    let (leg, field, text) = first_error(specs);
+    assert_eq!((leg, field), (Some(1), "coxa length"));
+    assert!(
+        text.contains("millimetres") && text.contains("(got 60)"),
+        "{text}"
+    );
+    let lines = report_lines(specs);
+    // Every link of every leg, each with its path.
+    assert_eq!(lines.len(), 18, "{lines:?}");
+    assert_eq!(
+        lines[2],
+        "legs[0].links.tibia: is longer than 5 m, which no leg's link is: is it in millimetres? \
+         lengths are in metres (got 130)"
+    );
+    for (i, leg) in lines.chunks(3).enumerate() {
+        for (line, link) in leg.iter().zip(["coxa", "femur", "tibia"]) {
+            assert!(
+                line.starts_with(&format!("legs[{i}].links.{link}: is longer than 5 m")),
+                "{line}"
+            );
+        }
+    }
+}
+
+#[test]
+fn a_mount_150_m_from_the_body_centre_is_refused() {
+    for k in 0..3 {
+        let mut specs = corner_hexapod::<f64>().specs();
+        specs[3].mount[k] = if k == 0 { 150.0 } else { -150.0 };
+        let (leg, field, text) = first_error(specs);
+        assert_eq!(
+            (leg, field),
+            (Some(4), ["mount x", "mount y", "mount z"][k])
+        );
+        assert!(text.contains("millimetres"), "{text}");
+        assert_eq!(
+            report_lines(specs),
+            [format!(
+                "legs[3].mount[{k}]: is farther than 5 m from the body centre, which no leg's \
+                 heel is: is it in millimetres? lengths are in metres (got {})",
+                specs[3].mount[k]
+            )]
+        );
+    }
+}
+
+#[test]
+fn a_coxa_is_zero_or_at_least_a_millimetre() {
+    let mut specs = quadruped::<f64>().specs();
+    specs[0].links.coxa = 0.0;
+    assert!(
+        Robot::new(specs).is_ok(),
+        "a femur on the heel axis is a real design"
+    );
+    specs[0].links.coxa = 1e-6;
+    assert_eq!(
+        report_lines(specs),
+        [
+            "legs[0].links.coxa: is shorter than 1 mm but not 0, which no leg's link is (0 puts \
+          the femur on the heel axis); lengths are in metres (got 1e-6)"
+        ]
+    );
+}
+
+#[test]
+fn lengths_at_the_documented_bounds_pass_and_just_beyond_them_fail() {
+    assert_eq!(MAX_LENGTH, 5.0);
+    assert_eq!(hexapose::robot::MIN_LENGTH, MIN_LENGTH);
+    let mut specs = paper_prototype::<f64>().specs();
+    specs[0].links.femur = MIN_LENGTH;
+    specs[0].links.tibia = MAX_LENGTH;
+    specs[0].mount = [-MAX_LENGTH, MAX_LENGTH, -MAX_LENGTH];
+    specs[1].links.coxa = MIN_LENGTH;
+    assert!(Robot::new(specs).is_ok());
+    let mut f32_specs = paper_prototype::<f32>().specs();
+    f32_specs[0].links.femur = MIN_LENGTH as f32;
+    f32_specs[0].links.tibia = MAX_LENGTH as f32;
+    assert!(Robot::new(f32_specs).is_ok(), "the bounds hold in f32 too");
+    specs[0].links.femur = MIN_LENGTH * (1.0 - 1e-12);
+    specs[0].links.tibia = MAX_LENGTH * (1.0 + 1e-12);
+    specs[0].mount[1] = MAX_LENGTH * (1.0 + 1e-12);
+    let lines = report_lines(specs);
+    let paths: Vec<&str> = lines.iter().map(|l| l.split(':').next().unwrap()).collect();
+    assert_eq!(
+        paths,
+        [
+            "legs[0].mount[1]",
+            "legs[0].links.femur",
+            "legs[0].links.tibia"
+        ]
+    );
+}
+
+/// The paper's robot with every leg marked `right`: its left legs point left (ψ = π), so
+/// θ1 > 0 would swing their feet backward, against the crate's convention.
+#[test]
+fn right_legs_on_the_left_of_the_paper_robot_are_refused() {
+    let mut specs = paper_prototype::<f64>().specs();
+    for s in &mut specs {
+        s.side = Side::Right;
+    }
+    let (leg, field, text) = first_error(specs);
+    assert_eq!((leg, field), (Some(1), "side"));
+    assert!(text.contains("set `side` to `left`"), "{text}");
+    let lines = report_lines(specs);
+    let paths: Vec<&str> = lines.iter().map(|l| l.split(':').next().unwrap()).collect();
+    assert_eq!(paths, ["legs[0].side", "legs[2].side", "legs[4].side"]);
+    assert!(
+        lines[0].starts_with(
+            "legs[0].side: is `right`, but the heel is left of the centre line (x < 0) and the \
+             leg points left (the value is its mount yaw, rad)"
+        ),
+        "{}",
+        lines[0]
+    );
+}
+
+#[test]
+fn every_side_swapped_is_refused_on_the_corner_robots() {
+    let swap = |s: Side| match s {
+        Side::Left => Side::Right,
+        Side::Right => Side::Left,
+    };
+    let mut hexapod = corner_hexapod::<f64>().specs();
+    for s in &mut hexapod {
+        s.side = swap(s.side);
+    }
+    let lines = report_lines(hexapod);
+    assert_eq!(lines.len(), 6, "{lines:?}");
+    assert!(
+        lines[1].starts_with("legs[1].side: is `left`, but"),
+        "{lines:?}"
+    );
+    assert!(lines[1].contains("set `side` to `right`"), "{lines:?}");
+    let mut quad = quadruped::<f64>().specs();
+    for s in &mut quad {
+        s.side = swap(s.side);
+    }
+    assert_eq!(report_lines(quad).len(), 4);
+}
+
+/// A leg on the centre line, or one that points fore or aft, has no side to disagree with:
+/// either side is accepted.
+#[test]
+fn centre_line_and_fore_aft_legs_take_either_side() {
+    let base = paper_prototype::<f64>().specs();
+    let quarter = core::f64::consts::FRAC_PI_2;
+    for side in [Side::Left, Side::Right] {
+        // A front leg on the centre line pointing forward, and a tail leg pointing back.
+        let mut specs = base;
+        specs[0].mount = [0.0, 0.12, 0.0];
+        specs[0].mount_yaw = quarter;
+        specs[5].mount = [0.0, -0.12, 0.0];
+        specs[5].mount_yaw = -quarter;
+        // A heel on the centre line whose leg points left, and a left heel whose leg points
+        // forward (61° from straight out).
+        specs[2].mount = [5e-4, 0.0, 0.0];
+        specs[2].mount_yaw = core::f64::consts::PI;
+        specs[4].mount_yaw = quarter + 29f64.to_radians();
+        for k in [0, 2, 4, 5] {
+            specs[k].side = side;
+        }
+        assert_eq!(report_lines(specs), Vec::<String>::new(), "{side:?}");
+    }
+}
+
+#[test]
+fn the_presets_and_the_shipped_robot_files_still_load() {
+    assert!(Robot::new(paper_prototype::<f64>().specs()).is_ok());
+    assert!(Robot::new(paper_prototype::<f32>().specs()).is_ok());
+    assert!(Robot::new(corner_hexapod::<f64>().specs()).is_ok());
+    assert!(Robot::new(corner_hexapod::<f32>().specs()).is_ok());
+    assert!(Robot::new(quadruped::<f64>().specs()).is_ok());
+    assert!(Robot::new(quadruped::<f32>().specs()).is_ok());
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("robots");
+    let mut files = 0;
+    for entry in std::fs::read_dir(dir).expect("robots/") {
+        let path = entry.expect("entry").path();
+        let text = std::fs::read_to_string(&path).expect("read");
+        let spec: RobotSpec<f64, 6> = match path.extension().and_then(|e| e.to_str()) {
+            Some("toml") => toml::from_str(&text).expect("toml"),
+            Some("json") => serde_json::from_str(&text).expect("json"),
+            _ => continue,
+        };
+        let report = spec.validate_all();
+        assert!(report.is_empty(), "{}: {report}", path.display());
+        let _: Hexapod<f64> = spec.into_robot().expect("valid");
+        files += 1;
+    }
+    assert_eq!(files, 3);
+}
