@@ -390,6 +390,15 @@ impl<T: Real, const N: usize> Robot<T, N> {
     pub const fn leg_count(&self) -> usize {
         N
     }
+
+    /// The robot's reach (m): the largest distance from the body origin at which any of its
+    /// feet can be, `|mount| + l1 + l2 + l3` of the farthest-reaching leg.
+    pub(crate) fn reach(&self) -> T {
+        self.legs.iter().fold(T::zero(), |r, leg| {
+            let l = &leg.spec.links;
+            r.max(leg.mount.norm() + l.coxa + l.femur + l.tibia)
+        })
+    }
 }
 
 #[cfg(feature = "serde")]

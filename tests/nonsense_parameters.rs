@@ -242,3 +242,86 @@ fn the_presets_and_the_shipped_robot_files_still_load() {
     }
     assert_eq!(files, 3);
 }
+
+mod stability_threshold {
+    use hexapose::{Error, PlanRequest, PlannerConfig, PosturePlanner};
+
+    fn plan_with(threshold: f64) -> Result<(), Error> {
+        let config = PlannerConfig {
+            stability_threshold: threshold,
+            ..PlannerConfig::paper()
+        };
+        PosturePlanner::new(config)
+            .plan(&PlanRequest::paper_section5())
+            .map(|_| ())
+    }
+
+    /// The paper robot's reach: its heels at |(±0.02, ±0.1, 0)| m, plus 6 + 7 + 13 cm of links.
+    fn paper_reach() -> f64 {
+        (0.02f64.hypot(0.10)) + 0.06 + 0.07 + 0.13
+    }
+
+    #[test]
+    fn a_negative_threshold_is_refused() {
+        for threshold in [-10.0, -1e-9] {
+            match plan_with(threshold) {
+                Err(Error::InvalidParameter {
+                    name: "stability threshold",
+                    reason,
+                    value,
+                }) => {
+                    assert_eq!(value, threshold);
+                    assert!(reason.contains("outside the support polygon"), "{reason}");
+                }
+                other => panic!("{threshold}: {other:?}"),
+            }
+        }
+        plan_with(0.0).expect("a zero threshold is allowed");
+    }
+
+    #[test]
+    fn a_threshold_beyond_the_robots_reach_is_refused() {
+        for threshold in [10.0, paper_reach() * (1.0 + 1e-9)] {
+            match plan_with(threshold) {
+                Err(Error::InvalidParameter {
+                    name: "stability threshold",
+                    reason,
+                    ..
+                }) => assert!(reason.contains("reach"), "{reason}"),
+                other => panic!("{threshold}: {other:?}"),
+            }
+        }
+        // At the reach itself the threshold is accepted, and the plan is unstable.
+        assert!(matches!(
+            plan_with(paper_reach() * (1.0 - 1e-9)),
+            Err(Error::Unstable { .. })
+        ));
+    }
+
+    #[test]
+    fn the_quadrupeds_reach_bounds_its_threshold() {
+        let robot = hexapose::quadruped::<f64>();
+        let mut config = PlannerConfig::new(robot);
+        config.stability_threshold = 0.5;
+        let request = PlanRequest {
+            joints: [hexapose::nalgebra::Vector3::new(0.0, 0.3, -1.6); 4],
+            grounded: [true; 4],
+            from: hexapose::Attitude::zero(),
+            to: hexapose::Attitude::from_degrees([0.0, 2.0, 0.0]),
+        };
+        let err = PosturePlanner::new(config)
+            .plan(&request)
+            .expect_err("0.5 m");
+        assert!(
+            matches!(
+                err,
+                Error::InvalidParameter {
+                    name: "stability threshold",
+                    ..
+                }
+            ),
+            "{err:?}"
+        );
+        assert!(err.to_string().contains("(got 0.5)"), "{err}");
+    }
+}

@@ -122,6 +122,12 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     /// How the period is chosen.
     pub period: PeriodChoice<T>,
     /// The smallest stability margin allowed at any instant (m). Default 0.01 m.
+    ///
+    /// Allowed from 0 up to the robot's reach, the largest `|mount| + l1 + l2 + l3` of its
+    /// legs: no support polygon of its feet has a larger margin, so a larger threshold would
+    /// refuse every plan. A negative threshold would accept a centre of pressure outside the
+    /// support polygon, where the robot tips over; both are refused with
+    /// [`Error::InvalidParameter`].
     pub stability_threshold: T,
     /// Body and load mass, inertia and CoM offset.
     pub mass: MassProperties<T>,
@@ -186,11 +192,26 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
             reason,
             value: f64_of(value),
         };
-        if !is_finite(self.stability_threshold) {
+        let threshold = self.stability_threshold;
+        if !is_finite(threshold) {
+            return Err(bad("stability threshold", "must be finite", threshold));
+        }
+        if threshold < T::zero() {
             return Err(bad(
                 "stability threshold",
-                "must be finite",
-                self.stability_threshold,
+                "must not be negative (m): a negative threshold accepts a centre of pressure \
+                 outside the support polygon, where the robot tips over; use 0 or more (the \
+                 default is 0.01 m)",
+                threshold,
+            ));
+        }
+        if threshold > self.robot.reach() {
+            return Err(bad(
+                "stability threshold",
+                "must not exceed the robot's reach (m), the largest |mount| + coxa + femur + \
+                 tibia of its legs: no support polygon of its feet has a margin that large, so \
+                 every plan would be refused; use a few centimetres (the default is 0.01 m)",
+                threshold,
             ));
         }
         if !is_finite(self.gravity) || self.gravity <= T::zero() {
