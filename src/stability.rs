@@ -214,34 +214,127 @@ impl<T: Real> MassProperties<T> {
         Self::uniform_box(c(2.0), [c(0.12), c(0.26), c(0.06)])
     }
 
-    /// Checks that every value is finite, the mass positive and the inertia symmetric with
-    /// non-negative diagonal.
+    /// Checks that the values are those of a real body, each refusal an
+    /// [`Error::InvalidParameter`] naming the field (`mass`, `inertia`, `CoM offset`):
+    ///
+    /// - every value is finite and the mass positive (kg);
+    /// - the inertia is symmetric (within 1e-9 of its largest entry) with a non-negative
+    ///   diagonal, positive semi-definite, and its principal moments meet the triangle
+    ///   inequality I1 + I2 ≥ I3 that every mass distribution meets (a flat plate is its
+    ///   equality), each within rounding of its largest principal moment;
+    /// - the radius of gyration `sqrt(I_max / m)` is at most [`MAX_LENGTH`](crate::robot::MAX_LENGTH)
+    ///   (5 m): beyond it the inertia is too large for the mass, as it is when the tensor is in
+    ///   g·cm² or kg·mm² rather than kg·m²;
+    /// - each CoM offset coordinate is within 5 m of the body origin.
+    ///
+    /// The principal moments come from nalgebra's `SymmetricEigen` on the 3 × 3 matrix, which
+    /// does not allocate.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::nalgebra::Matrix3;
+    /// let mut m = hexapose::MassProperties::<f64>::paper_default();
+    /// assert!(m.validate().is_ok());
+    /// // Positive diagonal, but a principal moment of −1 kg·m².
+    /// m.inertia = Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+    /// assert!(m.validate().is_err());
+    /// ```
     pub fn validate(&self) -> Result<(), Error> {
-        let bad = |reason: &'static str, value: T| Error::InvalidParameter {
-            name: "mass properties",
+        let bad = |name: &'static str, reason: &'static str, value: T| Error::InvalidParameter {
+            name,
             reason,
             value: crate::error::f64_of(value),
         };
         if !is_finite(self.mass) || self.mass <= T::zero() {
-            return Err(bad("mass must be positive and finite", self.mass));
+            return Err(bad("mass", "mass must be positive and finite", self.mass));
         }
         if !self.inertia.iter().all(|x| x.is_finite()) || !all_finite(&self.com_offset) {
-            return Err(bad("inertia and CoM offset must be finite", T::zero()));
+            return Err(bad(
+                "mass properties",
+                "inertia and CoM offset must be finite",
+                T::zero(),
+            ));
         }
         let asym = (self.inertia - self.inertia.transpose()).amax();
         if asym > c::<T>(1e-9) * (T::one() + self.inertia.amax()) {
-            return Err(bad("inertia must be symmetric", asym));
+            return Err(bad("inertia", "inertia must be symmetric", asym));
         }
         for i in 0..3 {
             if self.inertia[(i, i)] < T::zero() {
                 return Err(bad(
+                    "inertia",
                     "inertia diagonal must not be negative",
                     self.inertia[(i, i)],
                 ));
             }
         }
+        let [small, middle, large] = principal_moments(&self.inertia).ok_or(bad(
+            "inertia",
+            "has no principal moments that could be found (kg·m²): give a symmetric tensor \
+             about the CoM",
+            self.inertia.amax(),
+        ))?;
+        // Rounding of the eigenvalues, relative to the largest: 1e-9, or 64 ulps in f32.
+        let tol = c::<T>(1e-9).max(T::default_epsilon() * c(64.0)) * large.abs();
+        if small < -tol {
+            return Err(bad(
+                "inertia",
+                "is not positive semi-definite: a principal moment (the value, kg·m²) is \
+                 negative, which no body has; give the tensor about the CoM in kg·m²",
+                small,
+            ));
+        }
+        if small + middle < large - tol {
+            return Err(bad(
+                "inertia",
+                "breaks the triangle inequality of principal moments, I1 + I2 ≥ I3 (the value \
+                 is I1 + I2 − I3, kg·m²), which every body meets: check the tensor's entries \
+                 and its axes",
+                small + middle - large,
+            ));
+        }
+        let max_length = c::<T>(crate::robot::MAX_LENGTH);
+        if large > max_length * max_length * self.mass {
+            return Err(bad(
+                "inertia",
+                "is too large for the mass: its radius of gyration sqrt(I_max / m) (the value, \
+                 m) is beyond 5 m, more than any legged robot's size; give the mass in kg and \
+                 the inertia in kg·m² (not g·cm² or kg·mm²)",
+                (large / self.mass).sqrt(),
+            ));
+        }
+        for x in self.com_offset.iter() {
+            if x.abs() > max_length {
+                return Err(bad(
+                    "CoM offset",
+                    "is farther than 5 m from the body origin (m), which no robot's CoM is: is \
+                     it in millimetres? lengths are in metres",
+                    *x,
+                ));
+            }
+        }
         Ok(())
     }
+}
+
+/// The principal moments of a symmetric 3 × 3 inertia, smallest first, without allocating;
+/// `None` if the iteration does not converge (not expected for a finite symmetric matrix).
+fn principal_moments<T: Real>(inertia: &Matrix3<T>) -> Option<[T; 3]> {
+    let eigen = nalgebra::SymmetricEigen::try_new(*inertia, T::default_epsilon(), 1000)?;
+    let mut m = [
+        eigen.eigenvalues[0],
+        eigen.eigenvalues[1],
+        eigen.eigenvalues[2],
+    ];
+    // Three values: sort by hand (`sort_by` on floats needs a total order).
+    for i in 0..2 {
+        for j in 0..2 - i {
+            if m[j] > m[j + 1] {
+                m.swap(j, j + 1);
+            }
+        }
+    }
+    Some(m)
 }
 
 /// The body's motion at one instant, as the stability margin needs it.
@@ -581,8 +674,9 @@ mod tests {
 
     /// Mass properties are refused for each fault on its own, with its reason: a mass that is
     /// not positive and finite, a non-finite inertia or CoM offset, an inertia asymmetric by
-    /// more than 1e-9 relative (less is rounding), a negative diagonal. A zero diagonal (a
-    /// point mass) and the defaults pass.
+    /// more than 1e-9 relative (less is rounding), a negative diagonal, a zero moment that a
+    /// rod has without the other two equal. A zero inertia (a point mass), a rod and the
+    /// defaults pass.
     #[test]
     fn mass_properties_are_checked_fault_by_fault() {
         let good = MassProperties::<f64>::paper_default();
@@ -618,9 +712,50 @@ mod tests {
             let mut m = good;
             m.inertia[(i, i)] = -1e-6;
             assert_eq!(reason(m), "inertia diagonal must not be negative");
+            // A zero moment about one axis is a rod along it, whose other two moments are
+            // equal; the box's are not.
             m.inertia[(i, i)] = 0.0;
+            assert!(reason(m).starts_with("breaks the triangle inequality"));
+            let mut rod = Vector3::repeat(0.02);
+            rod[i] = 0.0;
+            m.inertia = Matrix3::from_diagonal(&rod);
             assert_eq!(m.validate(), Ok(()));
         }
+        let point = MassProperties {
+            inertia: Matrix3::zeros(),
+            ..good
+        };
+        assert_eq!(point.validate(), Ok(()));
+    }
+
+    /// The triangle inequality and positive semi-definiteness are judged within rounding of
+    /// the largest principal moment (1e-9 in f64, 64 ulps in f32), not beyond it.
+    #[test]
+    fn the_principal_moments_are_judged_within_rounding() {
+        let with = |moments: [f64; 3]| MassProperties {
+            inertia: Matrix3::from_diagonal(&Vector3::from(moments)),
+            ..MassProperties::<f64>::paper_default()
+        };
+        assert_eq!(with([0.01, 0.02, 0.03 * (1.0 + 0.5e-9)]).validate(), Ok(()));
+        assert!(with([0.01, 0.02, 0.03 * (1.0 + 2e-9)]).validate().is_err());
+        // The diagonal check refuses a negative diagonal entry first; a negative moment on
+        // turned axes is the eigenvalue check's.
+        let (c, s) = (0.6f64, 0.8f64);
+        let turn = Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0);
+        for (moment, ok) in [(-0.5e-9 * 0.03, true), (-2e-9 * 0.03, false)] {
+            let d = Matrix3::from_diagonal(&Vector3::new(0.03, moment, 0.03));
+            let t = turn * d * turn.transpose();
+            let m = MassProperties {
+                inertia: (t + t.transpose()) / 2.0,
+                ..MassProperties::<f64>::paper_default()
+            };
+            assert_eq!(m.validate().is_ok(), ok, "{moment}: {:?}", m.validate());
+        }
+        let f32_plate = MassProperties::<f32> {
+            inertia: Matrix3::from_diagonal(&Vector3::new(0.01, 0.02, 0.03 * (1.0 + 1e-6))),
+            ..MassProperties::paper_default()
+        };
+        assert_eq!(f32_plate.validate(), Ok(()));
     }
 
     #[test]

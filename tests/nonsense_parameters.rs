@@ -325,3 +325,142 @@ mod stability_threshold {
         assert!(err.to_string().contains("(got 0.5)"), "{err}");
     }
 }
+
+mod inertia {
+    use hexapose::nalgebra::{Matrix3, Rotation3, Vector3};
+    use hexapose::{Error, MassProperties, PlanRequest, PlannerConfig, PosturePlanner};
+
+    fn refusal(m: MassProperties<f64>) -> (&'static str, &'static str, f64) {
+        match m.validate() {
+            Err(Error::InvalidParameter {
+                name,
+                reason,
+                value,
+            }) => (name, reason, value),
+            other => panic!("{m:?}: {other:?}"),
+        }
+    }
+
+    /// A tensor with its principal moments `moments` along axes turned by `rotation`.
+    fn tensor(moments: [f64; 3], rotation: Rotation3<f64>) -> Matrix3<f64> {
+        let r = rotation.matrix();
+        let t = r * Matrix3::from_diagonal(&Vector3::from(moments)) * r.transpose();
+        // Exactly symmetric, as a tensor written out by hand is.
+        (t + t.transpose()) / 2.0
+    }
+
+    fn turned() -> Rotation3<f64> {
+        Rotation3::from_euler_angles(0.4, -0.7, 1.1)
+    }
+
+    #[test]
+    fn a_tensor_that_is_not_positive_semi_definite_is_refused() {
+        // Every diagonal entry positive, but a principal moment of −1 kg·m².
+        let m = MassProperties {
+            inertia: Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+            ..MassProperties::paper_default()
+        };
+        let (name, reason, value) = refusal(m);
+        assert_eq!(name, "inertia");
+        assert!(reason.contains("positive semi-definite"), "{reason}");
+        assert!(reason.contains("kg·m²"), "{reason}");
+        approx::assert_relative_eq!(value, -1.0, epsilon = 1e-12);
+        // The same fault on turned axes, and a small negative moment.
+        let m = MassProperties {
+            inertia: tensor([0.02, 0.03, -1e-4], turned()),
+            ..MassProperties::paper_default()
+        };
+        assert!(m.inertia.diagonal().iter().all(|&d| d > 0.0));
+        assert_eq!(refusal(m).0, "inertia");
+    }
+
+    #[test]
+    fn principal_moments_that_break_the_triangle_inequality_are_refused() {
+        // I1 + I2 = 0.02 < I3 = 0.05: no mass distribution has it.
+        for rotation in [Rotation3::identity(), turned()] {
+            let m = MassProperties {
+                inertia: tensor([0.01, 0.01, 0.05], rotation),
+                ..MassProperties::paper_default()
+            };
+            let (name, reason, value) = refusal(m);
+            assert_eq!(name, "inertia");
+            assert!(reason.contains("I1 + I2 ≥ I3"), "{reason}");
+            approx::assert_relative_eq!(value, -0.03, epsilon = 1e-12);
+        }
+    }
+
+    /// Real bodies pass: boxes (a flat plate is the triangle inequality's equality), a rod, a
+    /// point mass, turned axes, in f64 and f32.
+    #[test]
+    fn physical_tensors_pass() {
+        let good = [
+            MassProperties::<f64>::paper_default(),
+            MassProperties::uniform_box(2.0, [0.12, 0.26, 0.0]),
+            MassProperties::uniform_box(0.5, [0.0, 0.0, 0.3]),
+            MassProperties::uniform_box(1.0, [0.0, 0.0, 0.0]),
+            MassProperties {
+                inertia: tensor([0.011, 0.003, 0.014], turned()),
+                ..MassProperties::paper_default()
+            },
+            MassProperties {
+                inertia: tensor([0.01, 0.02, 0.03], turned()),
+                ..MassProperties::paper_default()
+            },
+        ];
+        for m in good {
+            assert_eq!(m.validate(), Ok(()), "{m:?}");
+        }
+        assert_eq!(MassProperties::<f32>::paper_default().validate(), Ok(()));
+        assert_eq!(
+            MassProperties::<f32>::uniform_box(2.0, [0.12, 0.26, 0.0]).validate(),
+            Ok(())
+        );
+        assert_eq!(
+            MassProperties::<f32>::uniform_box(7.0, [0.3, 0.3, 0.0]).validate(),
+            Ok(())
+        );
+    }
+
+    /// An inertia in g·cm² (10⁷ times kg·m²) with the mass in kg puts the radius of gyration
+    /// hundreds of metres out.
+    #[test]
+    fn an_inertia_too_large_for_the_mass_is_refused() {
+        let paper = MassProperties::<f64>::paper_default();
+        let m = MassProperties {
+            inertia: paper.inertia * 1e7,
+            ..paper
+        };
+        let (name, reason, value) = refusal(m);
+        assert_eq!(name, "inertia");
+        assert!(reason.contains("radius of gyration"), "{reason}");
+        approx::assert_relative_eq!(value, (paper.inertia[(2, 2)] * 1e7 / 2.0).sqrt());
+        // Or a mass far too small for the body.
+        let m = MassProperties {
+            mass: 1e-6,
+            ..paper
+        };
+        assert_eq!(refusal(m).0, "inertia");
+    }
+
+    #[test]
+    fn a_com_offset_150_m_out_is_refused() {
+        for k in 0..3 {
+            let mut m = MassProperties::<f64>::paper_default();
+            m.com_offset[k] = 150.0;
+            let (name, reason, value) = refusal(m);
+            assert_eq!((name, value), ("CoM offset", 150.0));
+            assert!(reason.contains("millimetres"), "{reason}");
+        }
+    }
+
+    #[test]
+    fn the_planner_refuses_them() {
+        let mut config = PlannerConfig::paper();
+        config.mass.inertia = Matrix3::new(1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+        let err = PosturePlanner::new(config)
+            .plan(&PlanRequest::paper_section5())
+            .expect_err("not positive semi-definite");
+        let text = err.to_string();
+        assert!(text.contains("inertia") && text.contains("kg·m²"), "{text}");
+    }
+}
