@@ -94,14 +94,15 @@ pub struct LinkLengths<T> {
 // Unknown fields are refused: a misspelt optional field must not be silently ignored.
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct JointLimits<T> {
-    /// Lowest angle (rad).
+    /// Lowest angle (rad), within a full turn of zero (`[-2π, 2π]`).
     pub min: T,
-    /// Highest angle (rad).
+    /// Highest angle (rad), within a full turn of zero (`[-2π, 2π]`).
     pub max: T,
-    /// Largest rate magnitude (rad/s).
+    /// Largest rate magnitude (rad/s), from 0.001 to 100 rad/s: a rate in °/s is refused.
     pub max_rate: T,
     /// Largest acceleration magnitude (rad/s²), when the servo has one worth enforcing: the
     /// planner's shortest period respects it, and the controller shapes every command to it.
+    /// From 0.001 to 1e5 rad/s².
     #[cfg_attr(feature = "serde", serde(default = "no_limit"))]
     pub max_acceleration: Option<T>,
 }
@@ -255,8 +256,9 @@ impl<T: Real> Leg<T> {
     ///
     /// Rejects non-finite values, mount coordinates beyond [`MAX_LENGTH`] (5 m) from the body
     /// centre, link lengths beyond it or below [`MIN_LENGTH`] (1 mm; a coxa may be 0), a side
-    /// that disagrees with where the leg is mounted and points (see [`Side`]), `min > max`
-    /// limits, non-positive rate or acceleration limits, and a mount yaw outside `[-2π, 2π]`,
+    /// that disagrees with where the leg is mounted and points (see [`Side`]), limit ends more
+    /// than a turn from zero or `min > max`, rate limits outside 0.001 to 100 rad/s,
+    /// acceleration limits outside 0.001 to 1e5 rad/s², and a mount yaw outside `[-2π, 2π]`,
     /// each with [`Error::InvalidRobot`] naming the field.
     ///
     /// # Example

@@ -464,3 +464,91 @@ mod inertia {
         assert!(text.contains("inertia") && text.contains("kg·m²"), "{text}");
     }
 }
+
+/// Joint limits in degrees read as radians: angles, rates and accelerations no joint has.
+mod joint_limits {
+    use super::{first_error, report_lines};
+    use hexapose::paper_prototype;
+
+    #[test]
+    fn rate_limits_in_degrees_per_second_are_refused() {
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[2].limits.femur.max_rate = 300.0;
+        let (leg, field, text) = first_error(specs);
+        assert_eq!((leg, field), (Some(3), "femur limits"));
+        assert!(text.contains("max_rate_deg_s"), "{text}");
+        assert_eq!(
+            report_lines(specs),
+            ["legs[2].limits.femur.max_rate: rate limit is above 100 rad/s, faster than any leg \
+              joint turns: is it in °/s? rates are in rad/s; write `max_rate_deg_s` for degrees \
+              (got 300)"]
+        );
+        specs[2].limits.femur.max_rate = 100.0;
+        assert!(hexapose::Robot::new(specs).is_ok());
+    }
+
+    #[test]
+    fn a_rate_or_acceleration_limit_no_joint_is_that_slow_is_refused() {
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[0].limits.coxa.max_rate = 1.355_716e-19;
+        specs[0].limits.tibia.max_acceleration = Some(5e-324);
+        assert_eq!(
+            report_lines(specs),
+            [
+                "legs[0].limits.coxa.max_rate: rate limit is below 0.001 rad/s (0.06°/s), slower \
+                 than any joint moves; rates are in rad/s (got 1.355716e-19)",
+                "legs[0].limits.tibia.max_acceleration: acceleration limit is below 0.001 \
+                 rad/s², which no joint is limited to; accelerations are in rad/s² (got 5e-324)",
+            ]
+        );
+        specs[0].limits.coxa.max_rate = 1e-3;
+        specs[0].limits.tibia.max_acceleration = Some(1e-3);
+        assert!(hexapose::Robot::new(specs).is_ok());
+    }
+
+    #[test]
+    fn an_acceleration_limit_beyond_any_joint_is_refused() {
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[5].limits.tibia.max_acceleration = Some(2e5);
+        assert_eq!(
+            report_lines(specs),
+            [
+                "legs[5].limits.tibia.max_acceleration: acceleration limit is above 1e5 rad/s², \
+              more than any leg joint reaches: is it in °/s²? accelerations are in rad/s²; write \
+              `max_acceleration_deg_s2` for degrees (got 200000)"
+            ]
+        );
+        specs[5].limits.tibia.max_acceleration = Some(1e5);
+        assert!(hexapose::Robot::new(specs).is_ok());
+    }
+
+    /// Table 2's θ1 ∈ [−30°, 30°] typed as radians: the ends are more than a turn from zero.
+    #[test]
+    fn angle_limits_in_degrees_are_refused() {
+        let mut specs = paper_prototype::<f64>().specs();
+        specs[1].limits.coxa.min = -30.0;
+        specs[1].limits.coxa.max = 30.0;
+        specs[1].limits.tibia.min = 0.0;
+        specs[1].limits.tibia.max = 10.0;
+        let (leg, field, text) = first_error(specs);
+        assert_eq!((leg, field), (Some(2), "coxa limits"));
+        assert!(text.contains("min_deg"), "{text}");
+        assert_eq!(
+            report_lines(specs),
+            [
+                "legs[1].limits.coxa.min: min is more than a full turn (2π rad) from zero: is it \
+                 in degrees? angles are in radians; write `min_deg` for degrees (got -30)",
+                "legs[1].limits.coxa.max: max is more than a full turn (2π rad) from zero: is it \
+                 in degrees? angles are in radians; write `max_deg` for degrees (got 30)",
+                "legs[1].limits.tibia.max: max is more than a full turn (2π rad) from zero: is it \
+                 in degrees? angles are in radians; write `max_deg` for degrees (got 10)",
+            ]
+        );
+        // A full turn either way, two turns in all, is allowed.
+        let tau = std::f64::consts::TAU;
+        specs[1].limits.coxa.min = -tau;
+        specs[1].limits.coxa.max = tau;
+        specs[1].limits.tibia.max = 0.0;
+        assert!(hexapose::Robot::new(specs).is_ok());
+    }
+}

@@ -565,8 +565,8 @@ mod loaders {
                 let k = 7 + 5 * j;
                 lim.min = v(k0(k), -6.0, 0.0);
                 lim.max = v(k0(k + 1), 0.0, 6.0);
-                lim.max_rate = v(k0(k + 2), 1e-300, 1e300);
-                lim.max_acceleration = (raw[k0(k + 3)] < 0.5).then(|| v(k0(k + 4), 5e-324, 1e300));
+                lim.max_rate = v(k0(k + 2), 1e-3, 100.0);
+                lim.max_acceleration = (raw[k0(k + 3)] < 0.5).then(|| v(k0(k + 4), 1e-3, 1e5));
             }
         }
         Robot::new(specs).expect("valid by construction")

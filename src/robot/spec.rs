@@ -68,6 +68,33 @@ const LEFT_ON_THE_RIGHT: &str = "is `left`, but the heel is right of the centre 
      and the leg points right (the value is its mount yaw, rad), so θ1 > 0 would swing the foot \
      backward: set `side` to `right` (or correct `mount` and `mount_yaw`)";
 
+/// The slowest and fastest joint rate limits accepted (rad/s): 0.001 rad/s (0.06°/s) and
+/// 100 rad/s (about 955 rpm), beyond what any leg joint turns, so a rate in °/s is refused.
+const MIN_RATE: f64 = 1e-3;
+const MAX_RATE: f64 = 100.0;
+/// The lowest and highest joint acceleration limits accepted (rad/s²).
+const MIN_ACCELERATION: f64 = 1e-3;
+const MAX_ACCELERATION: f64 = 1e5;
+
+const MIN_BEYOND_A_TURN: &str = "min is more than a full turn (2π rad) from zero: is it in \
+     degrees? angles are in radians; write `min_deg` for degrees";
+const MAX_BEYOND_A_TURN: &str = "max is more than a full turn (2π rad) from zero: is it in \
+     degrees? angles are in radians; write `max_deg` for degrees";
+const RATE_TOO_SLOW: &str = "rate limit is below 0.001 rad/s (0.06°/s), slower than any joint \
+     moves; rates are in rad/s";
+const RATE_TOO_FAST: &str = "rate limit is above 100 rad/s, faster than any leg joint turns: is \
+     it in °/s? rates are in rad/s; write `max_rate_deg_s` for degrees";
+const ACCELERATION_TOO_LOW: &str = "acceleration limit is below 0.001 rad/s², which no joint is \
+     limited to; accelerations are in rad/s²";
+const ACCELERATION_TOO_HIGH: &str = "acceleration limit is above 1e5 rad/s², more than any leg \
+     joint reaches: is it in °/s²? accelerations are in rad/s²; write `max_acceleration_deg_s2` \
+     for degrees";
+
+/// `true` for a joint limit end that is finite and within a full turn of zero.
+fn in_a_turn<T: Real>(x: T) -> bool {
+    is_finite(x) && x.abs() <= T::two_pi()
+}
+
 /// One check's finding: where, the older [`Error::InvalidRobot`] field name, why, and the value.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Finding {
@@ -189,34 +216,35 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
                 0 if !is_finite(lim.min) => {
                     found(MIN_PATHS[j], LIMIT_FIELDS[j], "min must be finite", lim.min)
                 }
+                0 if lim.min.abs() > T::two_pi() => {
+                    found(MIN_PATHS[j], LIMIT_FIELDS[j], MIN_BEYOND_A_TURN, lim.min)
+                }
                 1 if !is_finite(lim.max) => {
                     found(MAX_PATHS[j], LIMIT_FIELDS[j], "max must be finite", lim.max)
                 }
-                2 if is_finite(lim.min) && is_finite(lim.max) => {
-                    if lim.min > lim.max {
-                        found(
-                            LIMIT_PATHS[j],
-                            LIMIT_FIELDS[j],
-                            "min must not exceed max",
-                            lim.min,
-                        )
-                    } else if lim.max - lim.min > c::<T>(2.0) * T::two_pi() {
-                        found(
-                            LIMIT_PATHS[j],
-                            LIMIT_FIELDS[j],
-                            "span more than two turns",
-                            lim.max - lim.min,
-                        )
-                    } else {
-                        None
-                    }
+                1 if lim.max.abs() > T::two_pi() => {
+                    found(MAX_PATHS[j], LIMIT_FIELDS[j], MAX_BEYOND_A_TURN, lim.max)
                 }
+                // Judged when both ends are valid, so within a turn of zero: they span at most
+                // two turns.
+                2 if in_a_turn(lim.min) && in_a_turn(lim.max) && lim.min > lim.max => found(
+                    LIMIT_PATHS[j],
+                    LIMIT_FIELDS[j],
+                    "min must not exceed max",
+                    lim.min,
+                ),
                 3 if !(is_finite(lim.max_rate) && lim.max_rate > T::zero()) => found(
                     RATE_PATHS[j],
                     LIMIT_FIELDS[j],
                     "rate limit must be positive and finite",
                     lim.max_rate,
                 ),
+                3 if lim.max_rate < c(MIN_RATE) => {
+                    found(RATE_PATHS[j], LIMIT_FIELDS[j], RATE_TOO_SLOW, lim.max_rate)
+                }
+                3 if lim.max_rate > c(MAX_RATE) => {
+                    found(RATE_PATHS[j], LIMIT_FIELDS[j], RATE_TOO_FAST, lim.max_rate)
+                }
                 4 => match lim.max_acceleration {
                     Some(a) if !(is_finite(a) && a > T::zero()) => found(
                         ACC_PATHS[j],
@@ -224,6 +252,12 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
                         "acceleration limit must be positive and finite",
                         a,
                     ),
+                    Some(a) if a < c(MIN_ACCELERATION) => {
+                        found(ACC_PATHS[j], LIMIT_FIELDS[j], ACCELERATION_TOO_LOW, a)
+                    }
+                    Some(a) if a > c(MAX_ACCELERATION) => {
+                        found(ACC_PATHS[j], LIMIT_FIELDS[j], ACCELERATION_TOO_HIGH, a)
+                    }
                     _ => None,
                 },
                 _ => None,
@@ -390,8 +424,9 @@ impl<T: Real, const N: usize> RobotSpec<T, N> {
     /// description is valid). The rules are those of [`Leg::new`]: finite values, mount
     /// coordinates within [`MAX_LENGTH`] (5 m) of the body centre, link lengths from
     /// [`MIN_LENGTH`] (1 mm; a coxa may also be 0) to [`MAX_LENGTH`], a side that agrees with
-    /// where the leg is mounted and points ([`Side`](super::Side)), `min ≤ max` within two
-    /// turns, positive finite rate and acceleration limits, a mount yaw within `[-2π, 2π]`.
+    /// where the leg is mounted and points ([`Side`](super::Side)), limit ends within a turn of
+    /// zero (`[-2π, 2π]`) with `min ≤ max`, rate limits from 0.001 to 100 rad/s, acceleration
+    /// limits from 0.001 to 1e5 rad/s², a mount yaw within `[-2π, 2π]`.
     pub fn validate_all(&self) -> RobotReport<T, N> {
         let count = self
             .legs
@@ -563,14 +598,18 @@ mod tests {
         leg.limits.tibia.max_acceleration = Some(0.0);
         let report = spec.validate_all();
         // Of the 23 checks, the side passes (it is not judged with a mount that is not
-        // finite), the finiteness of the femur's and tibia's ends passes, and the coxa range is
-        // not judged when its ends are not finite: 17 findings.
+        // finite), the femur's ends and the tibia's max pass, and neither the coxa's range nor
+        // the tibia's is judged with an end that is invalid: 17 findings.
         assert_eq!(report.len(), CHECKS_PER_LEG - 6);
         let lines: Vec<_> = report.problems().map(|p| p.to_string()).collect();
         assert_eq!(lines.len(), report.len());
         assert!(lines.iter().all(|l| l.starts_with("legs[2].")), "{lines:?}");
         assert!(lines.contains(&"legs[2].limits.femur: min must not exceed max (got 2)".into()));
-        assert!(lines.contains(&"legs[2].limits.tibia: span more than two turns (got 20)".into()));
+        assert!(lines.contains(
+            &"legs[2].limits.tibia.min: min is more than a full turn (2π rad) from zero: is it in \
+              degrees? angles are in radians; write `min_deg` for degrees (got -20)"
+                .into()
+        ));
         assert!(report.to_string().starts_with("17 problems"));
     }
 
