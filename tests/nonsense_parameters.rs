@@ -552,3 +552,84 @@ mod joint_limits {
         assert!(hexapose::Robot::new(specs).is_ok());
     }
 }
+
+/// Planner settings in the wrong unit: gravity in cm/s², heights and tolerances in millimetres.
+mod planner_settings {
+    use hexapose::{Error, PlanRequest, PlannerConfig, PosturePlanner};
+
+    fn refusal(config: PlannerConfig<f64, 6>) -> (&'static str, &'static str, f64) {
+        match PosturePlanner::new(config).plan(&PlanRequest::paper_section5()) {
+            Err(Error::InvalidParameter {
+                name,
+                reason,
+                value,
+            }) => (name, reason, value),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn gravity_in_centimetres_per_second_squared_is_refused() {
+        let (name, reason, value) = refusal(PlannerConfig {
+            gravity: 981.0,
+            ..PlannerConfig::paper()
+        });
+        assert_eq!((name, value), ("gravity", 981.0));
+        assert!(reason.contains("m/s²"), "{reason}");
+        for gravity in [1.62, 24.8, 50.0] {
+            let config = PlannerConfig {
+                gravity,
+                ..PlannerConfig::paper()
+            };
+            let planned = PosturePlanner::new(config).plan(&PlanRequest::paper_section5());
+            assert!(
+                !matches!(planned, Err(Error::InvalidParameter { .. })),
+                "{gravity}: {planned:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn heights_and_tolerances_in_millimetres_are_refused() {
+        let paper = PlannerConfig::<f64, 6>::paper;
+        let cases = [
+            (
+                "swing height",
+                PlannerConfig {
+                    swing_height: 30.0,
+                    ..paper()
+                },
+            ),
+            (
+                "ground tolerance",
+                PlannerConfig {
+                    ground_tolerance: 10.0,
+                    ..paper()
+                },
+            ),
+            (
+                "air clearance",
+                PlannerConfig {
+                    air_clearance: 5.0,
+                    ..paper()
+                },
+            ),
+        ];
+        for (field, config) in cases {
+            let (name, reason, _) = refusal(config);
+            assert_eq!(name, field);
+            assert!(
+                reason.contains("reach") && reason.contains("millimetres"),
+                "{reason}"
+            );
+        }
+        // Up to the reach they are accepted (and the plan then fails, or not, on its merits).
+        let config = PlannerConfig {
+            ground_tolerance: 0.3,
+            ..paper()
+        };
+        PosturePlanner::new(config)
+            .plan(&PlanRequest::paper_section5())
+            .expect("a loose tolerance is allowed");
+    }
+}

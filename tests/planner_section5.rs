@@ -353,10 +353,11 @@ fn refusals_are_typed() {
         Err(Error::Unstable { threshold, .. }) if threshold == 0.05
     ));
     // No reachable foothold: the given ground is far below the robot (accepted only with a
-    // tolerance that lets the plane miss the grounded feet by that much).
+    // tolerance that lets the plane miss the grounded feet by that much, 0.31 m, within the
+    // robot's reach of 0.36 m).
     let deep = PlannerConfig {
-        ground: Ground::Given(Plane::horizontal(-0.5)),
-        ground_tolerance: 1.0,
+        ground: Ground::Given(Plane::horizontal(-0.4)),
+        ground_tolerance: 0.35,
         ..PlannerConfig::paper()
     };
     assert!(matches!(

@@ -111,6 +111,9 @@ pub const PATH_SAMPLES: core::ops::RangeInclusive<usize> = 8..=4096;
 /// values cost).
 pub const VALIDATION_SAMPLES: core::ops::RangeInclusive<usize> = 8..=100_000;
 
+/// The largest [`PlannerConfig::gravity`] accepted (m/s²): more than on any planet's surface.
+const MAX_GRAVITY: f64 = 50.0;
+
 /// The planner's configuration, with named fields and a [`Default`] for the paper's robot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlannerConfig<T: Real, const N: usize> {
@@ -131,22 +134,25 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     pub stability_threshold: T,
     /// Body and load mass, inertia and CoM offset.
     pub mass: MassProperties<T>,
-    /// Gravity's magnitude (m/s²). Default 9.81.
+    /// Gravity's magnitude (m/s²). Default 9.81. Allowed above 0 and up to 50 m/s², more than
+    /// on any planet's surface, so that a gravity in cm/s² is refused.
     pub gravity: T,
     /// The ground plane.
     pub ground: Ground<T>,
     /// How far (m) a grounded foot may be from a [`Ground::Given`] plane: a given plane that
     /// misses a grounded foot by more is refused with [`Error::OffGround`], since a follower
-    /// would land that far into the real ground or above it. Default 0.01 m.
+    /// would land that far into the real ground or above it. Default 0.01 m; at most the
+    /// robot's reach (see [`PlannerConfig::stability_threshold`]).
     pub ground_tolerance: T,
     /// How high a follower foot lifts at mid-swing, along the ground normal (m). Default 0.03 m;
-    /// zero drags the foot as the paper does.
+    /// zero drags the foot as the paper does. At most the robot's reach.
     pub swing_height: T,
     /// The follower foot's path shape.
     pub swing_shape: SwingShape,
     /// The height (m) every foot in the air must stay above the ground plane, everywhere on the
     /// path (proven, like the joint limits); a request whose air foot would come down to it is
-    /// refused with [`Error::GroundContact`]. Default 0: never at or into the ground.
+    /// refused with [`Error::GroundContact`]. Default 0: never at or into the ground. At most
+    /// the robot's reach.
     pub air_clearance: T,
     /// Intervals of the path `s ∈ [0, 1]` the support-leg proof starts from, and samples of
     /// normalised time for the period analysis (refined between samples by golden-section
@@ -217,26 +223,28 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
         if !is_finite(self.gravity) || self.gravity <= T::zero() {
             return Err(bad("gravity", "must be positive and finite", self.gravity));
         }
-        if !is_finite(self.swing_height) || self.swing_height < T::zero() {
+        if self.gravity > c(MAX_GRAVITY) {
             return Err(bad(
-                "swing height",
-                "must be finite and not negative",
-                self.swing_height,
+                "gravity",
+                "is above 50 m/s², more than on any planet's surface (Jupiter's is 24.8 m/s²): \
+                 is it in cm/s²? gravity is in m/s² (9.81 on Earth)",
+                self.gravity,
             ));
         }
-        if !is_finite(self.ground_tolerance) || self.ground_tolerance < T::zero() {
-            return Err(bad(
-                "ground tolerance",
-                "must be finite and not negative",
-                self.ground_tolerance,
-            ));
-        }
-        if !is_finite(self.air_clearance) || self.air_clearance < T::zero() {
-            return Err(bad(
-                "air clearance",
-                "must be finite and not negative",
-                self.air_clearance,
-            ));
+        let too_far = "must not exceed the robot's reach (m), the largest |mount| + coxa + femur \
+                       + tibia of its legs, which no foot can get beyond: is it in millimetres? \
+                       lengths are in metres";
+        for (name, value) in [
+            ("swing height", self.swing_height),
+            ("ground tolerance", self.ground_tolerance),
+            ("air clearance", self.air_clearance),
+        ] {
+            if !is_finite(value) || value < T::zero() {
+                return Err(bad(name, "must be finite and not negative", value));
+            }
+            if value > self.robot.reach() {
+                return Err(bad(name, too_far, value));
+            }
         }
         if !PATH_SAMPLES.contains(&self.path_samples) {
             return Err(Error::InvalidParameter {
