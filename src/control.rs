@@ -57,12 +57,14 @@ pub struct ControllerConfig<T> {
     /// K_i, the integral gain (1/s). Default 1.0: slow offsets (a sagging leg, a biased
     /// stance) are removed in about a second.
     pub integral_gain: T,
-    /// The largest correction added to the planned attitude on any axis (rad). Default 3°.
+    /// The largest correction added to the planned attitude on any axis (rad). Default 3°; at
+    /// most π/4 (45°), so that degrees typed as radians are refused.
     pub max_correction: T,
-    /// The largest value of the integral term on any axis (rad), against wind-up. Default 2°.
+    /// The largest value of the integral term on any axis (rad), against wind-up. Default 2°;
+    /// at most π/4 (45°).
     pub max_integral: T,
     /// The oldest IMU reading accepted (s): `t − reading.time` above this is stale.
-    /// Default 0.05 s.
+    /// Default 0.05 s; at most 1 s, so that milliseconds typed as seconds are refused.
     pub max_imu_age: T,
     /// The jerk bound of an [`abort`](PostureController::abort) stop, on the path parameter s
     /// (1/s³). Default 8, the paper's A.
@@ -123,6 +125,29 @@ impl<T: Real> ControllerConfig<T> {
                     } else {
                         "must be finite and not negative"
                     },
+                    value: f64_of(value),
+                });
+            }
+        }
+        // Degrees typed as radians, milliseconds as seconds.
+        let angle = "is above π/4 rad (45°), more than any attitude correction: is it in \
+                     degrees? angles are in radians";
+        let quarter = c::<T>(core::f64::consts::FRAC_PI_4);
+        for (name, value, bound, reason) in [
+            ("max correction", self.max_correction, quarter, angle),
+            ("max integral", self.max_integral, quarter, angle),
+            (
+                "max IMU age",
+                self.max_imu_age,
+                T::one(),
+                "is above 1 s, older than any reading a control loop can use: is it in \
+                 milliseconds? times are in seconds",
+            ),
+        ] {
+            if value > bound {
+                return Err(Error::InvalidParameter {
+                    name,
+                    reason,
                     value: f64_of(value),
                 });
             }

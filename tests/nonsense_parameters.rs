@@ -633,3 +633,61 @@ mod planner_settings {
             .expect("a loose tolerance is allowed");
     }
 }
+
+/// Controller settings in the wrong unit: corrections in degrees, the IMU age in milliseconds.
+mod controller_settings {
+    use hexapose::{ControllerConfig, Error, HexapodPlanner, PlanRequest, PostureController};
+
+    fn refusal(config: ControllerConfig<f64>) -> (&'static str, &'static str, f64) {
+        let plan = HexapodPlanner::paper()
+            .plan(&PlanRequest::paper_section5())
+            .expect("the paper's plan");
+        match PostureController::new(plan, config) {
+            Err(Error::InvalidParameter {
+                name,
+                reason,
+                value,
+            }) => (name, reason, value),
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+    }
+
+    #[test]
+    fn corrections_in_degrees_are_refused() {
+        let (name, reason, value) = refusal(ControllerConfig {
+            max_correction: 3.0,
+            ..Default::default()
+        });
+        assert_eq!((name, value), ("max correction", 3.0));
+        assert!(reason.contains("degrees"), "{reason}");
+        let (name, _, value) = refusal(ControllerConfig {
+            max_integral: 2.0,
+            ..Default::default()
+        });
+        assert_eq!((name, value), ("max integral", 2.0));
+    }
+
+    #[test]
+    fn an_imu_age_in_milliseconds_is_refused() {
+        let (name, reason, value) = refusal(ControllerConfig {
+            max_imu_age: 50.0,
+            ..Default::default()
+        });
+        assert_eq!((name, value), ("max IMU age", 50.0));
+        assert!(reason.contains("milliseconds"), "{reason}");
+    }
+
+    #[test]
+    fn settings_at_the_bounds_pass() {
+        let plan = HexapodPlanner::paper()
+            .plan(&PlanRequest::paper_section5())
+            .expect("the paper's plan");
+        let config = ControllerConfig {
+            max_correction: core::f64::consts::FRAC_PI_4,
+            max_integral: core::f64::consts::FRAC_PI_4,
+            max_imu_age: 1.0,
+            ..Default::default()
+        };
+        assert!(PostureController::new(plan, config).is_ok());
+    }
+}
