@@ -43,7 +43,8 @@ pub const MIN_LENGTH: f64 = 1e-3;
 
 /// The longest link and the farthest mount coordinate from the body centre accepted (m): 5 m,
 /// beyond any legged robot. Lengths are metres, so a length in millimetres (a femur of 70 for
-/// 7 cm) is refused, with a message that asks whether it is.
+/// 7 cm) is refused, with a message that asks whether it is. It also keeps every kinematic
+/// product far from `f32`'s range (links of 3.4e38 m once overflowed the forward kinematics).
 pub const MAX_LENGTH: f64 = 5.0;
 
 /// How far off the centre line (m) a heel must be before its side is checked against the
