@@ -113,6 +113,9 @@ pub const PATH_SAMPLES: core::ops::RangeInclusive<usize> = 8..=4096;
 /// values cost).
 pub const VALIDATION_SAMPLES: core::ops::RangeInclusive<usize> = 8..=100_000;
 
+/// The largest [`PlannerConfig::gravity`] accepted (m/s²): more than on any planet's surface.
+const MAX_GRAVITY: f64 = 50.0;
+
 /// The planner's configuration, with named fields and a [`Default`] for the paper's robot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlannerConfig<T: Real, const N: usize> {
@@ -124,25 +127,34 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     /// How the period is chosen.
     pub period: PeriodChoice<T>,
     /// The smallest stability margin allowed at any instant (m). Default 0.01 m.
+    ///
+    /// Allowed from 0 up to the robot's reach, the largest `|mount| + l1 + l2 + l3` of its
+    /// legs: no support polygon of its feet has a larger margin, so a larger threshold would
+    /// refuse every plan. A negative threshold would accept a centre of pressure outside the
+    /// support polygon, where the robot tips over; both are refused with
+    /// [`Error::InvalidParameter`].
     pub stability_threshold: T,
     /// Body and load mass, inertia and CoM offset.
     pub mass: MassProperties<T>,
-    /// Gravity's magnitude (m/s²). Default 9.81.
+    /// Gravity's magnitude (m/s²). Default 9.81. Allowed above 0 and up to 50 m/s², more than
+    /// on any planet's surface, so that a gravity in cm/s² is refused.
     pub gravity: T,
     /// The ground plane.
     pub ground: Ground<T>,
     /// How far (m) a grounded foot may be from a [`Ground::Given`] plane: a given plane that
     /// misses a grounded foot by more is refused with [`Error::OffGround`], since a follower
-    /// would land that far into the real ground or above it. Default 0.01 m.
+    /// would land that far into the real ground or above it. Default 0.01 m; at most the
+    /// robot's reach (see [`PlannerConfig::stability_threshold`]).
     pub ground_tolerance: T,
     /// How high a follower foot lifts at mid-swing, along the ground normal (m). Default 0.03 m;
-    /// zero drags the foot as the paper does.
+    /// zero drags the foot as the paper does. At most the robot's reach.
     pub swing_height: T,
     /// The follower foot's path shape.
     pub swing_shape: SwingShape,
     /// The height (m) every foot in the air must stay above the ground plane, everywhere on the
     /// path (proven, like the joint limits); a request whose air foot would come down to it is
-    /// refused with [`Error::GroundContact`]. Default 0: never at or into the ground.
+    /// refused with [`Error::GroundContact`]. Default 0: never at or into the ground. At most
+    /// the robot's reach.
     pub air_clearance: T,
     /// Intervals of the path `s ∈ [0, 1]` the support-leg proof starts from, and samples of
     /// normalised time for the period analysis (refined between samples by Brent's
@@ -188,36 +200,53 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
             reason,
             value: f64_of(value),
         };
-        if !is_finite(self.stability_threshold) {
+        let threshold = self.stability_threshold;
+        if !is_finite(threshold) {
+            return Err(bad("stability threshold", "must be finite", threshold));
+        }
+        if threshold < T::zero() {
             return Err(bad(
                 "stability threshold",
-                "must be finite",
-                self.stability_threshold,
+                "must not be negative (m): a negative threshold accepts a centre of pressure \
+                 outside the support polygon, where the robot tips over; use 0 or more (the \
+                 default is 0.01 m)",
+                threshold,
+            ));
+        }
+        if threshold > self.robot.reach() {
+            return Err(bad(
+                "stability threshold",
+                "must not exceed the robot's reach (m), the largest |mount| + coxa + femur + \
+                 tibia of its legs: no support polygon of its feet has a margin that large, so \
+                 every plan would be refused; use a few centimetres (the default is 0.01 m)",
+                threshold,
             ));
         }
         if !is_finite(self.gravity) || self.gravity <= T::zero() {
             return Err(bad("gravity", "must be positive and finite", self.gravity));
         }
-        if !is_finite(self.swing_height) || self.swing_height < T::zero() {
+        if self.gravity > c(MAX_GRAVITY) {
             return Err(bad(
-                "swing height",
-                "must be finite and not negative",
-                self.swing_height,
+                "gravity",
+                "is above 50 m/s², more than on any planet's surface (Jupiter's is 24.8 m/s²): \
+                 is it in cm/s²? gravity is in m/s² (9.81 on Earth)",
+                self.gravity,
             ));
         }
-        if !is_finite(self.ground_tolerance) || self.ground_tolerance < T::zero() {
-            return Err(bad(
-                "ground tolerance",
-                "must be finite and not negative",
-                self.ground_tolerance,
-            ));
-        }
-        if !is_finite(self.air_clearance) || self.air_clearance < T::zero() {
-            return Err(bad(
-                "air clearance",
-                "must be finite and not negative",
-                self.air_clearance,
-            ));
+        let too_far = "must not exceed the robot's reach (m), the largest |mount| + coxa + femur \
+                       + tibia of its legs, which no foot can get beyond: is it in millimetres? \
+                       lengths are in metres";
+        for (name, value) in [
+            ("swing height", self.swing_height),
+            ("ground tolerance", self.ground_tolerance),
+            ("air clearance", self.air_clearance),
+        ] {
+            if !is_finite(value) || value < T::zero() {
+                return Err(bad(name, "must be finite and not negative", value));
+            }
+            if value > self.robot.reach() {
+                return Err(bad(name, too_far, value));
+            }
         }
         if !PATH_SAMPLES.contains(&self.path_samples) {
             return Err(Error::InvalidParameter {

@@ -25,7 +25,7 @@
 
 use core::fmt;
 
-use super::{Leg, LegSpec, Robot};
+use super::{Leg, LegSpec, Robot, Side};
 use crate::error::{f64_of, Error, Joint};
 use crate::scalar::{c, is_finite, Real};
 
@@ -33,16 +33,68 @@ use crate::scalar::{c, is_finite, Real};
 pub(crate) mod file_form;
 
 /// How many checks [`RobotSpec::validate_all`] makes on each leg, so the largest number of
-/// problems one leg can have: 3 mount coordinates, the mount yaw, 3 link lengths and, for each of
-/// the 3 joints, min, max, the range, the rate limit and the acceleration limit.
-pub const CHECKS_PER_LEG: usize = 22;
+/// problems one leg can have: 3 mount coordinates, the mount yaw, the side, 3 link lengths and,
+/// for each of the 3 joints, min, max, the range, the rate limit and the acceleration limit.
+pub const CHECKS_PER_LEG: usize = 23;
 
-/// The largest mount coordinate or link length accepted (m): far beyond any legged robot, and
-/// far enough from `f32`'s range that no kinematic product overflows. Found by fuzzing: links of
-/// 3.4e38 m passed validation in `f32` and the forward kinematics overflowed.
-pub const MAX_LENGTH: f64 = 1e3;
+/// The shortest link accepted (m): 1 mm, shorter than any real leg's link. The coxa may also be
+/// exactly 0 (the femur on the heel axis). A femur of 5e-324 m is refused.
+pub const MIN_LENGTH: f64 = 1e-3;
 
-const TOO_LONG: &str = "must not exceed 1000 m in magnitude";
+/// The longest link and the farthest mount coordinate from the body centre accepted (m): 5 m,
+/// beyond any legged robot. Lengths are metres, so a length in millimetres (a femur of 70 for
+/// 7 cm) is refused, with a message that asks whether it is. It also keeps every kinematic
+/// product far from `f32`'s range (links of 3.4e38 m once overflowed the forward kinematics).
+pub const MAX_LENGTH: f64 = 5.0;
+
+/// How far off the centre line (m) a heel must be before its side is checked against the
+/// direction it is mounted in.
+const CENTRE_LINE: f64 = 1e-3;
+
+/// A leg points out to a side when its mount yaw is within 60° of straight out to it
+/// (`|cos ψ| ≥ 0.5`); a leg pointing more nearly fore or aft may have either side.
+const SIDEWAYS_COS: f64 = 0.5;
+
+const MOUNT_TOO_FAR: &str = "is farther than 5 m from the body centre, which no leg's heel is: \
+     is it in millimetres? lengths are in metres";
+const LINK_TOO_LONG: &str =
+    "is longer than 5 m, which no leg's link is: is it in millimetres? lengths are in metres";
+const LINK_TOO_SHORT: &str = "is shorter than 1 mm, which no leg's link is; lengths are in metres";
+const COXA_TOO_SHORT: &str = "is shorter than 1 mm but not 0, which no leg's link is (0 puts the \
+     femur on the heel axis); lengths are in metres";
+const RIGHT_ON_THE_LEFT: &str = "is `right`, but the heel is left of the centre line (x < 0) \
+     and the leg points left (the value is its mount yaw, rad), so θ1 > 0 would swing the foot \
+     backward: set `side` to `left` (or correct `mount` and `mount_yaw`)";
+const LEFT_ON_THE_RIGHT: &str = "is `left`, but the heel is right of the centre line (x > 0) \
+     and the leg points right (the value is its mount yaw, rad), so θ1 > 0 would swing the foot \
+     backward: set `side` to `right` (or correct `mount` and `mount_yaw`)";
+
+/// The slowest and fastest joint rate limits accepted (rad/s): 0.001 rad/s (0.06°/s) and
+/// 100 rad/s (about 955 rpm), beyond what any leg joint turns, so a rate in °/s is refused.
+const MIN_RATE: f64 = 1e-3;
+const MAX_RATE: f64 = 100.0;
+/// The lowest and highest joint acceleration limits accepted (rad/s²).
+const MIN_ACCELERATION: f64 = 1e-3;
+const MAX_ACCELERATION: f64 = 1e5;
+
+const MIN_BEYOND_A_TURN: &str = "min is more than a full turn (2π rad) from zero: is it in \
+     degrees? angles are in radians; write `min_deg` for degrees";
+const MAX_BEYOND_A_TURN: &str = "max is more than a full turn (2π rad) from zero: is it in \
+     degrees? angles are in radians; write `max_deg` for degrees";
+const RATE_TOO_SLOW: &str = "rate limit is below 0.001 rad/s (0.06°/s), slower than any joint \
+     moves; rates are in rad/s";
+const RATE_TOO_FAST: &str = "rate limit is above 100 rad/s, faster than any leg joint turns: is \
+     it in °/s? rates are in rad/s; write `max_rate_deg_s` for degrees";
+const ACCELERATION_TOO_LOW: &str = "acceleration limit is below 0.001 rad/s², which no joint is \
+     limited to; accelerations are in rad/s²";
+const ACCELERATION_TOO_HIGH: &str = "acceleration limit is above 1e5 rad/s², more than any leg \
+     joint reaches: is it in °/s²? accelerations are in rad/s²; write `max_acceleration_deg_s2` \
+     for degrees";
+
+/// `true` for a joint limit end that is finite and within a full turn of zero.
+fn in_a_turn<T: Real>(x: T) -> bool {
+    is_finite(x) && x.abs() <= T::two_pi()
+}
 
 /// One check's finding: where, the older [`Error::InvalidRobot`] field name, why, and the value.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,9 +124,28 @@ const ACC_PATHS: [&str; 3] = [
     "limits.tibia.max_acceleration",
 ];
 
+/// The side a leg's heel and mount yaw clearly put it on: its heel more than [`CENTRE_LINE`]
+/// off the centre line and the leg pointing out to the same side ([`SIDEWAYS_COS`]); `None`
+/// for a leg on the centre line, pointing fore or aft, or mounted on one side and pointing to
+/// the other.
+fn mounted_side<T: Real>(spec: &LegSpec<T>) -> Option<Side> {
+    let x = spec.mount[0];
+    let out = spec.mount_yaw.cos();
+    if !is_finite(x) || !is_finite(out) {
+        None
+    } else if x < -c::<T>(CENTRE_LINE) && out <= -c::<T>(SIDEWAYS_COS) {
+        Some(Side::Left)
+    } else if x > c::<T>(CENTRE_LINE) && out >= c::<T>(SIDEWAYS_COS) {
+        Some(Side::Right)
+    } else {
+        None
+    }
+}
+
 /// Check number `k` (0-based, below [`CHECKS_PER_LEG`]) of a leg description; `None` when it
 /// passes. This is the one definition of a valid leg: [`Leg::new`] reports the first finding,
-/// [`RobotSpec::validate_all`] all of them.
+/// [`RobotSpec::validate_all`] all of them. The checks follow the order of the fields in a
+/// file: mount, mount yaw, side, links, limits.
 fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
     let found = |path, field, reason, value: T| {
         Some(Finding {
@@ -90,7 +161,7 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
             if !is_finite(m) {
                 found(MOUNT_PATHS[k], MOUNT_FIELDS[k], "is not finite", m)
             } else if m.abs() > c(MAX_LENGTH) {
-                found(MOUNT_PATHS[k], MOUNT_FIELDS[k], TOO_LONG, m)
+                found(MOUNT_PATHS[k], MOUNT_FIELDS[k], MOUNT_TOO_FAR, m)
             } else {
                 None
             }
@@ -108,59 +179,73 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
                 )
             }
         }
-        4..=6 => {
-            let i = k - 4;
+        4 => match (mounted_side(spec), spec.side) {
+            (Some(Side::Left), Side::Right) => {
+                found("side", "side", RIGHT_ON_THE_LEFT, spec.mount_yaw)
+            }
+            (Some(Side::Right), Side::Left) => {
+                found("side", "side", LEFT_ON_THE_RIGHT, spec.mount_yaw)
+            }
+            _ => None,
+        },
+        5..=7 => {
+            let i = k - 5;
             let l = [spec.links.coxa, spec.links.femur, spec.links.tibia][i];
             if !is_finite(l) {
                 found(LINK_PATHS[i], LINK_FIELDS[i], "is not finite", l)
             } else if l > c(MAX_LENGTH) {
-                found(LINK_PATHS[i], LINK_FIELDS[i], TOO_LONG, l)
+                found(LINK_PATHS[i], LINK_FIELDS[i], LINK_TOO_LONG, l)
             } else if i == 0 && l < T::zero() {
-                // A zero coxa length is a real design (the femur on the heel axis).
                 found(LINK_PATHS[i], LINK_FIELDS[i], "must not be negative", l)
+            } else if i == 0 && l > T::zero() && l < c(MIN_LENGTH) {
+                // A zero coxa length is a real design (the femur on the heel axis).
+                found(LINK_PATHS[i], LINK_FIELDS[i], COXA_TOO_SHORT, l)
             } else if i > 0 && l <= T::zero() {
                 // Femur and tibia must be positive for the knee triangle to exist.
                 found(LINK_PATHS[i], LINK_FIELDS[i], "must be positive", l)
+            } else if i > 0 && l < c(MIN_LENGTH) {
+                found(LINK_PATHS[i], LINK_FIELDS[i], LINK_TOO_SHORT, l)
             } else {
                 None
             }
         }
-        7..=21 => {
-            let j = (k - 7) / 5;
+        8..=22 => {
+            let j = (k - 8) / 5;
             let joint = Joint::from_index(j)?;
             let lim = spec.limits.get(joint);
-            match (k - 7) % 5 {
+            match (k - 8) % 5 {
                 0 if !is_finite(lim.min) => {
                     found(MIN_PATHS[j], LIMIT_FIELDS[j], "min must be finite", lim.min)
+                }
+                0 if lim.min.abs() > T::two_pi() => {
+                    found(MIN_PATHS[j], LIMIT_FIELDS[j], MIN_BEYOND_A_TURN, lim.min)
                 }
                 1 if !is_finite(lim.max) => {
                     found(MAX_PATHS[j], LIMIT_FIELDS[j], "max must be finite", lim.max)
                 }
-                2 if is_finite(lim.min) && is_finite(lim.max) => {
-                    if lim.min > lim.max {
-                        found(
-                            LIMIT_PATHS[j],
-                            LIMIT_FIELDS[j],
-                            "min must not exceed max",
-                            lim.min,
-                        )
-                    } else if lim.max - lim.min > c::<T>(2.0) * T::two_pi() {
-                        found(
-                            LIMIT_PATHS[j],
-                            LIMIT_FIELDS[j],
-                            "span more than two turns",
-                            lim.max - lim.min,
-                        )
-                    } else {
-                        None
-                    }
+                1 if lim.max.abs() > T::two_pi() => {
+                    found(MAX_PATHS[j], LIMIT_FIELDS[j], MAX_BEYOND_A_TURN, lim.max)
                 }
+                // Judged when both ends are valid, so within a turn of zero: they span at most
+                // two turns.
+                2 if in_a_turn(lim.min) && in_a_turn(lim.max) && lim.min > lim.max => found(
+                    LIMIT_PATHS[j],
+                    LIMIT_FIELDS[j],
+                    "min must not exceed max",
+                    lim.min,
+                ),
                 3 if !(is_finite(lim.max_rate) && lim.max_rate > T::zero()) => found(
                     RATE_PATHS[j],
                     LIMIT_FIELDS[j],
                     "rate limit must be positive and finite",
                     lim.max_rate,
                 ),
+                3 if lim.max_rate < c(MIN_RATE) => {
+                    found(RATE_PATHS[j], LIMIT_FIELDS[j], RATE_TOO_SLOW, lim.max_rate)
+                }
+                3 if lim.max_rate > c(MAX_RATE) => {
+                    found(RATE_PATHS[j], LIMIT_FIELDS[j], RATE_TOO_FAST, lim.max_rate)
+                }
                 4 => match lim.max_acceleration {
                     Some(a) if !(is_finite(a) && a > T::zero()) => found(
                         ACC_PATHS[j],
@@ -168,6 +253,12 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
                         "acceleration limit must be positive and finite",
                         a,
                     ),
+                    Some(a) if a < c(MIN_ACCELERATION) => {
+                        found(ACC_PATHS[j], LIMIT_FIELDS[j], ACCELERATION_TOO_LOW, a)
+                    }
+                    Some(a) if a > c(MAX_ACCELERATION) => {
+                        found(ACC_PATHS[j], LIMIT_FIELDS[j], ACCELERATION_TOO_HIGH, a)
+                    }
                     _ => None,
                 },
                 _ => None,
@@ -257,13 +348,14 @@ impl Problem {
 
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{}: {} (got {})",
-            self.path(),
-            self.finding.reason,
-            self.finding.value
-        )
+        write!(f, "{}: {} (got ", self.path(), self.finding.reason)?;
+        let v = self.finding.value;
+        // A tiny value in exponent form: `5e-324`, not 323 zeros and a 5.
+        if v != 0.0 && v.abs() < 1e-4 {
+            write!(f, "{v:e})")
+        } else {
+            write!(f, "{v})")
+        }
     }
 }
 
@@ -331,9 +423,11 @@ impl<T: Real, const N: usize> RobotSpec<T, N> {
 
     /// Checks every field of every leg and reports all the problems (an empty report when the
     /// description is valid). The rules are those of [`Leg::new`]: finite values, mount
-    /// coordinates and link lengths within [`MAX_LENGTH`] (1000 m), non-negative coxa and
-    /// positive femur and tibia lengths, `min ≤ max` within two turns, positive finite
-    /// rate and acceleration limits, a mount yaw within `[-2π, 2π]`.
+    /// coordinates within [`MAX_LENGTH`] (5 m) of the body centre, link lengths from
+    /// [`MIN_LENGTH`] (1 mm; a coxa may also be 0) to [`MAX_LENGTH`], a side that agrees with
+    /// where the leg is mounted and points ([`Side`](super::Side)), limit ends within a turn of
+    /// zero (`[-2π, 2π]`) with `min ≤ max`, rate limits from 0.001 to 100 rad/s, acceleration
+    /// limits from 0.001 to 1e5 rad/s², a mount yaw within `[-2π, 2π]`.
     pub fn validate_all(&self) -> RobotReport<T, N> {
         let count = self
             .legs
@@ -504,14 +598,19 @@ mod tests {
         leg.limits.tibia.max_rate = -3.0;
         leg.limits.tibia.max_acceleration = Some(0.0);
         let report = spec.validate_all();
-        // Of the 22 checks, the finiteness of the femur's and tibia's ends passes, and the coxa
-        // range is not judged when its ends are not finite: 17 findings.
-        assert_eq!(report.len(), CHECKS_PER_LEG - 5);
+        // Of the 23 checks, the side passes (it is not judged with a mount that is not
+        // finite), the femur's ends and the tibia's max pass, and neither the coxa's range nor
+        // the tibia's is judged with an end that is invalid: 17 findings.
+        assert_eq!(report.len(), CHECKS_PER_LEG - 6);
         let lines: Vec<_> = report.problems().map(|p| p.to_string()).collect();
         assert_eq!(lines.len(), report.len());
         assert!(lines.iter().all(|l| l.starts_with("legs[2].")), "{lines:?}");
         assert!(lines.contains(&"legs[2].limits.femur: min must not exceed max (got 2)".into()));
-        assert!(lines.contains(&"legs[2].limits.tibia: span more than two turns (got 20)".into()));
+        assert!(lines.contains(
+            &"legs[2].limits.tibia.min: min is more than a full turn (2π rad) from zero: is it in \
+              degrees? angles are in radians; write `min_deg` for degrees (got -20)"
+                .into()
+        ));
         assert!(report.to_string().starts_with("17 problems"));
     }
 
