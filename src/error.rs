@@ -358,7 +358,7 @@ impl fmt::Display for Error {
                 f,
                 "{}invalid robot description: {field} {reason} (got {})",
                 LegTag(leg),
-                Compact(value, 6)
+                Plain(value)
             ),
             Error::InvalidParameter {
                 name,
@@ -367,7 +367,7 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "invalid parameter {name}: {reason} (got {})",
-                Compact(value, 6)
+                Plain(value)
             ),
             Error::Degenerate { what } => write!(f, "degenerate geometry: {what}"),
             Error::TooFewSupportLegs {
@@ -492,6 +492,21 @@ impl fmt::Display for Compact {
             write!(f, "{x:.3e}")
         } else {
             write!(f, "{x:.d$}")
+        }
+    }
+}
+
+/// A value as given, in its shortest exact form: plain (`60`, `0.25`) where that is short,
+/// exponent form (`5e-324`, `1e300`) beyond a million or below 10⁻⁴.
+struct Plain(f64);
+
+impl fmt::Display for Plain {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&x.abs()) {
+            write!(f, "{x:e}")
+        } else {
+            write!(f, "{x}")
         }
     }
 }
@@ -666,7 +681,7 @@ mod tests {
         };
         assert_eq!(
             std::format!("{e}"),
-            "invalid parameter gravity: must be positive (got -1.000e300)"
+            "invalid parameter gravity: must be positive (got -1e300)"
         );
         let e = Error::InvalidRobot {
             leg: Some(1),
@@ -674,13 +689,13 @@ mod tests {
             reason: "too short",
             value: 5e-324,
         };
-        assert!(std::format!("{e}").ends_with("(got 4.941e-324)"), "{e}");
+        assert!(std::format!("{e}").ends_with("(got 5e-324)"), "{e}");
         let e = Error::InvalidParameter {
             name: "n",
             reason: "r",
             value: 0.25,
         };
-        assert!(std::format!("{e}").ends_with("(got 0.250000)"));
+        assert!(std::format!("{e}").ends_with("(got 0.25)"));
     }
 
     #[test]

@@ -116,7 +116,9 @@ pub const VALIDATION_SAMPLES: core::ops::RangeInclusive<usize> = 8..=100_000;
 /// The largest [`PlannerConfig::gravity`] accepted (m/s²): more than on any planet's surface.
 const MAX_GRAVITY: f64 = 50.0;
 
-/// The planner's configuration, with named fields and a [`Default`] for the paper's robot.
+/// The planner's configuration, with named fields. It always names its robot: build it with
+/// [`PlannerConfig::new`] or, for the paper's robot, [`PlannerConfig::paper`] (there is no `Default`).
+/// The values below called "default" are what both set.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlannerConfig<T: Real, const N: usize> {
     /// The robot: the single source of geometry and limits.
