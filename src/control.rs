@@ -350,8 +350,9 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
     ///
     /// # Errors
     /// Nothing is written on an error, so the last safe command holds:
-    /// - [`Error::NonFinite`] or [`Error::InvalidParameter`] for a `t` that is NaN or does not
-    ///   increase from step to step;
+    /// - [`Error::NonFinite`] or [`Error::InvalidParameter`] for a `t` that is NaN, so far from
+    ///   the first step's that the interval overflows, or that does not increase from step to
+    ///   step;
     /// - [`Error::Driver`] naming the attitude sensor when the IMU read fails (not while stopping);
     /// - [`Error::NonFinite`] for a reading with a NaN or infinite field, and
     ///   [`Error::StaleSensor`] for a reading older than [`ControllerConfig::max_imu_age`], from
@@ -373,6 +374,18 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
                     name: "step time",
                     reason: "must increase from step to step",
                     value: f64_of(t),
+                });
+            }
+        }
+        // Every interval the step works with (since the last command, the last reading used,
+        // the stop's start) lies within the time since the plan started: if that is finite, so
+        // are they. Two finite times can still be an infinite interval apart (−f64::MAX to
+        // f64::MAX), which the limiter would turn into NaN.
+        if let Some(start) = self.start {
+            if !(t - start).is_finite() {
+                return Err(Error::NonFinite {
+                    what: "time since the plan started",
+                    leg: None,
                 });
             }
         }
