@@ -1,6 +1,7 @@
 //! The template to copy for your own hardware: `hal` drivers for a (pretend) pair of PCA9685
 //! PWM boards driving 18 hobby servos and a (pretend) serial IMU, and the paper's Section 5 plan
-//! run through them by a `PostureController` at 100 Hz.
+//! run through them by a `PostureController` at 100 Hz, timed by a (pretend) millisecond tick
+//! counter.
 //!
 //! Run: `cargo run --example custom_driver` (`--steps N` to stop early, `--fail-at N` to make
 //! the I²C bus fail at step N and see the controller hold its last safe command).
@@ -12,7 +13,9 @@
 use std::process::ExitCode;
 
 use hexapose::control::{ControllerConfig, PostureController};
-use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators, Rig};
+use hexapose::hal::{
+    AttitudeSensor, ErrorType, ImuReading, Instant, JointActuators, Rig, WrappingTicks,
+};
 use hexapose::{Attitude, DriverFault, HexapodPlanner, LegMotion, PlanRequest};
 use nalgebra::Vector3;
 
@@ -127,7 +130,7 @@ impl JointActuators<f64, 6> for Pca9685Pair {
 #[derive(Debug)]
 struct SerialImu {
     attitude: Attitude<f64>,
-    time: f64,
+    time: Instant,
 }
 
 impl ErrorType for SerialImu {
@@ -176,26 +179,33 @@ fn run() -> Result<(), String> {
         PostureController::new(plan, ControllerConfig::default()).map_err(|e| e.to_string())?;
     let mut boards = Pca9685Pair::new();
     boards.fail_on_write = fail_at;
+    // REPLACE: your board's millisecond tick counter (`HAL_GetTick()` on an STM32 HAL, `millis()`
+    // on an Arduino), a `u32` that wraps after 49.7 days. This pretend one starts 1 s before it
+    // wraps, so the plan runs through a wrap. `WrappingTicks` turns its counts into `Instant`s
+    // that do not wrap; a 64-bit clock (embassy-time's `Instant::as_ticks()`) goes through
+    // `Instant::from_ticks` instead.
+    let mut systick: u32 = u32::MAX - 999;
+    let mut clock = WrappingTicks::new(1_000).map_err(|e| e.to_string())?;
     let mut rig = Rig {
         actuators: boards,
         imu: SerialImu {
             attitude: start,
-            time: 0.0,
+            time: clock.instant(systick),
         },
         joints: (),
     };
-    let rate = 100.0;
-    let n = steps.unwrap_or((period * rate).ceil() as usize + 1);
+    let period_ms = 10; // 100 Hz
+    let n = steps.unwrap_or((period * 100.0).ceil() as usize + 1);
     println!("step  t (s)   leg 2 pulses (µs)        leg 6 pulses (µs)        correction (°)");
     for k in 0..n {
-        let t = k as f64 / rate;
-        rig.imu.time = t;
-        match controller.step(t, &mut rig) {
+        let now = clock.instant(systick);
+        rig.imu.time = now;
+        match controller.step(now, &mut rig) {
             Ok(report) => {
                 // The pretend IMU sees what was commanded at this step's target attitude.
                 rig.imu.attitude = controller
                     .plan()
-                    .sample(t)
+                    .sample(report.plan_time)
                     .map_err(|e| e.to_string())?
                     .attitude;
                 if k % 20 == 0 || k + 1 == n {
@@ -203,7 +213,7 @@ fn run() -> Result<(), String> {
                     let c = controller.correction().to_degrees();
                     println!(
                         "{k:4}  {:5.2}   {:6.0} {:6.0} {:6.0}     {:6.0} {:6.0} {:6.0}     [{:+.3}, {:+.3}, {:+.3}]",
-                        report.time,
+                        report.plan_time,
                         b.pulse_us(1, 0),
                         b.pulse_us(1, 1),
                         b.pulse_us(1, 2),
@@ -217,6 +227,9 @@ fn run() -> Result<(), String> {
                 }
             }
             Err(e) => {
+                let t = controller
+                    .start_time()
+                    .map_or(0.0, |start| now.secs_since(start));
                 println!(
                     "{k:4}  {t:5.2}   driver error: {e}; the servos hold the last safe command"
                 );
@@ -228,6 +241,8 @@ fn run() -> Result<(), String> {
                 return Ok(());
             }
         }
+        // On hardware the counter ticks by itself while the loop waits for its next period.
+        systick = systick.wrapping_add(period_ms);
     }
     Ok(())
 }

@@ -1,8 +1,8 @@
 //! Closed-loop execution of a [`PosturePlan`]: the paper's Fig. 9.
 //!
 //! The [`PostureController`] owns no timer and no thread. The caller's loop calls
-//! [`PostureController::step`] at the control rate with the time on its own clock and the
-//! drivers (anything implementing the [`hal`] traits). Each step:
+//! [`PostureController::step`] at the control rate with the [`Instant`] on its own clock and
+//! the drivers (anything implementing the [`hal`] traits). Each step:
 //!
 //! 1. reads the IMU and rejects a NaN, stale, future or backwards reading;
 //! 2. computes the attitude error `e = E(t_m) − E_m` between the plan's attitude at the
@@ -31,13 +31,21 @@
 //! rejected reading only freezes the correction (reported in [`StepReport::imu_error`]), so an
 //! abort completes even when the IMU is what failed.
 //!
+//! # Time
+//!
+//! Instants are counts in integers ([`Instant`]); the controller subtracts them exactly and
+//! converts only the differences to `T`: the time since the plan started (what the plan is
+//! sampled at), since the last command (what the rate and acceleration limits allow) and since
+//! the last reading used (the integral), and a reading's age. So an `f32` controller on a clock
+//! that has run for a year steps as precisely as on one that started a second ago.
+//!
 //! Nothing here allocates.
 
 use nalgebra::Vector3;
 
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error, Joint};
-use crate::hal::{self, AttitudeSensor, ImuReading, JointActuators, JointSensors};
+use crate::hal::{self, AttitudeSensor, ImuReading, Instant, JointActuators, JointSensors};
 use crate::mapping::{leg_motion, swing_motion, BodyPose, BodyRates, LegMotion, PoseFrame};
 use crate::planner::{LegRole, PlanRequest, PosturePlan};
 use crate::profile::{rest, JerkLimitedStop, Profile, ProfileSample};
@@ -61,8 +69,8 @@ pub struct ControllerConfig<T> {
     pub max_correction: T,
     /// The largest value of the integral term on any axis (rad), against wind-up. Default 2°.
     pub max_integral: T,
-    /// The oldest IMU reading accepted (s): `t − reading.time` above this is stale.
-    /// Default 0.05 s.
+    /// The oldest IMU reading accepted (s): a step's instant minus the reading's
+    /// [`time`](ImuReading::time) above this is stale. Default 0.05 s.
     pub max_imu_age: T,
     /// The jerk bound of an [`abort`](PostureController::abort) stop, on the path parameter s
     /// (1/s³). Default 8, the paper's A.
@@ -149,8 +157,8 @@ pub enum Phase {
 /// What one [`PostureController::step`] did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepReport<T: Real, const N: usize> {
-    /// The step's time on the controller's clock (s).
-    pub time: T,
+    /// The step's instant on the controller's clock.
+    pub time: Instant,
     /// The time since the plan started (s).
     pub plan_time: T,
     /// The phase at this step.
@@ -180,7 +188,7 @@ pub struct StepReport<T: Real, const N: usize> {
 struct StopState<T> {
     stop: JerkLimitedStop<T>,
     /// When the stop starts on the controller's clock; `None` until the first step.
-    start: Option<T>,
+    start: Option<Instant>,
     s0: T,
 }
 
@@ -191,13 +199,15 @@ struct StopState<T> {
 /// # Example
 /// ```
 /// use hexapose::control::{ControllerConfig, Phase, PostureController};
-/// use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators};
+/// use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, Instant, JointActuators};
 /// use hexapose::{DriverFault, HexapodPlanner, LegMotion, PlanRequest};
 ///
 /// /// A perfect robot: the body goes exactly where the plan says (IMU at the plan's attitude).
 /// struct Perfect<'a, P: hexapose::Profile<f64>> {
 ///     plan: &'a hexapose::PosturePlan<f64, 6, P>,
-///     now: f64,
+///     /// When the plan started and the current instant, on the robot's clock.
+///     start: Instant,
+///     now: Instant,
 ///     written: usize,
 /// }
 /// impl<P: hexapose::Profile<f64>> ErrorType for Perfect<'_, P> { type Error = DriverFault; }
@@ -209,16 +219,19 @@ struct StopState<T> {
 /// }
 /// impl<P: hexapose::Profile<f64>> AttitudeSensor<f64> for Perfect<'_, P> {
 ///     fn read_attitude(&mut self) -> Result<ImuReading<f64>, DriverFault> {
-///         let s = self.plan.sample(self.now).map_err(|_| DriverFault::Other)?;
+///         let plan_time = self.now.secs_since(self.start);
+///         let s = self.plan.sample(plan_time).map_err(|_| DriverFault::Other)?;
 ///         Ok(ImuReading { attitude: s.attitude, angular_velocity: Default::default(), time: self.now })
 ///     }
 /// }
 ///
 /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
 /// let mut ctl = PostureController::new(plan, ControllerConfig::default())?;
-/// let mut hw = Perfect { plan: &plan, now: 0.0, written: 0 };
+/// // A 500 Hz loop on a microsecond clock, started an hour after boot.
+/// let start = Instant::from_secs(3_600);
+/// let mut hw = Perfect { plan: &plan, start, now: start, written: 0 };
 /// for k in 0..=1000 {
-///     hw.now = k as f64 * 0.002;
+///     hw.now = Instant::from_micros(3_600_000_000 + k * 2_000);
 ///     ctl.step(hw.now, &mut hw)?;
 /// }
 /// assert_eq!(ctl.phase(), Phase::Finished);
@@ -232,16 +245,16 @@ struct StopState<T> {
 pub struct PostureController<T: Real, const N: usize, P> {
     plan: PosturePlan<T, N, P>,
     config: ControllerConfig<T>,
-    start: Option<T>,
-    last_step: Option<T>,
+    start: Option<Instant>,
+    last_step: Option<Instant>,
     phase: Phase,
     path: ProfileSample<T>,
     last_command: [LegMotion<T>; N],
-    last_command_time: Option<T>,
+    last_command_time: Option<Instant>,
     integral: Vector3<T>,
     correction: Vector3<T>,
-    last_pi_time: Option<T>,
-    last_imu_time: Option<T>,
+    last_pi_time: Option<Instant>,
+    last_imu_time: Option<Instant>,
     stop: Option<StopState<T>>,
 }
 
@@ -322,8 +335,8 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         &self.last_command
     }
 
-    /// When the last command was written (controller clock, s); `None` before the first.
-    pub fn last_command_time(&self) -> Option<T> {
+    /// When the last command was written (controller clock); `None` before the first.
+    pub fn last_command_time(&self) -> Option<Instant> {
         self.last_command_time
     }
 
@@ -337,12 +350,12 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         self.stop.as_ref().map(|s| &s.stop)
     }
 
-    /// When the plan started on the controller's clock (the first step's time).
-    pub fn start_time(&self) -> Option<T> {
+    /// When the plan started on the controller's clock (the first step's instant).
+    pub fn start_time(&self) -> Option<Instant> {
         self.start
     }
 
-    /// One control step at time `t` (s) on the controller's clock; see the
+    /// One control step at the instant `now` on the controller's clock; see the
     /// [module docs](self) for what it does. The first step starts the plan.
     ///
     /// `hw` provides the actuators and the IMU; separate drivers can be joined with
@@ -350,57 +363,52 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
     ///
     /// # Errors
     /// Nothing is written on an error, so the last safe command holds:
-    /// - [`Error::NonFinite`] or [`Error::InvalidParameter`] for a `t` that is NaN, so far from
-    ///   the first step's that the interval overflows, or that does not increase from step to
-    ///   step;
+    /// - [`Error::InvalidParameter`] for a `now` that is not later than the last step's;
+    /// - [`Error::NonFinite`] for a `now` so far from the plan's start that the time between
+    ///   them has no value in `T`;
     /// - [`Error::Driver`] naming the attitude sensor when the IMU read fails (not while stopping);
     /// - [`Error::NonFinite`] for a reading with a NaN or infinite field, and
     ///   [`Error::StaleSensor`] for a reading older than [`ControllerConfig::max_imu_age`], from
     ///   the future, or older than the last accepted one (not while stopping);
     /// - [`Error::Driver`] naming the joint actuators when the write fails.
-    pub fn step<H>(&mut self, t: T, hw: &mut H) -> Result<StepReport<T, N>, Error>
+    pub fn step<H>(&mut self, now: Instant, hw: &mut H) -> Result<StepReport<T, N>, Error>
     where
         H: JointActuators<T, N> + AttitudeSensor<T> + ?Sized,
     {
-        if !t.is_finite() {
-            return Err(Error::NonFinite {
-                what: "step time",
-                leg: None,
-            });
-        }
         if let Some(last) = self.last_step {
-            if t <= last {
+            if now <= last {
                 return Err(Error::InvalidParameter {
-                    name: "step time",
-                    reason: "must increase from step to step",
-                    value: f64_of(t),
+                    name: "time since the last step",
+                    reason: "must be positive: each step's instant must be later than the last \
+                             one's",
+                    value: now.secs_since(last),
                 });
             }
         }
         // Every interval the step works with (since the last command, the last reading used,
-        // the stop's start) lies within the time since the plan started: if that is finite, so
-        // are they. Two finite times can still be an infinite interval apart (−f64::MAX to
-        // f64::MAX), which the limiter would turn into NaN.
-        if let Some(start) = self.start {
-            if !(t - start).is_finite() {
-                return Err(Error::NonFinite {
-                    what: "time since the plan started",
-                    leg: None,
-                });
-            }
+        // the stop's start) lies within the time since the plan started: if that has a finite
+        // value in `T`, so do they. (An infinite interval, as two finite float times could be,
+        // would turn into NaN in the limiter.)
+        let start = self.start.unwrap_or(now);
+        let plan_time: T = seconds(now, start);
+        if !plan_time.is_finite() {
+            return Err(Error::NonFinite {
+                what: "time since the plan started",
+                leg: None,
+            });
         }
-        let start = *self.start.get_or_insert(t);
+        self.start = Some(start);
         if let Some(stop) = &mut self.stop {
-            stop.start.get_or_insert(t);
+            stop.start.get_or_insert(now);
         }
-        self.last_step = Some(t);
-        let path = self.path_at(t);
-        let phase = self.phase_at(t);
+        self.last_step = Some(now);
+        let path = self.path_at(now);
+        let phase = self.phase_at(now);
         let stopping = matches!(phase, Phase::Stopping | Phase::Stopped);
 
         // 1. Read and check the IMU.
         let reading = match hw.read_attitude() {
-            Ok(r) => self.check_reading(&r, t).map(|()| r),
+            Ok(r) => self.check_reading(&r, now).map(|()| r),
             Err(e) => Err(Error::Driver {
                 device: hal::Device::AttitudeSensor,
                 fault: hal::Error::kind(&e),
@@ -418,7 +426,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
 
         // 2-3. The bounded PI correction.
         if let Some(r) = &measured {
-            self.update_correction(r, t);
+            self.update_correction(r, now);
             self.last_imu_time = Some(r.time);
         }
 
@@ -426,7 +434,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         let on_path = self.plan.trajectory().path().sample(path);
         let (target, target_rates) = (on_path.attitude, on_path.rate);
         let corrected = target + Attitude::from_vector(&self.correction);
-        let (follower_time, follower_scale) = self.follower_timing(t, &path, start);
+        let (follower_time, follower_scale) = self.follower_timing(now, &path, plan_time);
         let mut fallback = false;
         let mut command = match self.map(
             &target,
@@ -448,7 +456,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         };
 
         // 5. Angle and rate limits.
-        let limited = self.limit(&mut command, t);
+        let limited = self.limit(&mut command, now);
 
         // 6. Write.
         self.phase = phase;
@@ -458,10 +466,10 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
             fault: hal::Error::kind(&e),
         })?;
         self.last_command = command;
-        self.last_command_time = Some(t);
+        self.last_command_time = Some(now);
         Ok(StepReport {
-            time: t,
-            plan_time: t - start,
+            time: now,
+            plan_time,
             phase,
             path,
             target,
@@ -527,8 +535,8 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         self.plan.path_at(tau).path
     }
 
-    /// The path state at controller time `t`.
-    fn path_at(&self, t: T) -> ProfileSample<T> {
+    /// The path state at the instant `t` (at or before the plan's start: its start).
+    fn path_at(&self, t: Instant) -> ProfileSample<T> {
         let Some(start) = self.start else {
             return rest(T::zero());
         };
@@ -539,27 +547,27 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         }) = &self.stop
         {
             if t >= *t0 {
-                let mut p = stop.sample(t - *t0);
+                let mut p = stop.sample(seconds(t, *t0));
                 p.position = (*s0 + p.position).min(T::one());
                 return p;
             }
         }
-        self.plan_path(t - start)
+        self.plan_path(seconds(t, start))
     }
 
-    fn phase_at(&self, t: T) -> Phase {
+    fn phase_at(&self, t: Instant) -> Phase {
         let Some(start) = self.start else {
             return Phase::Ready;
         };
         if let Some(s) = &self.stop {
             let t0 = s.start.unwrap_or(t);
-            return if t - t0 >= s.stop.duration() {
+            return if seconds::<T>(t, t0) >= s.stop.duration() {
                 Phase::Stopped
             } else {
                 Phase::Stopping
             };
         }
-        if t - start >= self.plan.period() {
+        if seconds::<T>(t, start) >= self.plan.period() {
             Phase::Finished
         } else {
             Phase::Running
@@ -585,14 +593,15 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
     }
 
     /// The plan time whose follower swing pose goes with the current path point, and the factor
-    /// that turns the plan's rates there into the current ones.
-    fn follower_timing(&self, t: T, path: &ProfileSample<T>, start: T) -> (T, T) {
+    /// that turns the plan's rates there into the current ones; `plan_time` is the time since
+    /// the plan started.
+    fn follower_timing(&self, t: Instant, path: &ProfileSample<T>, plan_time: T) -> (T, T) {
         let stopping = self
             .stop
             .as_ref()
             .is_some_and(|s| s.start.is_some_and(|t0| t >= t0));
         if !stopping {
-            return ((t - start).clamp(T::zero(), self.plan.period()), T::one());
+            return (plan_time.clamp(T::zero(), self.plan.period()), T::one());
         }
         let tau = self.plan_time_at(path.position);
         let planned = self.plan_path(tau).velocity;
@@ -604,41 +613,40 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         (tau, scale)
     }
 
-    fn check_reading(&self, r: &ImuReading<T>, t: T) -> Result<(), Error> {
+    fn check_reading(&self, r: &ImuReading<T>, now: Instant) -> Result<(), Error> {
         if !r.is_finite() {
             return Err(Error::NonFinite {
                 what: "IMU reading",
                 leg: None,
             });
         }
-        let max_age = self.config.max_imu_age;
-        let age = t - r.time;
-        if age > max_age || age < T::zero() {
-            return Err(Error::StaleSensor {
-                age: f64_of(age),
-                max_age: f64_of(max_age),
-            });
+        // Judged in f64 from the exact integer difference: no rounding of `T` moves a reading
+        // across the bound.
+        let max_age = f64_of(self.config.max_imu_age);
+        let age = now.secs_since(r.time);
+        if age > max_age || r.time > now {
+            return Err(Error::StaleSensor { age, max_age });
         }
         if let Some(last) = self.last_imu_time {
             if r.time < last {
                 return Err(Error::StaleSensor {
-                    age: f64_of(r.time - last),
-                    max_age: f64_of(max_age),
+                    age: r.time.secs_since(last),
+                    max_age,
                 });
             }
         }
         Ok(())
     }
 
-    fn update_correction(&mut self, r: &ImuReading<T>, t: T) {
+    fn update_correction(&mut self, r: &ImuReading<T>, now: Instant) {
         let (from, to) = self.plan.attitudes();
         let expected = from + (to - from) * self.path_at(r.time).position;
         let e = (expected - r.attitude).to_vector().map(wrap_angle);
         // After an outage, integrate over at most one reading's worth of time.
-        let dt = self
-            .last_pi_time
-            .map_or(T::zero(), |t0| (t - t0).min(self.config.max_imu_age));
-        self.last_pi_time = Some(t);
+        let dt = self.last_pi_time.map_or(T::zero(), |t0| {
+            seconds::<T>(now, t0).min(self.config.max_imu_age)
+        });
+        self.last_pi_time = Some(now);
         let cfg = &self.config;
         let ib = cfg.max_integral;
         let cb = cfg.max_correction;
@@ -728,10 +736,10 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
 
     /// Holds every joint to its angle, rate and (when it has one) acceleration limit, from the
     /// last command (see `control/limits.rs`); returns whether anything was clamped.
-    fn limit(&self, command: &mut [LegMotion<T>; N], t: T) -> bool {
+    fn limit(&self, command: &mut [LegMotion<T>; N], now: Instant) -> bool {
         let dt = self
             .last_command_time
-            .map_or(T::zero(), |t0| (t - t0).max(T::zero()));
+            .map_or(T::zero(), |t0| seconds::<T>(now, t0).max(T::zero()));
         let mut limited = false;
         for (i, (cmd, last)) in command.iter_mut().zip(&self.last_command).enumerate() {
             let lim = self.plan.robot().legs()[i].limits();
@@ -775,7 +783,11 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
 /// }
 /// impl AttitudeSensor<f64> for Standing {
 ///     fn read_attitude(&mut self) -> Result<ImuReading<f64>, DriverFault> {
-///         Ok(ImuReading { attitude: Attitude::new(0.0, 0.05, 0.0), angular_velocity: Vector3::zeros(), time: 0.0 })
+///         Ok(ImuReading {
+///             attitude: Attitude::new(0.0, 0.05, 0.0),
+///             angular_velocity: Vector3::zeros(),
+///             time: hexapose::Instant::EPOCH,
+///         })
 ///     }
 /// }
 /// let req = measure_request(&mut Standing, [true; 6], Attitude::new(0.0, 0.1, 0.0))?;
@@ -813,6 +825,12 @@ where
         from,
         to: to.check_finite("target attitude")?,
     })
+}
+
+/// `later − earlier` in seconds in `T` (negative when `earlier` is later): the difference is
+/// taken in integers, and only it is rounded, once, to `T`.
+fn seconds<T: Real>(later: Instant, earlier: Instant) -> T {
+    c(later.secs_since(earlier))
 }
 
 /// Wraps an angle difference to (−π, π].

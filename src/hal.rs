@@ -18,16 +18,20 @@
 //! [`JointSensors`] (the measured joint angles, for servos that report them) and
 //! [`AttitudeSensor`] (the IMU: attitude, angular velocity and a timestamp).
 //!
+//! Time is an [`Instant`]: a count since an epoch in integers, as embedded clocks keep it, never
+//! an absolute float (a wrapping 32-bit counter goes through [`WrappingTicks`]).
+//!
 //! # Example: a toy driver
 //! ```
-//! use hexapose::hal::{self, AttitudeSensor, ErrorType, ImuReading, JointActuators, JointSensors};
+//! use hexapose::hal::{self, AttitudeSensor, ErrorType, ImuReading, Instant, JointActuators, JointSensors};
 //! use hexapose::{Attitude, DriverFault, LegMotion};
 //! use hexapose::nalgebra::Vector3;
 //!
 //! /// A pretend servo board and IMU that remember what they were told.
 //! struct Toy {
 //!     angles: [Vector3<f64>; 6],
-//!     clock: f64,
+//!     /// When the toy's IMU last sampled.
+//!     sampled: Instant,
 //!     unplugged: bool,
 //! }
 //!
@@ -73,7 +77,7 @@
 //!         Ok(ImuReading {
 //!             attitude: Attitude::zero(),
 //!             angular_velocity: Vector3::zeros(),
-//!             time: self.clock,
+//!             time: self.sampled,
 //!         })
 //!     }
 //! }
@@ -83,7 +87,11 @@
 //!     a.write_joints(&[LegMotion::default(); 6]).map_err(|e| hal::Error::kind(&e))
 //! }
 //!
-//! let mut toy = Toy { angles: [Vector3::new(0.1, 0.2, -1.5); 6], clock: 0.0, unplugged: false };
+//! let mut toy = Toy {
+//!     angles: [Vector3::new(0.1, 0.2, -1.5); 6],
+//!     sampled: Instant::EPOCH,
+//!     unplugged: false,
+//! };
 //! centre_all(&mut toy).unwrap();
 //! assert_eq!(toy.read_joints().unwrap()[3], Vector3::zeros());
 //! toy.unplugged = true;
@@ -96,6 +104,9 @@ use crate::attitude::Attitude;
 use crate::error::DriverFault;
 use crate::mapping::LegMotion;
 use crate::scalar::{all_finite, Real};
+
+mod time;
+pub use time::{Instant, WrappingTicks};
 
 /// A driver error: `Debug`, plus a [`kind`](Error::kind) that classifies it.
 ///
@@ -206,16 +217,17 @@ pub struct ImuReading<T> {
     pub attitude: Attitude<T>,
     /// The body's angular velocity in the **body** frame (rad/s), as a gyroscope measures it.
     pub angular_velocity: Vector3<T>,
-    /// The instant the reading describes (s), on the controller's clock: the clock the caller
-    /// passes to [`PostureController::step`](crate::control::PostureController::step). A driver
-    /// that knows its sensor's latency subtracts it here.
-    pub time: T,
+    /// The instant the reading describes, on the controller's clock: the clock whose instants
+    /// the caller passes to [`PostureController::step`](crate::control::PostureController::step).
+    /// That is when the sensor sampled, not when the driver read the packet: a driver that
+    /// knows its sensor's latency subtracts it here.
+    pub time: Instant,
 }
 
 impl<T: Real> ImuReading<T> {
-    /// `true` when every field is finite.
+    /// `true` when the attitude and the angular velocity are finite (an [`Instant`] always is).
     pub fn is_finite(&self) -> bool {
-        self.attitude.is_finite() && all_finite(&self.angular_velocity) && self.time.is_finite()
+        self.attitude.is_finite() && all_finite(&self.angular_velocity)
     }
 
     /// The angular velocity in the world frame: `ω = R·ω_B` (rad/s).
@@ -230,13 +242,13 @@ impl<T: Real> ImuReading<T> {
     /// # Example
     /// ```
     /// use hexapose::approx::assert_relative_eq;
-    /// use hexapose::{hal::ImuReading, Attitude};
+    /// use hexapose::{hal::{ImuReading, Instant}, Attitude};
     /// let e = Attitude::new(0.1, 0.3, -0.2);
     /// let rates = Attitude::new(0.05, -0.4, 0.2);
     /// let reading = ImuReading {
     ///     attitude: e,
     ///     angular_velocity: e.matrix().transpose() * e.angular_velocity(&rates),
-    ///     time: 0.0,
+    ///     time: Instant::EPOCH,
     /// };
     /// let back = reading.attitude_rates().unwrap();
     /// assert_relative_eq!(back.to_vector(), rates.to_vector(), epsilon = 1e-12);
@@ -277,7 +289,7 @@ impl<D: AttitudeSensor<T> + ?Sized, T: Real> AttitudeSensor<T> for &mut D {
 ///
 /// # Example
 /// ```
-/// use hexapose::hal::{AttitudeSensor, ErrorType, Rig, ImuReading, JointActuators};
+/// use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, Instant, JointActuators, Rig};
 /// use hexapose::{Attitude, DriverFault, LegMotion};
 ///
 /// struct Servos;
@@ -289,13 +301,13 @@ impl<D: AttitudeSensor<T> + ?Sized, T: Real> AttitudeSensor<T> for &mut D {
 /// impl ErrorType for Imu { type Error = core::convert::Infallible; }
 /// impl AttitudeSensor<f64> for Imu {
 ///     fn read_attitude(&mut self) -> Result<ImuReading<f64>, Self::Error> {
-///         Ok(ImuReading { attitude: Attitude::zero(), angular_velocity: Default::default(), time: 0.0 })
+///         Ok(ImuReading { attitude: Attitude::zero(), angular_velocity: Default::default(), time: Instant::EPOCH })
 ///     }
 /// }
 ///
 /// let mut rig = Rig { actuators: Servos, imu: Imu, joints: () };
 /// rig.write_joints(&[LegMotion::default(); 6]).unwrap();
-/// assert_eq!(rig.read_attitude().unwrap().time, 0.0);
+/// assert_eq!(rig.read_attitude().unwrap().time, Instant::EPOCH);
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Rig<A, I, J = ()> {

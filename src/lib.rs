@@ -53,7 +53,8 @@
 //! The crate root re-exports the **main flow**, the types a user names to go from a robot to a
 //! running plan: the robot description and presets, [`Attitude`] and the body pose, the planner
 //! with its configuration, request and plan, the profiles with the path and trajectory they
-//! drive, the controller with its configuration, phase and step report, and the error types.
+//! drive, the controller with its configuration, phase and step report and the [`Instant`] it
+//! steps at, and the error types.
 //! Everything else (driver traits, sample and helper types, free functions, constants) lives in
 //! its module and is reached through it: `hexapose::hal::JointActuators`,
 //! `hexapose::profile::shortest_period`, `hexapose::robot::PAPER_TABLE2_RATE_LIMITS_DEG_S`.
@@ -152,6 +153,7 @@ pub use profile::{
 };
 
 pub use control::{ControllerConfig, Phase, PostureController, StepReport};
+pub use hal::Instant;
 
 pub use error::{DriverFault, Error, Joint, LimitKind};
 pub use scalar::Real;

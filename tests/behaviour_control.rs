@@ -6,7 +6,7 @@
 
 mod hal_support;
 
-use hal_support::{smooth, Scripted};
+use hal_support::{at, smooth, Scripted};
 use hexapose::control::{ControllerConfig, Phase, PostureController};
 use hexapose::hal::ImuReading;
 use hexapose::sim::{ImuConfig, SimConfig, SimRobot};
@@ -49,7 +49,7 @@ fn biased_run(bias: [f64; 3], config: ControllerConfig<f64>, settle: f64) -> Bia
     for k in 0..=steps {
         let t = k as f64 * DT;
         sim.advance_to(t).unwrap();
-        let rep = ctl.step(t, &mut sim).unwrap();
+        let rep = ctl.step(sim.now(), &mut sim).unwrap();
         let m = rep
             .measured
             .expect("the ideal IMU always has a fresh reading");
@@ -57,7 +57,7 @@ fn biased_run(bias: [f64; 3], config: ControllerConfig<f64>, settle: f64) -> Bia
         out.peak_correction = out.peak_correction.max(c.amax());
         if t > end - 0.2 {
             // The attitude the plan wants at the reading's instant, against the reading.
-            let s = plan.path_at(m.time).path.position;
+            let s = plan.path_at(m.time.as_secs_f64()).path.position;
             let expected = from + (to - from) * s;
             let e = (expected.to_vector() - m.attitude.to_vector()).amax();
             out.final_error = out.final_error.max(e);
@@ -153,12 +153,12 @@ fn the_integral_never_exceeds_its_bound() {
     assert!(run.peak_correction >= config.max_integral * (1.0 - 1e-9));
 }
 
-/// A reading at `attitude` stamped `time`.
+/// A reading at `attitude` stamped `time` seconds after the epoch.
 fn reading(attitude: Attitude<f64>, time: f64) -> ImuReading<f64> {
     ImuReading {
         attitude,
         angular_velocity: Vector3::zeros(),
-        time,
+        time: at(time),
     }
 }
 
@@ -173,9 +173,9 @@ fn running() -> (
     let mut hw = Scripted::new();
     let e0 = plan.attitudes().0;
     hw.next = Ok(reading(e0, 0.0));
-    ctl.step(0.0, &mut hw).unwrap();
+    ctl.step(at(0.0), &mut hw).unwrap();
     hw.next = Ok(reading(e0, 0.098));
-    ctl.step(0.1, &mut hw).unwrap();
+    ctl.step(at(0.1), &mut hw).unwrap();
     assert_eq!(hw.writes.len(), 2);
     (ctl, hw)
 }
@@ -185,21 +185,22 @@ fn refused(r: ImuReading<f64>, want: Error) {
     let (mut ctl, mut hw) = running();
     let held = *ctl.last_command();
     hw.next = Ok(r);
-    assert_eq!(ctl.step(0.102, &mut hw), Err(want), "for {r:?}");
+    assert_eq!(ctl.step(at(0.102), &mut hw), Err(want), "for {r:?}");
     assert_eq!(hw.writes.len(), 2, "nothing is written");
     assert_eq!(ctl.last_command(), &held);
     // A good reading afterwards is accepted again.
     hw.next = Ok(reading(smooth().attitudes().0, 0.1035));
-    ctl.step(0.104, &mut hw).unwrap();
+    ctl.step(at(0.104), &mut hw).unwrap();
     assert_eq!(hw.writes.len(), 3);
 }
 
 #[test]
 fn a_stale_reading_is_refused_as_stale() {
     let e0 = smooth().attitudes().0;
-    // 0.102 − 0.05 = 0.052: a reading 50.5 ms old is just too old for the 50 ms default.
+    // 0.102 − 0.05 = 0.052: a reading 50.5 ms old is just too old for the 50 ms default. The
+    // age is the exact difference of the instants.
     let r = reading(e0, 0.0515);
-    let (age, max_age) = (0.102 - 0.0515, 0.05);
+    let (age, max_age) = (0.0505, 0.05);
     refused(r, Error::StaleSensor { age, max_age });
 }
 
@@ -210,7 +211,7 @@ fn a_reading_from_the_future_is_refused_as_stale() {
     refused(
         r,
         Error::StaleSensor {
-            age: 0.102 - 0.103,
+            age: -0.001,
             max_age: 0.05,
         },
     );
@@ -224,7 +225,7 @@ fn a_reading_older_than_the_last_accepted_one_is_refused_as_stale() {
     refused(
         r,
         Error::StaleSensor {
-            age: 0.097 - 0.098,
+            age: -0.001,
             max_age: 0.05,
         },
     );
@@ -244,7 +245,6 @@ fn a_non_finite_reading_is_refused_as_non_finite() {
         let mut r = reading(e0, 0.1);
         r.angular_velocity[2] = bad;
         refused(r, want);
-        refused(reading(e0, bad), want);
     }
 }
 
@@ -285,12 +285,12 @@ fn the_freshness_bounds_are_inclusive() {
     let e0 = plan.attitudes().0;
     // Age 0: stamped at the step's instant.
     hw.next = Ok(reading(e0, 0.0));
-    ctl.step(0.0, &mut hw).unwrap();
+    ctl.step(at(0.0), &mut hw).unwrap();
     // The same reading again, 1/64 s later.
-    ctl.step(0.015625, &mut hw).unwrap();
+    ctl.step(at(0.015625), &mut hw).unwrap();
     // Exactly max_imu_age old: 0.125 − 0.0625.
     hw.next = Ok(reading(e0, 0.0625));
-    ctl.step(0.125, &mut hw).unwrap();
+    ctl.step(at(0.125), &mut hw).unwrap();
     assert_eq!(hw.writes.len(), 3, "every reading was accepted");
 }
 
@@ -319,7 +319,7 @@ fn the_integral_accumulates_the_error_over_the_time_between_readings() {
     let mut last = None;
     for (t, expected_elapsed) in [(0.0, 0.0), (0.002, 0.002), (0.004, 0.004), (0.304, 0.054)] {
         hw.next = Ok(reading(biased(t), t));
-        let rep = ctl.step(t, &mut hw).unwrap();
+        let rep = ctl.step(at(t), &mut hw).unwrap();
         if let Some(t0) = last {
             elapsed += f64::min(t - t0, 0.05);
         }
@@ -355,7 +355,7 @@ fn a_leg_in_the_air_holds_its_measured_joints() {
             let t = k as f64 * 0.05;
             let e = from + (to - from) * plan.path_at(t).path.position;
             hw.next = Ok(reading(Attitude::new(e.yaw, e.pitch + bias, e.roll), t));
-            let rep = ctl.step(t, &mut hw).unwrap();
+            let rep = ctl.step(at(t), &mut hw).unwrap();
             for &i in &air {
                 let q = rep.command[i].joints;
                 assert!(
@@ -417,7 +417,7 @@ fn a_leg_in_the_air_stays_in_its_measured_family() {
         let t = k as f64 * 0.05 * plan.period();
         let e = from + (to - from) * plan.path_at(t).path.position;
         hw.next = Ok(reading(Attitude::new(e.yaw, e.pitch + bias, e.roll), t));
-        let rep = ctl.step(t, &mut hw).unwrap();
+        let rep = ctl.step(at(t), &mut hw).unwrap();
         let q = rep.command[3].joints;
         assert!(
             (q - held).amax() <= 0.05,

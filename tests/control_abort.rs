@@ -31,7 +31,7 @@ fn abort_case(method: usize, at: f64, stop_jerk: f64) -> Result<(), TestCaseErro
     let mut prev_t = 0.0;
     loop {
         sim.advance_to(t).unwrap();
-        let rep = ctl.step(t, &mut sim).unwrap();
+        let rep = ctl.step(sim.now(), &mut sim).unwrap();
         check_command(plan.robot(), &prev, t - prev_t, &rep.command)
             .map_err(|e| TestCaseError::fail(format!("{name} before abort: {e}")))?;
         prev = rep.command;
@@ -67,7 +67,7 @@ fn abort_case(method: usize, at: f64, stop_jerk: f64) -> Result<(), TestCaseErro
     let mut steps = 0;
     while ctl.phase() != Phase::Stopped || steps < 10 {
         sim.advance_to(t).unwrap();
-        let rep = ctl.step(t, &mut sim).unwrap();
+        let rep = ctl.step(sim.now(), &mut sim).unwrap();
         let p = rep.path;
         prop_assert!(p.position >= last.position - 1e-12, "{} s went back", name);
         prop_assert!(p.position <= 1.0 + 1e-12);
@@ -138,7 +138,7 @@ fn abort_at_cruise_is_the_paper_like_stop() {
     for k in 0..=500 {
         let t = k as f64 * DT;
         sim.advance_to(t).unwrap();
-        ctl.step(t, &mut sim).unwrap();
+        ctl.step(sim.now(), &mut sim).unwrap();
     }
     let stop = ctl.abort().unwrap();
     assert!((stop.duration() - 0.6).abs() < 1e-9);
@@ -158,7 +158,7 @@ fn abort_before_the_start_and_after_the_end_is_at_rest() {
     let mut ctl = PostureController::new(*plan, ControllerConfig::default()).unwrap();
     assert_eq!(ctl.abort().unwrap().duration(), 0.0);
     let mut sim = SimRobot::from_plan(plan, SimConfig::ideal()).unwrap();
-    let rep = ctl.step(0.0, &mut sim).unwrap();
+    let rep = ctl.step(sim.now(), &mut sim).unwrap();
     assert_eq!(rep.phase, Phase::Stopped);
     assert_eq!(rep.path.position, 0.0);
     abort_case(3, 1.05, 8.0).unwrap();

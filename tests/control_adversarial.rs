@@ -7,9 +7,11 @@
 
 mod hal_support;
 
-use hal_support::{accel_limited_plan, check_acceleration, check_command, plans, Plan, Scripted};
+use hal_support::{
+    accel_limited_plan, at, check_acceleration, check_command, plans, Plan, Scripted,
+};
 use hexapose::control::{ControllerConfig, PostureController};
-use hexapose::hal::{Device, ImuReading};
+use hexapose::hal::{Device, ImuReading, Instant};
 use hexapose::{Attitude, DriverFault, Error};
 use nalgebra::Vector3;
 use proptest::prelude::*;
@@ -21,7 +23,7 @@ enum Reading {
     Offset([f64; 3], f64),
     /// An attitude far off (up to ±1e6 rad).
     Jump([f64; 3]),
-    /// One field NaN or infinite.
+    /// One field of the attitude or the angular velocity NaN or infinite.
     NonFinite(usize, f64),
     /// A timestamp `dt` seconds from the step's time (positive: the future; very negative:
     /// stale).
@@ -38,7 +40,7 @@ fn reading() -> impl Strategy<Value = Reading> {
         4 => ([angle.clone(), angle.clone(), angle], 0.0f64..0.02)
             .prop_map(|(a, age)| Reading::Offset(a, age)),
         1 => prop::array::uniform3(-1e6f64..1e6).prop_map(Reading::Jump),
-        1 => (0usize..7, prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)])
+        1 => (0usize..6, prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)])
             .prop_map(|(i, x)| Reading::NonFinite(i, x)),
         1 => prop_oneof![-10.0f64..-0.06, 0.001f64..10.0].prop_map(Reading::Stamp),
         1 => Just(Reading::Backwards),
@@ -98,6 +100,10 @@ proptest! {
     }
 }
 
+/// How long the test's clock has run when the script starts (s): stamps up to 10 s before a
+/// step's instant stay after the epoch.
+const CLOCK_AT_START: f64 = 20.0;
+
 /// Runs `script` (a reading and the time to the next step, per step) through a controller for
 /// `plan`, checking every command it writes.
 fn run(
@@ -110,7 +116,7 @@ fn run(
     let mut ctl = PostureController::new(*plan, cfg).unwrap();
     let mut hw = Scripted::new();
     let mut prev = *ctl.last_command();
-    let mut prev_t: Option<f64> = None;
+    let mut prev_now: Option<Instant> = None;
     let mut v_prev = [[0.0; 3]; 6];
     let mut dt_prev = 0.0;
     let mut t = 0.0;
@@ -123,7 +129,7 @@ fn run(
         let good = |e: Attitude<f64>, stamp: f64| ImuReading {
             attitude: e,
             angular_velocity: Vector3::new(0.01, -0.02, 0.0),
-            time: stamp,
+            time: at(CLOCK_AT_START + stamp),
         };
         hw.next = match r {
             Reading::Offset(o, age) => {
@@ -136,8 +142,7 @@ fn run(
                     0 => g.attitude.yaw = *x,
                     1 => g.attitude.pitch = *x,
                     2 => g.attitude.roll = *x,
-                    3..=5 => g.angular_velocity[i - 3] = *x,
-                    _ => g.time = *x,
+                    _ => g.angular_velocity[i - 3] = *x,
                 }
                 Ok(g)
             }
@@ -145,18 +150,20 @@ fn run(
             Reading::Backwards => Ok(good(expected, last_stamp - 0.01)),
             Reading::Fails => Err(DriverFault::Timeout),
         };
+        let now = at(CLOCK_AT_START + t);
         if let Ok(g) = &hw.next {
-            if g.time.is_finite() && g.time <= t {
-                last_stamp = last_stamp.max(g.time);
+            if g.time <= now {
+                last_stamp = last_stamp.max(g.time.secs_since(at(CLOCK_AT_START)));
             }
         }
         let before = hw.writes.len();
-        match ctl.step(t, &mut hw) {
+        match ctl.step(now, &mut hw) {
             Ok(rep) => {
                 prop_assert_eq!(hw.writes.len(), before + 1);
                 let cmd = hw.writes.last().unwrap();
                 prop_assert_eq!(cmd, &rep.command);
-                let dt_cmd = prev_t.map_or(0.0, |p| t - p);
+                // The interval the controller saw: between the instants, not the float times.
+                let dt_cmd = prev_now.map_or(0.0, |p| now.secs_since(p));
                 if let Err(why) = check_command(&robot, &prev, dt_cmd, cmd) {
                     return Err(TestCaseError::fail(format!("step {k} at t = {t}: {why}")));
                 }
@@ -166,7 +173,7 @@ fn run(
                     dt_prev = dt_cmd;
                 }
                 prev = *cmd;
-                prev_t = Some(t);
+                prev_now = Some(now);
             }
             Err(e) => {
                 prop_assert_eq!(hw.writes.len(), before, "an error wrote a command");

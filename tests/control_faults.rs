@@ -7,7 +7,7 @@
 
 mod hal_support;
 
-use hal_support::{check_command, smooth, Scripted};
+use hal_support::{at, check_command, smooth, Scripted};
 use hexapose::control::{measure_request, ControllerConfig, Phase, PostureController};
 use hexapose::hal::{self, AttitudeSensor, Device, ErrorType, ImuReading, JointActuators, Rig};
 use hexapose::sim::{SimConfig, SimRobot};
@@ -24,7 +24,7 @@ fn actuator_failure_mid_plan_holds_the_last_command_and_is_returned() {
     let mut k = 0;
     while t < 0.8 {
         sim.advance_to(t).unwrap();
-        ctl.step(t, &mut sim).unwrap();
+        ctl.step(sim.now(), &mut sim).unwrap();
         k += 1;
         t = k as f64 * DT;
     }
@@ -35,7 +35,7 @@ fn actuator_failure_mid_plan_holds_the_last_command_and_is_returned() {
     sim.inject_fault(Device::JointActuators, DriverFault::Timeout, 25);
     for _ in 0..25 {
         sim.advance_to(t).unwrap();
-        let r = ctl.step(t, &mut sim);
+        let r = ctl.step(sim.now(), &mut sim);
         assert_eq!(
             r,
             Err(Error::Driver {
@@ -52,8 +52,14 @@ fn actuator_failure_mid_plan_holds_the_last_command_and_is_returned() {
     }
     // The driver recovers: the controller resumes within the rate limits of the held command.
     sim.advance_to(t).unwrap();
-    let rep = ctl.step(t, &mut sim).unwrap();
-    check_command(plan.robot(), &held, t - held_time, &rep.command).unwrap();
+    let rep = ctl.step(sim.now(), &mut sim).unwrap();
+    check_command(
+        plan.robot(),
+        &held,
+        sim.now().secs_since(held_time),
+        &rep.command,
+    )
+    .unwrap();
     while ctl.phase() != Phase::Finished {
         k += 1;
         t = k as f64 * DT;
@@ -61,7 +67,7 @@ fn actuator_failure_mid_plan_holds_the_last_command_and_is_returned() {
         // never finishes fails here instead of hanging.
         assert!(t < plan.period() + 0.5, "not finished at t = {t}");
         sim.advance_to(t).unwrap();
-        ctl.step(t, &mut sim).unwrap();
+        ctl.step(sim.now(), &mut sim).unwrap();
     }
     let end = plan.sample(plan.period()).unwrap();
     for i in 0..6 {
@@ -82,7 +88,7 @@ fn imu_failure_mid_plan_writes_nothing_and_is_returned() {
     for k in 0..300 {
         let t = k as f64 * DT;
         sim.advance_to(t).unwrap();
-        ctl.step(t, &mut sim).unwrap();
+        ctl.step(sim.now(), &mut sim).unwrap();
     }
     let held = *ctl.last_command();
     let received = sim.commands_received();
@@ -91,7 +97,7 @@ fn imu_failure_mid_plan_writes_nothing_and_is_returned() {
         let t = k as f64 * DT;
         sim.advance_to(t).unwrap();
         assert_eq!(
-            ctl.step(t, &mut sim),
+            ctl.step(sim.now(), &mut sim),
             Err(Error::Driver {
                 device: Device::AttitudeSensor,
                 fault: DriverFault::Communication
@@ -102,7 +108,7 @@ fn imu_failure_mid_plan_writes_nothing_and_is_returned() {
     }
     let t = 303.0 * DT;
     sim.advance_to(t).unwrap();
-    ctl.step(t, &mut sim).unwrap();
+    ctl.step(sim.now(), &mut sim).unwrap();
     assert_eq!(sim.commands_received(), received + 1);
 }
 
@@ -115,14 +121,14 @@ fn an_abort_goes_on_without_the_imu() {
     let mut t = 0.0;
     while t < 0.7 {
         sim.advance_to(t).unwrap();
-        ctl.step(t, &mut sim).unwrap();
+        ctl.step(sim.now(), &mut sim).unwrap();
         k += 1;
         t = k as f64 * DT;
     }
     // The IMU dies; the caller aborts.
     sim.inject_fault(Device::AttitudeSensor, DriverFault::Timeout, u32::MAX);
     sim.advance_to(t).unwrap();
-    assert!(ctl.step(t, &mut sim).is_err());
+    assert!(ctl.step(sim.now(), &mut sim).is_err());
     let stop = ctl.abort().unwrap();
     assert!(stop.duration() > 0.0);
     let correction = ctl.correction();
@@ -138,7 +144,7 @@ fn an_abort_goes_on_without_the_imu() {
             t - abort_time
         );
         sim.advance_to(t).unwrap();
-        let rep = ctl.step(t, &mut sim).unwrap();
+        let rep = ctl.step(sim.now(), &mut sim).unwrap();
         assert!(matches!(
             rep.imu_error,
             Some(Error::Driver {
@@ -148,9 +154,15 @@ fn an_abort_goes_on_without_the_imu() {
         ));
         assert!(rep.measured.is_none());
         assert_eq!(rep.correction, correction, "the correction is frozen");
-        check_command(plan.robot(), &prev, t - prev_t, &rep.command).unwrap();
+        check_command(
+            plan.robot(),
+            &prev,
+            sim.now().secs_since(prev_t),
+            &rep.command,
+        )
+        .unwrap();
         prev = rep.command;
-        prev_t = t;
+        prev_t = sim.now();
     }
     assert_eq!(ctl.path().velocity, 0.0);
     assert!(ctl.path().position < 1.0);
@@ -198,7 +210,7 @@ fn separate_drivers_in_a_rig_report_their_own_kind() {
     imu.next = Ok(ImuReading {
         attitude: plan.attitudes().0,
         angular_velocity: Default::default(),
-        time: 0.0,
+        time: at(0.0),
     });
     let mut rig = Rig {
         actuators: Board {
@@ -208,11 +220,11 @@ fn separate_drivers_in_a_rig_report_their_own_kind() {
         imu: &mut imu,
         joints: (),
     };
-    ctl.step(0.0, &mut rig).unwrap();
+    ctl.step(at(0.0), &mut rig).unwrap();
     assert_eq!(rig.actuators.sent, 1);
     rig.actuators.broken = true;
     assert_eq!(
-        ctl.step(0.002, &mut rig),
+        ctl.step(at(0.002), &mut rig),
         Err(Error::Driver {
             device: Device::JointActuators,
             fault: DriverFault::Device

@@ -18,7 +18,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use hexapose::control::{ControllerConfig, Phase, PostureController};
-use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators};
+use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, Instant, JointActuators};
 use hexapose::{
     paper_prototype, Attitude, BodyPose, BodyRates, DriverFault, HexapodPlanner, LegMotion,
     PlanRequest, PosturePlan, Profile, Real, Stance,
@@ -210,7 +210,7 @@ fn planning_and_sampling_allocate_nothing_f32() {
 /// A driver that keeps only the last command and reports the plan's attitude with an offset.
 struct Fixed<'a, T: Real, P> {
     plan: &'a PosturePlan<T, 6, P>,
-    now: T,
+    now: Instant,
     fail_imu: bool,
     last: [LegMotion<T>; 6],
 }
@@ -231,7 +231,11 @@ impl<T: Real, P: Profile<T>> AttitudeSensor<T> for Fixed<'_, T, P> {
         if self.fail_imu {
             return Err(DriverFault::Timeout);
         }
-        let s = self.plan.sample(self.now).map_err(|_| DriverFault::Other)?;
+        let plan_time: T = nalgebra::convert(self.now.as_secs_f64());
+        let s = self
+            .plan
+            .sample(plan_time)
+            .map_err(|_| DriverFault::Other)?;
         let off: T = nalgebra::convert(0.01);
         Ok(ImuReading {
             attitude: s.attitude + Attitude::new(T::zero(), off, -off),
@@ -248,15 +252,14 @@ fn controller_run<T: Real>() {
     let mut ctl = PostureController::new(plan, ControllerConfig::default()).expect("config");
     let mut hw = Fixed {
         plan: &plan,
-        now: T::zero(),
+        now: Instant::EPOCH,
         fail_imu: false,
         last: [LegMotion::default(); 6],
     };
-    let dt: T = nalgebra::convert(0.002);
     let (steps, allocations) = allocations_in(|| {
         let mut ok = 0;
         for k in 0..1200 {
-            hw.now = dt * nalgebra::convert::<f64, T>(k as f64);
+            hw.now = Instant::from_millis(2 * k);
             hw.fail_imu = k == 300;
             if k == 700 {
                 black_box(ctl.abort()).expect("abort");

@@ -547,7 +547,7 @@ fn the_plan_owns_one_time_law() {
     // perfect IMU that reads the planned attitude.
     struct Perfect {
         attitude: Attitude<f64>,
-        time: f64,
+        time: hexapose::Instant,
     }
     impl hexapose::hal::ErrorType for Perfect {
         type Error = hexapose::DriverFault;
@@ -572,14 +572,17 @@ fn the_plan_owns_one_time_law() {
         }
     }
     let mut ctl = PostureController::new(plan, ControllerConfig::default()).unwrap();
+    let start = hexapose::Instant::from_secs(10);
     for i in 0..50 {
-        let now = 10.0 + 0.05 * i as f64;
-        let want = plan.path_at(now - 10.0);
+        let since = std::time::Duration::from_millis(50 * i);
+        let now = start.checked_add(since).unwrap();
+        let want = plan.path_at(since.as_secs_f64());
         let mut hw = Perfect {
             attitude: want.attitude,
             time: now,
         };
         let rep = ctl.step(now, &mut hw).unwrap();
+        assert_eq!(rep.plan_time, since.as_secs_f64());
         assert_eq!(rep.path, want.path);
         assert_eq!(rep.target, want.attitude);
         assert_eq!(rep.target_rates, want.rate);

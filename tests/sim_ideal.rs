@@ -28,7 +28,7 @@ fn ideal_sim_reproduces_every_plan_when_its_joints_are_written() {
             let s = plan.sample(t).unwrap();
             sim.write_joints(&s.legs).unwrap();
             let imu = sim.read_attitude().unwrap();
-            assert_eq!(imu.time, t);
+            assert_eq!(imu.time, sim.now());
             let e = (imu.attitude.to_vector() - s.attitude.to_vector())
                 .abs()
                 .max();
@@ -67,7 +67,7 @@ fn open_loop_controller_on_the_ideal_sim_follows_the_plan() {
         for k in 0..=steps {
             let t = k as f64 / RATE;
             sim.advance_to(t).unwrap();
-            let rep = ctl.step(t, &mut sim).unwrap();
+            let rep = ctl.step(sim.now(), &mut sim).unwrap();
             assert!(!rep.fallback, "{name}: fallback at {t}");
             let e = (sim.body_attitude().to_vector() - rep.target.to_vector())
                 .abs()
@@ -90,7 +90,7 @@ fn closed_loop_on_the_ideal_sim_stays_within_a_step_of_the_plan() {
     for k in 0..=steps {
         let t = k as f64 / RATE;
         sim.advance_to(t).unwrap();
-        let rep = ctl.step(t, &mut sim).unwrap();
+        let rep = ctl.step(sim.now(), &mut sim).unwrap();
         let e = (sim.body_attitude().to_vector() - rep.target.to_vector())
             .abs()
             .max();
@@ -121,7 +121,7 @@ fn acceleration_limited_commands_still_follow_a_plan_made_for_them() {
     for k in 0..=steps {
         let t = k as f64 / RATE;
         sim.advance_to(t).unwrap();
-        let rep = ctl.step(t, &mut sim).unwrap();
+        let rep = ctl.step(sim.now(), &mut sim).unwrap();
         clamped += usize::from(rep.limited);
         let e = (sim.body_attitude().to_vector() - rep.target.to_vector())
             .abs()

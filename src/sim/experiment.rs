@@ -177,13 +177,13 @@ pub fn run<P: Profile<f64> + Clone, const N: usize>(
     for k in 0..=steps {
         let t = k as f64 * dt;
         sim.advance_to(t)?;
-        let rep = ctl.step(t, &mut sim)?;
+        let rep = ctl.step(sim.now(), &mut sim)?;
         let acc = sim.body_angular_acceleration();
         let jerk = last_acc.map_or(0.0, |a: nalgebra::Vector3<f64>| (acc - a).norm() / dt);
         last_acc = Some(acc);
         let (imu_time, imu_attitude, imu_rates) = match &rep.measured {
             Some(r) => (
-                r.time,
+                r.time.as_secs_f64(),
                 r.attitude,
                 r.attitude_rates().unwrap_or(Attitude::zero()),
             ),

@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 use super::rng::Rng;
 use super::robot::SimRobot;
 use crate::attitude::Attitude;
-use crate::hal::ImuReading;
+use crate::hal::{ImuReading, Instant};
 
 /// The IMU's state: its noise source, the samples on their way and the latest delivered one.
 #[derive(Clone, Debug)]
@@ -25,8 +25,9 @@ impl<const N: usize> SimRobot<N> {
     pub(super) fn queue_imu_samples(&mut self, rate: f64) {
         while self.imu.next_index as f64 / rate <= self.time + 1e-9 {
             let mut r = self.imu_sample();
-            r.time = self.imu.next_index as f64 / rate;
-            let ready = r.time + self.config.imu.latency;
+            let sampled = self.imu.next_index as f64 / rate;
+            r.time = Instant::saturating_from_secs_f64(sampled);
+            let ready = sampled + self.config.imu.latency;
             self.imu.queue.push_back((ready, r));
             self.imu.next_index += 1;
         }
@@ -47,7 +48,7 @@ impl<const N: usize> SimRobot<N> {
         ImuReading {
             attitude: Attitude::new(att[0], att[1], att[2]),
             angular_velocity: Vector3::from(g),
-            time: self.time,
+            time: self.now(),
         }
     }
 
@@ -88,12 +89,18 @@ mod tests {
             let t = k as f64 * 0.002;
             sim.advance_to(t).unwrap();
             let r = sim.read_attitude().unwrap();
-            // Stamped on the 200 Hz grid, at least 5 ms old and at most 10 ms.
-            let grid = r.time * 200.0;
+            // Stamped on the 200 Hz grid, at least 5 ms old and at most 10 ms; until the first
+            // sample arrives, the reading of the robot standing at the start, stamped 0.
+            let stamp = r.time.as_secs_f64();
+            let grid = stamp * 200.0;
             assert!((grid - grid.round()).abs() < 1e-9);
-            assert!(t - r.time >= 0.005 - 1e-9 && t - r.time <= 0.010 + 1e-9);
-            assert!(r.time >= last);
-            last = r.time;
+            if t < 0.005 {
+                assert_eq!(stamp, 0.0);
+            } else {
+                assert!(t - stamp >= 0.005 - 1e-9 && t - stamp <= 0.010 + 1e-9);
+            }
+            assert!(stamp >= last);
+            last = stamp;
             let bias = r.attitude.to_vector() - truth;
             assert!((bias - Vector3::new(0.001, -0.002, 0.003)).abs().max() < 1e-12);
         }

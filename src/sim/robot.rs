@@ -10,7 +10,9 @@ use super::rng::Rng;
 use super::servo::{apply_backlash, Servo};
 use crate::attitude::Attitude;
 use crate::error::{DriverFault, Error};
-use crate::hal::{AttitudeSensor, Device, ErrorType, ImuReading, JointActuators, JointSensors};
+use crate::hal::{
+    AttitudeSensor, Device, ErrorType, ImuReading, Instant, JointActuators, JointSensors,
+};
 use crate::mapping::{BodyPose, LegMotion};
 use crate::planner::PosturePlan;
 use crate::profile::Profile;
@@ -19,8 +21,9 @@ use crate::stability::Plane;
 
 /// The simulated robot; see the [module docs](crate::sim).
 ///
-/// Its clock starts at 0 s and moves only with [`SimRobot::advance_to`]; the IMU's timestamps
-/// are on that clock, so the caller passes the same times to the controller. Every hal method
+/// Its clock starts at 0 s ([`Instant::EPOCH`]) and moves only with [`SimRobot::advance_to`];
+/// the IMU's timestamps are on that clock, so the caller steps the controller at
+/// [`SimRobot::now`]. Every hal method
 /// fails with [`DriverFault`] only when a fault was injected ([`SimRobot::inject_fault`]) or,
 /// for a write, when a target is not finite ([`DriverFault::Device`]).
 #[derive(Clone, Debug)]
@@ -134,7 +137,7 @@ impl<const N: usize> SimRobot<N> {
                 current: ImuReading {
                     attitude,
                     angular_velocity: Vector3::zeros(),
-                    time: 0.0,
+                    time: Instant::EPOCH,
                 },
                 next_index: 0,
             },
@@ -147,10 +150,9 @@ impl<const N: usize> SimRobot<N> {
             });
         }
         sim.body = UnitQuaternion::from_rotation_matrix(&sim.fit_rotation);
-        // The IMU has been running: its latest output describes the start, one latency ago.
-        let mut first = sim.imu_sample();
-        first.time = -imu_cfg.latency;
-        sim.imu.current = first;
+        // The IMU has been running: its latest output describes the robot standing at the start,
+        // as it stood until the clock started.
+        sim.imu.current = sim.imu_sample();
         Ok(sim)
     }
 
@@ -213,6 +215,23 @@ impl<const N: usize> SimRobot<N> {
     /// The simulation clock (s).
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// The simulation clock as an [`Instant`] (the epoch is 0 s): the instant to step the
+    /// controller at, on the clock of the IMU's timestamps.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::sim::{SimConfig, SimRobot};
+    /// use hexapose::{HexapodPlanner, Instant, PlanRequest};
+    /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
+    /// let mut sim = SimRobot::from_plan(&plan, SimConfig::default())?;
+    /// sim.advance_to(0.25)?;
+    /// assert_eq!(sim.now(), Instant::from_millis(250));
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn now(&self) -> Instant {
+        Instant::saturating_from_secs_f64(self.time)
     }
 
     /// The robot.

@@ -5,7 +5,7 @@
 
 use std::sync::OnceLock;
 
-use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators};
+use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, Instant, JointActuators};
 use hexapose::profile::AnyProfile;
 use hexapose::{
     DriverFault, LegMotion, PeriodChoice, PlanRequest, PlannerConfig, PosturePlan, PosturePlanner,
@@ -45,6 +45,11 @@ pub(crate) fn plans() -> &'static [Plan; 4] {
             plan(jerk_limited, PeriodChoice::Fixed(t)),
         ]
     })
+}
+
+/// The instant `t` seconds after the epoch (`t` finite and not negative).
+pub(crate) fn at(t: f64) -> Instant {
+    Instant::from_secs_f64(t).expect("a time in seconds after the epoch")
 }
 
 /// The paper's S-curve plan.

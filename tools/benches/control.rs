@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use hexapose::control::{ControllerConfig, PostureController};
-use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, JointActuators};
+use hexapose::hal::{AttitudeSensor, ErrorType, ImuReading, Instant, JointActuators};
 use hexapose::{DriverFault, HexapodPlanner, LegMotion, PlanRequest, Real};
 
 /// An IMU that always reads `attitude` (slightly off the plan, so the correction works) at the
@@ -56,14 +56,15 @@ macro_rules! run_plan {
                     reading: ImuReading {
                         attitude,
                         angular_velocity: Default::default(),
-                        time: 0.0,
+                        time: Instant::EPOCH,
                     },
                     written: 0,
                 };
                 for k in 0..=steps {
-                    let t = k as $t / rate;
-                    hw.reading.time = t;
-                    ctl.step(black_box(t), &mut hw).unwrap();
+                    // A 500 Hz loop on a microsecond clock.
+                    let now = Instant::from_micros(k as u64 * 2_000);
+                    hw.reading.time = now;
+                    ctl.step(black_box(now), &mut hw).unwrap();
                 }
                 hw.written
             })
