@@ -7,8 +7,9 @@
 //! the I²C bus fail at step N and see the controller hold its last safe command).
 //!
 //! Nothing here touches real hardware: the "bus" is an in-memory register file, and the "IMU"
-//! reports the attitude the servos were last told to produce, with a small bias. Replace the two
-//! `impl` blocks marked REPLACE with your own bus writes and sensor reads.
+//! reports the attitude the servos were last told to produce, with a small bias, stamped with
+//! the instant that attitude belongs to. Replace the parts marked REPLACE with your own bus
+//! writes, sensor reads and clock.
 
 use std::process::ExitCode;
 
@@ -129,22 +130,34 @@ impl JointActuators<f64, 6> for Pca9685Pair {
 /// 0.2° pitch bias, so that the controller has something to correct.
 #[derive(Debug)]
 struct SerialImu {
+    /// The latest sample: the attitude, and the instant it describes.
     attitude: Attitude<f64>,
-    time: Instant,
+    sampled: Instant,
+}
+
+impl SerialImu {
+    /// The pretend sensor samples the body at `attitude` at the instant `at`.
+    fn sample(&mut self, attitude: Attitude<f64>, at: Instant) {
+        self.attitude = attitude;
+        self.sampled = at;
+    }
 }
 
 impl ErrorType for SerialImu {
     type Error = core::convert::Infallible;
 }
 
-// REPLACE: parse your sensor's latest packet; put its timestamp on the controller's clock.
+// REPLACE: parse your sensor's latest packet. Stamp it with the instant it describes (when the
+// sensor sampled: the packet's arrival on your clock minus the sensor's latency), not with the
+// instant you read it: the controller compares the reading with the plan at its stamp, so a
+// reading stamped later than it was taken looks like an attitude error wherever the body moves.
 impl AttitudeSensor<f64> for SerialImu {
     fn read_attitude(&mut self) -> Result<ImuReading<f64>, Self::Error> {
         let bias = Attitude::from_degrees([0.0, 0.2, 0.0]);
         Ok(ImuReading {
             attitude: self.attitude + bias,
             angular_velocity: Vector3::zeros(),
-            time: self.time,
+            time: self.sampled,
         })
     }
 }
@@ -188,9 +201,10 @@ fn run() -> Result<(), String> {
     let mut clock = WrappingTicks::new(1_000).map_err(|e| e.to_string())?;
     let mut rig = Rig {
         actuators: boards,
+        // Standing at the start: the first reading is of the start attitude, taken now.
         imu: SerialImu {
             attitude: start,
-            time: clock.instant(systick),
+            sampled: clock.instant(systick),
         },
         joints: (),
     };
@@ -199,15 +213,16 @@ fn run() -> Result<(), String> {
     println!("step  t (s)   leg 2 pulses (µs)        leg 6 pulses (µs)        correction (°)");
     for k in 0..n {
         let now = clock.instant(systick);
-        rig.imu.time = now;
         match controller.step(now, &mut rig) {
             Ok(report) => {
-                // The pretend IMU sees what was commanded at this step's target attitude.
-                rig.imu.attitude = controller
+                // The pretend body takes this step's planned attitude, and the pretend IMU
+                // samples it now; the next step reads that sample, one period old.
+                let planned = controller
                     .plan()
                     .sample(report.plan_time)
                     .map_err(|e| e.to_string())?
                     .attitude;
+                rig.imu.sample(planned, now);
                 if k % 20 == 0 || k + 1 == n {
                     let b = &rig.actuators;
                     let c = controller.correction().to_degrees();

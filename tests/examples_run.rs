@@ -100,6 +100,34 @@ fn custom_driver_runs_the_plan_through_the_controller() {
     assert_fails_cleanly("custom_driver", &["--steps", "x"]);
 }
 
+/// The template's pretend IMU reads the attitude of the last step with a pitch-only bias: the
+/// correction goes against the bias in pitch and nowhere else. (Stamped with the current step's
+/// instant instead of the one it describes, each reading was a step behind the plan, the
+/// controller took the plan's motion between steps for an attitude error, and "corrected" yaw
+/// and roll as well.)
+#[test]
+fn custom_driver_corrects_a_pitch_bias_in_pitch_only() {
+    let (ok, out, err) = run("custom_driver", &[]);
+    assert!(ok, "{err}");
+    let corrections: Vec<Vec<f64>> = out
+        .lines()
+        .filter_map(|l| l.split_once('[')?.1.strip_suffix(']'))
+        .map(|c| {
+            c.split(", ")
+                .map(|x| x.parse().expect("a number"))
+                .collect()
+        })
+        .collect();
+    assert!(corrections.len() >= 10, "{out}");
+    for c in &corrections {
+        // Printed to 0.001°: yaw and roll print as ±0.000.
+        assert!(c[0].abs() < 5e-4 && c[2].abs() < 5e-4, "{c:?} in\n{out}");
+    }
+    // The pretend bias is +0.2° of pitch; by the end the correction is well against it.
+    let last = corrections.last().expect("rows");
+    assert!(last[1] < -0.1, "{last:?}");
+}
+
 #[test]
 #[cfg(all(feature = "json", feature = "toml"))]
 fn load_robot_reports_every_problem() {
