@@ -270,22 +270,33 @@ fn table(plan: &Plan, rate: f64) -> Result<String, String> {
         );
     }
     let _ = writeln!(o, "\njoint trajectories at {rate} Hz (deg):");
-    let _ = write!(o, "{:>7} {:>23}", "t (s)", "yaw pitch roll");
-    for (i, role) in plan.roles().iter().enumerate() {
-        if role.name() != "air" {
-            let _ = write!(o, " {:>23}", format!("leg {} q1 q2 q3", i + 1));
-        }
+    // Every label and every value is right-aligned in a column COL wide, one space apart; a
+    // leg's name spans its three joint columns.
+    const COL: usize = 7;
+    let moving: Vec<usize> = (0..plan.roles().len())
+        .filter(|&i| plan.roles()[i].name() != "air")
+        .collect();
+    let mut legs = format!("{:COL$} {:COL$} {:COL$} {:COL$}", "", "", "", "");
+    let mut labels = format!(
+        "{:>COL$} {:>COL$} {:>COL$} {:>COL$}",
+        "t (s)", "yaw", "pitch", "roll"
+    );
+    for &i in &moving {
+        let _ = write!(legs, " {:>w$}", format!("leg {}", i + 1), w = 3 * COL + 2);
+        let _ = write!(labels, " {:>COL$} {:>COL$} {:>COL$}", "q1", "q2", "q3");
     }
-    let _ = writeln!(o);
+    let _ = writeln!(o, "{legs}\n{labels}");
     for s in plan.samples(rate) {
         let s = s.map_err(|e| e.to_string())?;
         let e = s.attitude.to_degrees();
-        let _ = write!(o, "{:7.3} {:7.2} {:7.2} {:7.2}", s.time, e[0], e[1], e[2]);
-        for (i, role) in plan.roles().iter().enumerate() {
-            if role.name() != "air" {
-                let q = s.legs[i].joints.map(deg);
-                let _ = write!(o, " {:7.2} {:7.2} {:7.2}", q.x, q.y, q.z);
-            }
+        let _ = write!(
+            o,
+            "{:COL$.3} {:COL$.2} {:COL$.2} {:COL$.2}",
+            s.time, e[0], e[1], e[2]
+        );
+        for &i in &moving {
+            let q = s.legs[i].joints.map(deg);
+            let _ = write!(o, " {:COL$.2} {:COL$.2} {:COL$.2}", q.x, q.y, q.z);
         }
         let _ = writeln!(o);
     }

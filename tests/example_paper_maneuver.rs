@@ -94,6 +94,18 @@ fn table_reports_the_key_figures() {
     }
 }
 
+/// The joint table's headers sit over their columns: each label ends where its values end (it
+/// was one right-aligned string, its labels adrift of the numbers below them).
+#[test]
+fn the_joint_table_headers_sit_over_their_columns() {
+    for rate in ["10", "50"] {
+        let (ok, out, err) = run(&["--rate", rate]);
+        assert!(ok, "{err}");
+        // Legs 1, 2, 3 and 6 move; 4 and 5 are in the air.
+        assert_eq!(example_support::assert_joint_table_aligned(&out), 4);
+    }
+}
+
 #[test]
 fn other_methods_and_json_run() {
     for m in ["jerk-limited", "trapezoidal", "linear"] {

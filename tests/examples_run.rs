@@ -5,10 +5,10 @@
 
 mod example_support;
 
-use example_support::{assert_fails_cleanly, run};
+use example_support::{assert_fails_cleanly, assert_joint_table_aligned, run};
 
 /// Checks a pitch-and-roll demo's output: every leg's role, the period, and a joint table whose
-/// first and last rows are t = 0 and t = T.
+/// headers sit over their columns and whose first and last rows are t = 0 and t = T.
 fn check_demo(name: &str, legs: usize) {
     let (ok, out, err) = run(name, &["--rate", "5"]);
     assert!(ok, "{name}: {err}");
@@ -22,10 +22,12 @@ fn check_demo(name: &str, legs: usize) {
     }
     assert!(out.contains("mount yaw ψ =   45.0°"), "{out}");
     assert!(out.contains("period T = 1.98889 s"), "{out}");
+    // Every leg supports or follows: all are in the table.
+    assert_eq!(assert_joint_table_aligned(&out), legs, "{out}");
     let rows: Vec<Vec<f64>> = out
         .lines()
         .skip_while(|l| !l.starts_with("joint trajectories"))
-        .skip(2)
+        .skip(3)
         .map(|l| {
             l.split_whitespace()
                 .map(|x| x.parse().expect("number"))

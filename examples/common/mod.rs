@@ -180,22 +180,34 @@ fn report<const N: usize>(demo: &Demo<N>, args: &Args) -> Result<String, String>
     );
 
     let _ = writeln!(o, "\njoint trajectories at {} Hz (deg):", args.rate);
-    let _ = write!(o, "{:>7} {:>23}", "t (s)", "yaw pitch roll");
+    // Every label and every value is right-aligned in a column COL wide, one space apart; a
+    // leg's name spans its three joint columns.
+    const COL: usize = 7;
     let moving: Vec<usize> = (0..N)
         .filter(|&i| plan.roles()[i] != LegRole::Air)
         .collect();
+    let mut legs = format!("{:COL$} {:COL$} {:COL$} {:COL$}", "", "", "", "");
+    let mut labels = format!(
+        "{:>COL$} {:>COL$} {:>COL$} {:>COL$}",
+        "t (s)", "yaw", "pitch", "roll"
+    );
     for &i in &moving {
-        let _ = write!(o, " {:>23}", format!("leg {} q1 q2 q3", i + 1));
+        let _ = write!(legs, " {:>w$}", format!("leg {}", i + 1), w = 3 * COL + 2);
+        let _ = write!(labels, " {:>COL$} {:>COL$} {:>COL$}", "q1", "q2", "q3");
     }
-    let _ = writeln!(o);
+    let _ = writeln!(o, "{legs}\n{labels}");
     for s in plan.samples(args.rate) {
         let s = s.map_err(|e| e.to_string())?;
         let e = s.attitude.to_degrees();
         let e = e.map(shown);
-        let _ = write!(o, "{:7.3} {:7.2} {:7.2} {:7.2}", s.time, e[0], e[1], e[2]);
+        let _ = write!(
+            o,
+            "{:COL$.3} {:COL$.2} {:COL$.2} {:COL$.2}",
+            s.time, e[0], e[1], e[2]
+        );
         for &i in &moving {
             let q = s.legs[i].joints.map(|x| shown(x.to_degrees()));
-            let _ = write!(o, " {:7.2} {:7.2} {:7.2}", q.x, q.y, q.z);
+            let _ = write!(o, " {:COL$.2} {:COL$.2} {:COL$.2}", q.x, q.y, q.z);
         }
         let _ = writeln!(o);
     }
