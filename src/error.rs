@@ -256,6 +256,22 @@ pub enum Error {
         /// The driver's own classification of the failure.
         fault: DriverFault,
     },
+    /// A setting lies outside the range that what uses it can handle (a simulator setting the
+    /// integrator cannot step, for example).
+    OutOfRange {
+        /// The setting, for example `"compliance frequency"`.
+        name: &'static str,
+        /// The value given, in `unit`.
+        value: f64,
+        /// The lower end of the range, in `unit`.
+        min: f64,
+        /// The upper end of the range, in `unit`.
+        max: f64,
+        /// The unit of the value and the range, for example `"Hz"`.
+        unit: &'static str,
+        /// Where the range comes from and what to do.
+        hint: &'static str,
+    },
 }
 
 impl fmt::Display for Error {
@@ -374,6 +390,20 @@ impl fmt::Display for Error {
                 "stale sensor reading: age {age:.6} s (allowed 0 to {max_age:.6} s)"
             ),
             Error::Driver { device, fault } => write!(f, "{device} driver: {fault}"),
+            Error::OutOfRange {
+                name,
+                value,
+                min,
+                max,
+                unit,
+                hint,
+            } => write!(
+                f,
+                "invalid parameter {name}: {} {unit} is outside the range {} to {} {unit}; {hint}",
+                Short(value),
+                Short(min),
+                Short(max)
+            ),
         }
     }
 }
@@ -427,6 +457,47 @@ impl Error {
             | Error::OffGround { leg, .. } => Some(leg),
             _ => None,
         }
+    }
+}
+
+/// A number for a message: up to six decimals without trailing zeros between 0.001 and 1e9,
+/// exponent form outside (`1e300`, not three hundred digits).
+struct Short(f64);
+
+impl fmt::Display for Short {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let x = self.0;
+        if x == 0.0 || !x.is_finite() || !(1e-3..1e9).contains(&x.abs()) {
+            return if x == 0.0 || !x.is_finite() {
+                write!(f, "{x}")
+            } else {
+                write!(f, "{x:e}")
+            };
+        }
+        let mut buf = [0u8; 32];
+        let mut w = Buf {
+            buf: &mut buf,
+            len: 0,
+        };
+        fmt::write(&mut w, format_args!("{x:.6}"))?;
+        let text = core::str::from_utf8(&w.buf[..w.len]).map_err(|_| fmt::Error)?;
+        f.write_str(text.trim_end_matches('0').trim_end_matches('.'))
+    }
+}
+
+/// A fixed buffer to format into without allocating.
+struct Buf<'a> {
+    buf: &'a mut [u8],
+    len: usize,
+}
+
+impl fmt::Write for Buf<'_> {
+    fn write_str(&mut self, s: &str) -> fmt::Result {
+        let end = self.len + s.len();
+        let dst = self.buf.get_mut(self.len..end).ok_or(fmt::Error)?;
+        dst.copy_from_slice(s.as_bytes());
+        self.len = end;
+        Ok(())
     }
 }
 
@@ -508,5 +579,40 @@ mod tests {
             assert_eq!(Joint::from_index(j.index()), Some(j));
         }
         assert_eq!(Joint::from_index(3), None);
+    }
+
+    #[test]
+    fn an_out_of_range_setting_prints_its_value_unit_and_range() {
+        let e = Error::OutOfRange {
+            name: "IMU output rate",
+            value: 1e300,
+            min: 0.0,
+            max: 100_000.0,
+            unit: "Hz",
+            hint: "lower it",
+        };
+        assert_eq!(
+            std::format!("{e}"),
+            "invalid parameter IMU output rate: 1e300 Hz is outside the range 0 to 100000 Hz; \
+             lower it"
+        );
+        let e = Error::OutOfRange {
+            name: "max substep",
+            value: 1e-300,
+            min: 1e-6,
+            max: 0.01,
+            unit: "s",
+            hint: "h",
+        };
+        assert!(std::format!("{e}").contains("1e-300 s is outside the range 1e-6 to 0.01 s"));
+        let e = Error::OutOfRange {
+            name: "compliance frequency",
+            value: 5000.0,
+            min: 0.0,
+            max: 274.041_826_5,
+            unit: "Hz",
+            hint: "h",
+        };
+        assert!(std::format!("{e}").contains("5000 Hz is outside the range 0 to 274.041827 Hz"));
     }
 }

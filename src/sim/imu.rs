@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 use nalgebra::Vector3;
 
 use super::rng::Rng;
-use super::robot::SimRobot;
+use super::robot::{SimRobot, EVENT_RESOLUTION};
 use crate::attitude::Attitude;
 use crate::hal::{ImuReading, Instant};
 
@@ -23,7 +23,7 @@ impl<const N: usize> SimRobot<N> {
     /// Takes the samples due by now on the output grid of `rate` (Hz), each to be delivered
     /// one latency later.
     pub(super) fn queue_imu_samples(&mut self, rate: f64) {
-        while self.imu.next_index as f64 / rate <= self.time + 1e-9 {
+        while self.imu.next_index as f64 / rate <= self.time + EVENT_RESOLUTION {
             let mut r = self.imu_sample();
             let sampled = self.imu.next_index as f64 / rate;
             r.time = Instant::saturating_from_secs_f64(sampled);
@@ -60,7 +60,7 @@ impl<const N: usize> SimRobot<N> {
             return r;
         }
         while let Some(&(ready, r)) = self.imu.queue.front() {
-            if ready > self.time + 1e-9 {
+            if ready > self.time + EVENT_RESOLUTION {
                 break;
             }
             self.imu.current = r;

@@ -56,7 +56,10 @@ mod servo;
 #[cfg(test)]
 mod testing;
 
-pub use config::{ComplianceConfig, ContactConfig, ImuConfig, ServoConfig, SimConfig};
+pub use config::{
+    ComplianceConfig, ContactConfig, ImuConfig, ServoConfig, SimConfig, MAX_IMU_RATE_HZ,
+    MAX_SUBSTEP, MIN_SUBSTEP, STABILITY_MARGIN,
+};
 pub use experiment::{run, AxisDeviation, Experiment, Run, RunSummary, TracePoint};
 pub use fit::{rigid_fit, rigid_twist};
 pub use rng::Rng;

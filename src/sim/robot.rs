@@ -54,8 +54,9 @@ impl<const N: usize> SimRobot<N> {
     /// more than three); [`SimRobot::with_ground`] sets another.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for an invalid configuration, [`Error::NonFinite`] for a
-    /// non-finite angle or attitude, [`Error::TooFewSupportLegs`] for fewer than three grounded
+    /// [`Error::InvalidParameter`] for an invalid configuration, [`Error::OutOfRange`] for a
+    /// setting the integrator cannot step (see [what it can step](SimConfig#what-the-integrator-can-step)),
+    /// [`Error::NonFinite`] for a non-finite angle or attitude, [`Error::TooFewSupportLegs`] for fewer than three grounded
     /// legs and [`Error::Degenerate`] for grounded feet on one line.
     ///
     /// # Example
@@ -335,13 +336,17 @@ impl<const N: usize> SimRobot<N> {
     /// One sub-step of `dt` seconds.
     fn integrate(&mut self, dt: f64) {
         // Event times that coincide up to rounding would make sub-steps of 1e-18 s.
-        if dt < 1e-9 {
+        if dt < EVENT_RESOLUTION {
             return;
         }
         self.step_servos(dt);
         self.step_body(dt);
     }
 }
+
+/// Events (IMU samples, the end of an `advance_to`) closer than this (s) are one: a shorter
+/// sub-step is rounding and is skipped.
+pub(super) const EVENT_RESOLUTION: f64 = 1e-9;
 
 /// Where `device`'s injected fault is kept in [`SimRobot`]'s `faults`.
 fn fault_slot(device: Device) -> usize {
