@@ -26,10 +26,10 @@ use crate::stability::{Plane, SupportPolygon};
 /// How many local extrema of each sampled quantity are refined between samples.
 pub(super) const TROUGHS: usize = 4;
 
-/// Each refined extremum is located to this fraction of its bracket (two sample spacings), as
-/// golden-section search would after 28 steps; a smooth peak's value is then off by about the
-/// square of that.
-pub(super) const REFINE_TOLERANCE: f64 = 1.4e-6;
+/// Each refined extremum is located to this fraction of its bracket (two sample spacings). A
+/// smooth peak's value is then off by about f''·(10⁻⁴·h)²/2 for a bracket h, a relative error
+/// below 10⁻¹⁰ for the planner's peaks, far inside [`LIMIT_SLACK`].
+pub(super) const REFINE_TOLERANCE: f64 = 1e-4;
 
 /// The most evaluations Brent's method spends on one extremum; a smooth one takes a handful.
 pub(super) const REFINE_STEPS: usize = 56;

@@ -54,23 +54,38 @@ pub(crate) fn brent_min<T: Real>(
     let tol = (b - a) * rel;
     // x: the best point of the search; w: the second best; v: the previous w. e: the step
     // before last (a parabolic step must be shorter than half of it); d: the last step.
-    let (mut x, mut fx, mut w, mut fw, mut v, mut fv, mut e);
+    let (mut x, mut fx, mut w, mut fw, mut v, mut fv, mut e, d0);
     if mid.0 > a && mid.0 < b {
         // Start from the samples: the parabola through them is the first step.
         (x, fx) = mid;
         let (near, far) = if lo.1 <= hi.1 { (lo, hi) } else { (hi, lo) };
         (w, fw, v, fv) = (near.0, near.1, far.0, far.1);
         e = b - a;
+        // As if a step of half the bracket had led here, so that the second step may be
+        // parabolic too.
+        d0 = (b - a) * half;
     } else {
-        x = a + golden * (b - a);
+        // The lowest sample is an end. One probe a tolerance inside it says whether the
+        // function still falls toward that end (then the end is the minimum, to the tolerance)
+        // or rises from it, and the probe is the search's first interior point.
+        let (end, other, inward) = if mid.0 >= b {
+            (hi, lo, -tol)
+        } else {
+            (lo, hi, tol)
+        };
+        x = end.0 + inward;
         fx = f(x);
         if fx < best.1 {
             best = (x, fx);
         }
-        (w, fw, v, fv) = (x, fx, x, fx);
-        e = T::zero();
+        if fx >= end.1 {
+            return best;
+        }
+        (w, fw, v, fv) = (end.0, end.1, other.0, other.1);
+        e = b - a;
+        d0 = (b - a) * half;
     }
-    let mut d = T::zero();
+    let mut d = d0;
     for _ in 0..max_steps {
         let m = (a + b) * half;
         if (x - m).abs() <= two * tol - (b - a) * half {
@@ -90,6 +105,12 @@ pub(crate) fn brent_min<T: Real>(
             if p.abs() < (half * q * e).abs() && p > q * (a - x) && p < q * (b - x) {
                 e = d;
                 d = p / q;
+                if d.abs() < tol {
+                    // The parabola's vertex is within the tolerance of the best point: on a
+                    // smooth minimum its value is then within f''·tol² of the best, so stop
+                    // rather than spend steps closing the bracket around it.
+                    break;
+                }
                 let u = x + d;
                 if u - a < two * tol || b - u < two * tol {
                     d = if m >= x { tol } else { -tol };
@@ -318,6 +339,25 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A bracket whose lowest sample is an end, with the function still falling there, costs
+    /// one probe: the end is the minimum.
+    #[test]
+    fn an_end_minimum_costs_one_probe() {
+        use core::cell::Cell;
+        let n = Cell::new(0);
+        let counted = |x: f64| {
+            n.set(n.get() + 1);
+            -x
+        };
+        let (x, v) = brent_min(counted, bracket(|x| -x, 0.9, 1.0, 1.0), 1e-4, 30);
+        assert_eq!((x, v), (1.0, -1.0));
+        assert_eq!(n.get(), 1);
+        // Rising into the bracket from its end, the search goes on and finds the dip.
+        let dip = |x: f64| (x - 0.97) * (x - 0.97);
+        let (x, _) = brent_min(dip, bracket(dip, 0.9, 1.0, 1.0), 1e-6, 60);
+        assert!((x - 0.97).abs() < 1e-6, "{x}");
     }
 
     #[test]
