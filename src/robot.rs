@@ -380,116 +380,27 @@ impl<T: Real, const N: usize> Robot<T, N> {
     }
 }
 
+/// A [`Robot`] serialises as its [`RobotSpec`] and deserialises through it: the plain form
+/// `{ "legs": [ ... ] }` (any angle in radians or degrees, keys borrowed from the input or owned,
+/// as `serde_json::from_reader` and `from_value` give them), then every value checked by
+/// [`RobotSpec::into_robot`], whose report of every problem is the error.
 #[cfg(feature = "serde")]
 mod serde_impl {
     use super::*;
-    use core::fmt;
-    use core::marker::PhantomData;
-    use serde::de::{self, MapAccess, SeqAccess, Visitor};
-    use serde::ser::{SerializeSeq, SerializeStruct};
-    use serde::{Deserialize, Deserializer, Serialize, Serializer};
-
-    struct Legs<'a, T: Real, const N: usize>(&'a [Leg<T>; N]);
-
-    impl<T: Real + Serialize, const N: usize> Serialize for Legs<'_, T, N> {
-        fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-            let mut seq = s.serialize_seq(Some(N))?;
-            for leg in self.0 {
-                seq.serialize_element(&leg.spec)?;
-            }
-            seq.end()
-        }
-    }
+    use serde::{de, Deserialize, Deserializer, Serialize, Serializer};
 
     impl<T: Real + Serialize, const N: usize> Serialize for Robot<T, N> {
         fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-            let mut st = s.serialize_struct("Robot", 1)?;
-            st.serialize_field("legs", &Legs(&self.legs))?;
-            st.end()
-        }
-    }
-
-    struct LegsVisitor<T, const N: usize>(PhantomData<T>);
-
-    impl<'de, T: Real + Deserialize<'de>, const N: usize> Visitor<'de> for LegsVisitor<T, N> {
-        type Value = [LegSpec<T>; N];
-        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-            write!(f, "a list of exactly {N} legs")
-        }
-        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
-            // Every slot is overwritten below before it is returned.
-            let mut out = [placeholder::<T>(); N];
-            for (i, slot) in out.iter_mut().enumerate() {
-                *slot = seq
-                    .next_element()?
-                    .ok_or_else(|| de::Error::invalid_length(i, &self))?;
-            }
-            if seq.next_element::<de::IgnoredAny>()?.is_some() {
-                return Err(de::Error::invalid_length(N + 1, &self));
-            }
-            Ok(out)
-        }
-    }
-
-    fn placeholder<T: Real>() -> LegSpec<T> {
-        let lim = JointLimits {
-            min: T::zero(),
-            max: T::zero(),
-            max_rate: T::one(),
-            max_acceleration: None,
-        };
-        LegSpec {
-            mount: [T::zero(); 3],
-            mount_yaw: T::zero(),
-            side: Side::Right,
-            links: LinkLengths {
-                coxa: T::zero(),
-                femur: T::one(),
-                tibia: T::one(),
-            },
-            limits: LegLimits {
-                coxa: lim,
-                femur: lim,
-                tibia: lim,
-            },
-        }
-    }
-
-    struct LegsSeed<T, const N: usize>(PhantomData<T>);
-    impl<'de, T: Real + Deserialize<'de>, const N: usize> de::DeserializeSeed<'de> for LegsSeed<T, N> {
-        type Value = [LegSpec<T>; N];
-        fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
-            d.deserialize_seq(LegsVisitor::<T, N>(PhantomData))
-        }
-    }
-
-    struct RobotVisitor<T, const N: usize>(PhantomData<T>);
-    impl<'de, T: Real + Deserialize<'de>, const N: usize> Visitor<'de> for RobotVisitor<T, N> {
-        type Value = Robot<T, N>;
-        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-            write!(f, "a robot description with a `legs` list of {N} legs")
-        }
-        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
-            let mut legs = None;
-            while let Some(key) = map.next_key::<&str>()? {
-                if key == "legs" {
-                    if legs.is_some() {
-                        return Err(de::Error::duplicate_field("legs"));
-                    }
-                    legs = Some(map.next_value_seed(LegsSeed::<T, N>(PhantomData))?);
-                } else {
-                    return Err(de::Error::unknown_field(key, &["legs"]));
-                }
-            }
-            let legs = legs.ok_or_else(|| de::Error::missing_field("legs"))?;
-            // Every invalid value at once, with its path, not only the first.
-            RobotSpec::new(legs).into_robot().map_err(de::Error::custom)
+            RobotSpec::from(*self).serialize(s)
         }
     }
 
     impl<'de, T: Real + Deserialize<'de>, const N: usize> Deserialize<'de> for Robot<T, N> {
         fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-            d.deserialize_struct("Robot", &["legs"], RobotVisitor::<T, N>(PhantomData))
+            // Every invalid value at once, with its path, not only the first.
+            RobotSpec::<T, N>::deserialize(d)?
+                .into_robot()
+                .map_err(de::Error::custom)
         }
     }
 }

@@ -73,6 +73,50 @@ fn presets_round_trip_through_both_formats() {
     }
 }
 
+/// A validating `Robot` reads keys the parser hands over as owned strings as well as borrowed
+/// ones: from a reader, from a `serde_json::Value`, and a key with an escape in it, which the
+/// parser must unescape into a buffer of its own; in TOML too. Each refuses an invalid value
+/// the same way.
+#[test]
+fn robot_deserialises_from_owned_keys() {
+    let robot = corner_hexapod::<f64>();
+    let json = serde_json::to_string(&robot).expect("json");
+    let from_reader: Hexapod<f64> = serde_json::from_reader(json.as_bytes()).expect("from_reader");
+    assert_eq!(from_reader, robot);
+    let value = serde_json::to_value(robot).expect("value");
+    let from_value: Hexapod<f64> = serde_json::from_value(value.clone()).expect("from_value");
+    assert_eq!(from_value, robot);
+    // "l\u0065gs" is "legs" and "mou\u006et" is "mount", each spelt with an escape.
+    let escaped = json
+        .replace("\"legs\"", "\"l\\u0065gs\"")
+        .replace("\"mount\"", "\"mou\\u006et\"");
+    assert!(escaped.contains("\"mou\\u006et\":"), "{escaped}");
+    let from_escaped: Hexapod<f64> = serde_json::from_str(&escaped).expect("escaped keys");
+    assert_eq!(from_escaped, robot);
+    let from_toml: Hexapod<f64> =
+        toml::from_str(&toml::to_string(&robot).expect("toml")).expect("from toml");
+    assert_eq!(from_toml, robot);
+    let toml_escaped: Hexapod<f64> = toml::from_str(
+        &toml::to_string(&robot)
+            .expect("toml")
+            .replace("[[legs]]", "[[\"l\\u0065gs\"]]"),
+    )
+    .expect("escaped toml key");
+    assert_eq!(toml_escaped, robot);
+    // The owned paths validate as the borrowed one does.
+    let mut bad = value;
+    bad["legs"][4]["links"]["tibia"] = serde_json::json!(-0.1);
+    let err = serde_json::from_value::<Hexapod<f64>>(bad.clone()).expect_err("invalid");
+    assert!(
+        err.to_string()
+            .contains("legs[4].links.tibia: must be positive (got -0.1)"),
+        "{err}"
+    );
+    let text = serde_json::to_string(&bad).expect("json");
+    let err = serde_json::from_reader::<_, Hexapod<f64>>(text.as_bytes()).expect_err("invalid");
+    assert!(err.to_string().contains("legs[4].links.tibia"), "{err}");
+}
+
 const BROKEN_TOML_PATHS: [&str; 6] = [
     "legs[0].links.femur: must be positive (got -0.07)",
     "legs[2].mount[1]: is not finite (got inf)",
