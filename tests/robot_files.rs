@@ -383,6 +383,41 @@ mod loaders {
         assert!(err.to_string().contains("line 1"), "{err}");
     }
 
+    /// A byte-order mark before a JSON description is skipped, as the TOML parser skips one
+    /// before a TOML description: a file saved by an editor that writes one loads either way.
+    #[test]
+    fn a_byte_order_mark_is_skipped_in_both_formats() {
+        let robot = corner_hexapod::<f64>();
+        let json = format!("\u{feff}{}", robot.to_json_string().expect("json"));
+        assert_eq!(
+            Hexapod::<f64>::from_json_str(&json).expect("json with a BOM"),
+            robot
+        );
+        let toml_text = format!("\u{feff}{}", robot.to_toml_string().expect("toml"));
+        assert_eq!(
+            Hexapod::<f64>::from_toml_str(&toml_text).expect("toml with a BOM"),
+            robot
+        );
+        let dir = std::env::temp_dir().join(format!("hexapose-bom-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        for (name, text) in [("robot.json", &json), ("robot.toml", &toml_text)] {
+            let path = dir.join(name);
+            std::fs::write(&path, text).expect("write");
+            assert_eq!(Hexapod::<f64>::load(&path).expect(name), robot, "{name}");
+        }
+        std::fs::remove_dir_all(&dir).expect("clean up");
+        // The mark is skipped once, at the start only: anywhere else it is not JSON.
+        let inside = robot
+            .to_json_string()
+            .expect("json")
+            .replacen('{', "{\u{feff}", 1);
+        assert!(Hexapod::<f64>::from_json_str(&inside).is_err());
+        // Its shape problems are still reported, with their paths.
+        let misshapen = format!("\u{feff}{}", r#"{"legs": 3}"#);
+        let err = Hexapod::<f64>::from_json_str(&misshapen).expect_err("misshapen");
+        assert!(matches!(err, LoadError::Shape { .. }), "{err:?}");
+    }
+
     const MISSHAPEN_TOML: &str = include_str!("data/misshapen_paper.toml");
 
     /// Every shape mistake in the file, in the schema's order (top level last).

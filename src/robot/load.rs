@@ -117,7 +117,8 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     /// A robot from a JSON description `{ "legs": [ ... ] }` (the form [`RobotSpec`] and
     /// [`Robot`] serialise to), validated with every problem reported. Any angle may be given
     /// in degrees instead of radians (`"min_deg": -30` for `"min": -0.5235987755982988`); see
-    /// the [units](crate::robot#robot-files).
+    /// the [units](crate::robot#robot-files). A byte-order mark at the start is skipped, as
+    /// the TOML loader skips one.
     ///
     /// # Errors
     /// [`LoadError::Parse`] for text that is not JSON, [`LoadError::Shape`] listing every
@@ -140,6 +141,9 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
     #[cfg(feature = "json")]
     #[cfg_attr(docsrs, doc(cfg(feature = "json")))]
     pub fn from_json_str(text: &str) -> Result<Self, LoadError<T, N>> {
+        // A byte-order mark at the start is skipped, as the TOML parser skips one: editors
+        // that write one make files that must load in either format.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         match serde_json::from_str::<RobotSpec<T, N>>(text) {
             Ok(spec) => Ok(spec.into_robot()?),
             // Explain the refusal: every shape problem, or serde's message when the text is
