@@ -75,12 +75,71 @@ pub enum Knee {
 /// assert_eq!((branch.family(), branch.knee()), (Family::Ahead, Knee::Down));
 /// assert_eq!(branch.reference(), q);
 /// ```
+///
+/// With the `serde` feature it deserialises only with a finite reference: a NaN or infinite
+/// one is refused, since every angle solved on the branch is unwrapped towards it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "BranchParams<T>",
+        into = "BranchParams<T>",
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct Branch<T: Real> {
     family: Family,
     knee: Knee,
     reference: Vector3<T>,
+}
+
+/// The serialised form of a [`Branch`], its reference checked on the way in.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    bound(
+        serialize = "T: Real + serde::Serialize",
+        deserialize = "T: Real + serde::Deserialize<'de>"
+    )
+)]
+struct BranchParams<T: Real> {
+    family: Family,
+    knee: Knee,
+    reference: Vector3<T>,
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real> From<Branch<T>> for BranchParams<T> {
+    fn from(b: Branch<T>) -> Self {
+        BranchParams {
+            family: b.family,
+            knee: b.knee,
+            reference: b.reference,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real> TryFrom<BranchParams<T>> for Branch<T> {
+    type Error = Error;
+    fn try_from(b: BranchParams<T>) -> Result<Self, Error> {
+        if !b.reference.iter().all(|x| x.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "branch reference angles",
+                leg: None,
+            });
+        }
+        Ok(Branch {
+            family: b.family,
+            knee: b.knee,
+            reference: b.reference,
+        })
+    }
 }
 
 impl<T: Real> Branch<T> {
@@ -1092,6 +1151,28 @@ mod tests {
         for leg in robot.legs() {
             let back = leg.inverse(&leg.forward(&q)).expect("reachable");
             assert_relative_eq!(back, q, epsilon = 1e-4);
+        }
+    }
+
+    /// A branch loads back equal, and a NaN or infinite reference is refused: every angle
+    /// solved on the branch is unwrapped towards it, so it would turn every solution into NaN.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_loaded_branch_has_a_finite_reference() {
+        let robot = paper_prototype::<f64>();
+        let branch = robot.legs()[0].branch(&Vector3::new(0.2, -1.57, -2.6));
+        let text = toml::to_string(&branch).expect("serialises");
+        assert_eq!(toml::from_str::<Branch<f64>>(&text).expect("loads"), branch);
+        for bad in [f64::NAN, f64::INFINITY] {
+            let mut table: toml::Table = toml::from_str(&text).expect("a table");
+            table["reference"][1] = toml::Value::Float(bad);
+            let text = toml::to_string(&table).expect("toml");
+            let err = toml::from_str::<Branch<f64>>(&text).expect_err("refused");
+            assert!(
+                err.to_string()
+                    .contains("branch reference angles is not finite"),
+                "{err}"
+            );
         }
     }
 }

@@ -17,13 +17,77 @@ use crate::error::Error;
 use crate::scalar::{all_finite, c, is_finite, Real};
 
 /// A plane: a unit normal pointing up (against gravity) and a point on it.
+///
+/// With the `serde` feature it deserialises through [`Plane::new`]: a non-finite value, a zero
+/// or horizontal normal is refused, and a normal that is not of unit length or points down is
+/// normalised and flipped as `new` does (one that already is unit length and up, to rounding,
+/// is kept bit for bit, so a serialised plane loads back equal).
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "PlaneParams<T>",
+        into = "PlaneParams<T>",
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct Plane<T: Real> {
     /// Unit normal, pointing away from the ground (z ≥ 0 in W).
     pub normal: Vector3<T>,
     /// A point on the plane (m).
     pub point: Vector3<T>,
+}
+
+/// The serialised form of a [`Plane`], rebuilt through [`Plane::new`].
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    bound(
+        serialize = "T: Real + serde::Serialize",
+        deserialize = "T: Real + serde::Deserialize<'de>"
+    )
+)]
+struct PlaneParams<T: Real> {
+    normal: Vector3<T>,
+    point: Vector3<T>,
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real> From<Plane<T>> for PlaneParams<T> {
+    fn from(p: Plane<T>) -> Self {
+        PlaneParams {
+            normal: p.normal,
+            point: p.point,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real> TryFrom<PlaneParams<T>> for Plane<T> {
+    type Error = Error;
+    fn try_from(p: PlaneParams<T>) -> Result<Self, Error> {
+        let checked = Plane::new(p.normal, p.point)?;
+        // Normalising a unit normal again can move its last bits: keep the given one then.
+        if (checked.normal - p.normal).amax() <= rounding::<T>() {
+            Ok(Plane {
+                normal: p.normal,
+                point: p.point,
+            })
+        } else {
+            Ok(checked)
+        }
+    }
+}
+
+/// What a deserialised unit vector may differ by from the one the constructor computes: 64 ε.
+#[cfg(feature = "serde")]
+fn rounding<T: Real>() -> T {
+    T::default_epsilon() * c::<T>(64.0)
 }
 
 impl<T: Real> Plane<T> {
@@ -373,19 +437,112 @@ pub fn support_margin<T: Real, const N: usize>(
 
 /// The support polygon: the convex hull of the support feet projected on the support plane,
 /// built once so that each margin evaluation is a few multiplications per edge.
+///
+/// With the `serde` feature it deserialises only what [`SupportPolygon::new`] could have built:
+/// a valid [`Plane`], the plane's own basis `u`, `v`, between 3 and `N` finite vertices that
+/// are their own convex hull in counter-clockwise order, and zeros in the unused slots. Anything
+/// else is refused, so a loaded polygon's [`margin`](SupportPolygon::margin) never indexes past
+/// its vertices or divides by a zero-length edge.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(
     feature = "serde",
-    serde(bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned")
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "PolygonParams<T, N>",
+        into = "PolygonParams<T, N>",
+        bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
+    )
 )]
 pub struct SupportPolygon<T: Real, const N: usize> {
     plane: Plane<T>,
     u: Vector3<T>,
     v: Vector3<T>,
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     hull: [Vector2<T>; N],
     len: usize,
+}
+
+/// The serialised form of a [`SupportPolygon`]: its fields, checked on the way in.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned"
+)]
+struct PolygonParams<T: Real, const N: usize> {
+    plane: Plane<T>,
+    u: Vector3<T>,
+    v: Vector3<T>,
+    #[serde(with = "crate::serde_array")]
+    hull: [Vector2<T>; N],
+    len: usize,
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real, const N: usize> From<SupportPolygon<T, N>> for PolygonParams<T, N> {
+    fn from(p: SupportPolygon<T, N>) -> Self {
+        PolygonParams {
+            plane: p.plane,
+            u: p.u,
+            v: p.v,
+            hull: p.hull,
+            len: p.len,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real, const N: usize> TryFrom<PolygonParams<T, N>> for SupportPolygon<T, N> {
+    type Error = Error;
+    fn try_from(p: PolygonParams<T, N>) -> Result<Self, Error> {
+        let bad = |reason: &'static str, value: f64| Error::InvalidParameter {
+            name: "support polygon",
+            reason,
+            value,
+        };
+        if p.len < 3 || p.len > N {
+            return Err(bad(
+                "must have between 3 and N vertices, N the number of legs (its `len`)",
+                p.len as f64,
+            ));
+        }
+        let (u, v) = p.plane.basis();
+        let off = (p.u - u).amax().max((p.v - v).amax());
+        if off > rounding::<T>() || !off.is_finite() {
+            return Err(bad(
+                "`u` and `v` must be its plane's basis (differ by)",
+                crate::error::f64_of(off),
+            ));
+        }
+        let used = &p.hull[..p.len];
+        if !used.iter().all(|x| x.iter().all(|c| c.is_finite())) {
+            return Err(Error::NonFinite {
+                what: "support polygon vertex",
+                leg: None,
+            });
+        }
+        if let Some(k) = p.hull[p.len..].iter().position(|x| *x != Vector2::zeros()) {
+            return Err(bad(
+                "must hold zeros past its `len` vertices (slot)",
+                (p.len + k) as f64,
+            ));
+        }
+        // The vertices must be their own hull, in the order the constructor gives: convex,
+        // counter-clockwise, from the lowest point, none repeated or collinear.
+        let (hull, len) = convex_hull::<T, N>(used);
+        if len != p.len || hull != p.hull {
+            return Err(Error::Degenerate {
+                what: "support polygon vertices are not a convex hull in counter-clockwise \
+                       order from the lowest vertex",
+            });
+        }
+        Ok(SupportPolygon {
+            plane: p.plane,
+            u,
+            v,
+            hull,
+            len,
+        })
+    }
 }
 
 impl<T: Real, const N: usize> SupportPolygon<T, N> {
@@ -797,5 +954,116 @@ mod tests {
             ),
             Err(Error::Degenerate { .. })
         ));
+    }
+
+    /// A polygon loads back equal, and only what `SupportPolygon::new` could have built loads:
+    /// each forgery is refused with its reason. Before, a `len` past the vertices loaded and
+    /// `margin` indexed out of bounds.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_loaded_polygon_is_one_new_could_build() {
+        use serde_json::json;
+        let feet = [
+            Vector3::new(-0.1, -0.12, -0.1),
+            Vector3::new(0.12, -0.1, -0.1),
+            Vector3::new(0.1, 0.13, -0.1),
+            Vector3::new(-0.11, 0.1, -0.1),
+            Vector3::new(0.0, 0.0, -0.02),
+            Vector3::new(0.3, 0.3, 0.1),
+        ];
+        let used = [true, true, true, true, false, false];
+        let plane = Plane::new(Vector3::new(0.02, -0.1, 1.0), Vector3::new(0.0, 0.0, -0.1))
+            .expect("a plane");
+        let poly = SupportPolygon::new(&plane, &feet, &used).expect("a quadrilateral");
+        let value = serde_json::to_value(poly).expect("serialises");
+        let back: SupportPolygon<f64, 6> = serde_json::from_value(value.clone()).expect("loads");
+        assert_eq!(back, poly);
+        let probe = Vector3::new(0.01, 0.02, -0.1);
+        assert_eq!(back.margin(&probe), poly.margin(&probe));
+        let load = |edit: &dyn Fn(&mut serde_json::Value)| {
+            let mut v = value.clone();
+            edit(&mut v);
+            serde_json::from_value::<SupportPolygon<f64, 6>>(v).map_err(|e| e.to_string())
+        };
+        let refused = |edit: &dyn Fn(&mut serde_json::Value), why: &str| {
+            let err = load(edit).expect_err(why);
+            assert!(err.contains(why), "{err:?} should say {why:?}");
+        };
+        refused(&|v| v["len"] = json!(7), "between 3 and N vertices");
+        refused(&|v| v["len"] = json!(2), "between 3 and N vertices");
+        refused(
+            &|v| v["len"] = json!(usize::MAX),
+            "between 3 and N vertices",
+        );
+        // Six vertices, two of them the zero padding: not a hull.
+        refused(&|v| v["len"] = json!(6), "not a convex hull");
+        refused(
+            &|v| v["hull"][5] = json!([0.5, 0.5]),
+            "zeros past its `len`",
+        );
+        refused(&|v| v["u"][0] = json!(0.5), "its plane's basis");
+        refused(
+            &|v| {
+                let hull = v["hull"].as_array_mut().expect("hull");
+                hull[..4].reverse();
+            },
+            "counter-clockwise",
+        );
+        refused(
+            &|v| v["hull"][1] = v["hull"][0].clone(),
+            "not a convex hull",
+        );
+        refused(
+            &|v| v["plane"]["normal"] = json!([0.0, 0.0, 0.0]),
+            "zero length",
+        );
+        refused(
+            &|v| v["plane"]["normal"] = json!([1.0, 0.0, 0.0]),
+            "vertical",
+        );
+        refused(&|v| v["area"] = json!(1.0), "unknown field");
+        // JSON has no NaN or infinity; TOML has both.
+        let toml_text = toml::to_string(&poly).expect("toml");
+        let back: SupportPolygon<f64, 6> = toml::from_str(&toml_text).expect("toml loads");
+        assert_eq!(back, poly);
+        for (field, bad) in [("hull", f64::NAN), ("plane", f64::INFINITY)] {
+            let mut table: toml::Table = toml::from_str(&toml_text).expect("a table");
+            let slot = match field {
+                "hull" => &mut table["hull"][0][0],
+                _ => &mut table["plane"]["point"][1],
+            };
+            *slot = toml::Value::Float(bad);
+            let text = toml::to_string(&table).expect("toml");
+            let err = toml::from_str::<SupportPolygon<f64, 6>>(&text).expect_err(&text);
+            assert!(err.to_string().contains("not finite"), "{field}: {err}");
+        }
+    }
+
+    /// A plane loads through `Plane::new`: refused when it is degenerate or not finite,
+    /// normalised and turned up when it is not unit length, kept bit for bit when it is.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_loaded_plane_goes_through_new() {
+        use serde_json::json;
+        let plane = Plane::new(Vector3::new(0.3, -0.2, 1.0), Vector3::new(0.1, 0.0, -0.1))
+            .expect("a plane");
+        let text = serde_json::to_string(&plane).expect("serialises");
+        assert_eq!(
+            serde_json::from_str::<Plane<f64>>(&text).expect("loads"),
+            plane
+        );
+        let down: Plane<f64> =
+            serde_json::from_value(json!({"normal": [0.0, 0.0, -2.0], "point": [0.0, 0.0, 0.0]}))
+                .expect("normalised");
+        assert_eq!(down.normal, Vector3::z());
+        for normal in [[0.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+            let v = json!({"normal": normal, "point": [0.0, 0.0, 0.0]});
+            assert!(
+                serde_json::from_value::<Plane<f64>>(v).is_err(),
+                "{normal:?}"
+            );
+        }
+        let nan = "normal = [0.0, 0.0, nan]\npoint = [0.0, 0.0, 0.0]\n";
+        assert!(toml::from_str::<Plane<f64>>(nan).is_err());
     }
 }

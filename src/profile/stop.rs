@@ -31,9 +31,26 @@ use crate::scalar::{c, Real};
 /// assert_eq!(stop.peak_jerk(), 8.0);
 /// # Ok::<(), hexapose::Error>(())
 /// ```
+///
+/// With the `serde` feature it serialises as the three values it was built from (`velocity`,
+/// `acceleration`, `jerk`) and deserialises through [`JerkLimitedStop::new`], so a loaded stop
+/// has the checks and the phases a built one has.
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        try_from = "StopParams<T>",
+        into = "StopParams<T>",
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct JerkLimitedStop<T> {
+    /// The jerk bound it was built with.
+    jerk: T,
     v0: T,
     a0: T,
     /// Jerk magnitude of the first (braking) phase and its duration.
@@ -47,6 +64,35 @@ pub struct JerkLimitedStop<T> {
     v1: T,
     a1: T,
     distance: T,
+}
+
+/// The serialised form of a [`JerkLimitedStop`]: what [`JerkLimitedStop::new`] takes.
+#[cfg(feature = "serde")]
+#[derive(serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StopParams<T> {
+    velocity: T,
+    acceleration: T,
+    jerk: T,
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real> From<JerkLimitedStop<T>> for StopParams<T> {
+    fn from(s: JerkLimitedStop<T>) -> Self {
+        StopParams {
+            velocity: s.v0,
+            acceleration: s.a0,
+            jerk: s.jerk,
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real> TryFrom<StopParams<T>> for JerkLimitedStop<T> {
+    type Error = Error;
+    fn try_from(p: StopParams<T>) -> Result<Self, Error> {
+        JerkLimitedStop::new(p.velocity, p.acceleration, p.jerk)
+    }
 }
 
 impl<T: Real> JerkLimitedStop<T> {
@@ -82,7 +128,7 @@ impl<T: Real> JerkLimitedStop<T> {
         let a0 = acceleration;
         let zero = T::zero();
         if v0 <= zero && a0 <= zero {
-            return Ok(Self::at_rest());
+            return Ok(Self::at_rest(jerk));
         }
         let two = c::<T>(2.0);
         let ap2 = jerk * v0 + a0 * a0 / two;
@@ -100,6 +146,7 @@ impl<T: Real> JerkLimitedStop<T> {
         let a1 = a0 - j1 * d1;
         let s2 = v1 * d2 + a1 * d2 * d2 / two + j2 * d2 * d2 * d2 / six;
         Ok(JerkLimitedStop {
+            jerk,
             v0,
             a0,
             j1,
@@ -144,13 +191,13 @@ impl<T: Real> JerkLimitedStop<T> {
             return Ok(free);
         }
         if max_distance <= T::zero() {
-            return Ok(Self::at_rest());
+            return Ok(Self::at_rest(jerk));
         }
         // The distance falls towards zero as the jerk grows: bracket, then bisect.
         let two = c::<T>(2.0);
         let mut lo = jerk;
         let mut hi = jerk * two;
-        let mut best = Self::at_rest();
+        let mut best = Self::at_rest(jerk);
         let mut found = false;
         for _ in 0..400 {
             let s = Self::new(velocity, acceleration, hi)?;
@@ -166,7 +213,7 @@ impl<T: Real> JerkLimitedStop<T> {
             }
         }
         if !found {
-            return Ok(Self::at_rest());
+            return Ok(Self::at_rest(jerk));
         }
         let tol = c::<T>(1e-12);
         for _ in 0..200 {
@@ -185,9 +232,11 @@ impl<T: Real> JerkLimitedStop<T> {
         Ok(best)
     }
 
-    fn at_rest() -> Self {
+    /// The stop of a body already at rest (zero duration), for the jerk bound `jerk`.
+    fn at_rest(jerk: T) -> Self {
         let z = T::zero();
         JerkLimitedStop {
+            jerk,
             v0: z,
             a0: z,
             j1: z,
@@ -372,5 +421,38 @@ mod tests {
         let end = s.sample(s.duration());
         assert_eq!(end.velocity, 0.0);
         assert!((end.position - s.distance()).abs() < 1e-6);
+    }
+
+    /// A stop serialises as what `new` takes and loads through `new`: equal to the stop built
+    /// from the same values (those of `within` too), and refused where `new` refuses. Before,
+    /// its phases loaded as given, a negative jerk and all.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_loaded_stop_is_the_one_new_builds() {
+        use serde_json::json;
+        let stops = [
+            JerkLimitedStop::new(0.5, 1.0, 8.0).unwrap(),
+            JerkLimitedStop::new(0.01, -2.0, 8.0).unwrap(),
+            JerkLimitedStop::new(-0.1, 0.0, 8.0).unwrap(),
+            JerkLimitedStop::within(0.5, 0.0, 8.0, 0.01).unwrap(),
+            JerkLimitedStop::within(0.5, 0.0, 8.0, 0.0).unwrap(),
+        ];
+        for stop in stops {
+            let value = serde_json::to_value(stop).unwrap();
+            let keys: std::vec::Vec<_> = value.as_object().unwrap().keys().cloned().collect();
+            assert_eq!(keys, ["acceleration", "jerk", "velocity"]);
+            let back: JerkLimitedStop<f64> = serde_json::from_value(value).unwrap();
+            assert_eq!(back, stop);
+        }
+        let built = JerkLimitedStop::new(0.5, 1.0, 8.0).unwrap();
+        let loaded: JerkLimitedStop<f64> =
+            serde_json::from_value(json!({"velocity": 0.5, "acceleration": 1.0, "jerk": 8.0}))
+                .unwrap();
+        assert_eq!(loaded, built);
+        for jerk in [-8.0, 0.0] {
+            let v = json!({"velocity": 0.5, "acceleration": 1.0, "jerk": jerk});
+            let err = serde_json::from_value::<JerkLimitedStop<f64>>(v).unwrap_err();
+            assert!(err.to_string().contains("stop jerk"), "{err}");
+        }
     }
 }
