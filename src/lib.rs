@@ -117,6 +117,8 @@ pub mod profile;
 pub mod robot;
 mod scalar;
 #[cfg(feature = "serde")]
+mod serde_agree;
+#[cfg(feature = "serde")]
 mod serde_array;
 #[cfg(feature = "sim")]
 #[cfg_attr(docsrs, doc(cfg(feature = "sim")))]

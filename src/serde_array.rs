@@ -55,3 +55,33 @@ pub(crate) fn deserialize<'de, D: Deserializer<'de>, X: Deserialize<'de> + Copy,
 ) -> Result<[X; N], D::Error> {
     d.deserialize_tuple(N, ArrayVisitor::<X, N>(PhantomData))
 }
+
+/// `[[T; 3]; N]` peaks that may be `+∞` (the acceleration peaks of a profile whose velocity
+/// steps), which JSON cannot write: each entry as an optional number, `None` (JSON's `null`)
+/// for a value that is not finite, read back as `+∞`. Use with
+/// `#[serde(with = "crate::serde_array::unbounded")]`.
+pub(crate) mod unbounded {
+    use super::*;
+    use crate::scalar::Real;
+
+    pub(crate) fn serialize<S: Serializer, T: Real + Serialize, const N: usize>(
+        value: &[[T; 3]; N],
+        s: S,
+    ) -> Result<S::Ok, S::Error> {
+        let entries = value.map(|row| row.map(|x| x.is_finite().then_some(x)));
+        super::serialize(&entries, s)
+    }
+
+    pub(crate) fn deserialize<
+        'de,
+        D: Deserializer<'de>,
+        T: Real + Deserialize<'de>,
+        const N: usize,
+    >(
+        d: D,
+    ) -> Result<[[T; 3]; N], D::Error> {
+        let entries: [[Option<T>; 3]; N] = super::deserialize(d)?;
+        let infinity = T::one() / T::zero();
+        Ok(entries.map(|row| row.map(|x| x.unwrap_or(infinity))))
+    }
+}

@@ -90,7 +90,8 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     let natural = profile.duration();
     let trajectory = AttitudeTrajectory::along(path, Scaled::new(profile, natural)?)?;
     let mut plan = PosturePlan {
-        robot: *robot,
+        config: *config,
+        request: *request,
         stance,
         roles,
         swings: [None; N],
@@ -103,9 +104,6 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         },
         trajectory,
         polygon,
-        mass: config.mass,
-        gravity: config.gravity,
-        threshold: config.stability_threshold,
         rate_peaks: [[T::zero(); 3]; N],
         rate_peak_taus: [[T::zero(); 3]; N],
         min_clearance_tau: T::zero(),
@@ -304,7 +302,9 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
                 threshold,
             }) => {
                 let e = plan.trajectory.attitude(c(time));
-                let static_ok = plan.static_margin(&e).is_ok_and(|m| m >= plan.threshold);
+                let static_ok = plan
+                    .static_margin(&e)
+                    .is_ok_and(|m| m >= plan.config.stability_threshold);
                 if matches!(config.period, PeriodChoice::Shortest) && static_ok && attempts < 16 {
                     period *= c(1.25);
                     attempts += 1;
@@ -331,7 +331,7 @@ fn follower_fits<T: Real, const N: usize, P: Profile<T>>(
     i: usize,
     samples: usize,
 ) -> Option<LegCertificate<T>> {
-    let leg = &plan.robot.legs()[i];
+    let leg = &plan.config.robot.legs()[i];
     let foot = SwingFoot {
         mount: *leg.mount(),
         swing: plan.swings[i].as_ref()?,
@@ -375,7 +375,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
                 acc_troughs[i][j].push(tau, -acc[j].abs());
                 acc_peaks[i][j] = acc_peaks[i][j].max(acc[j].abs());
             }
-            clearances[i].push(tau, plan.robot.legs()[i].limit_clearance(&m.joints));
+            clearances[i].push(tau, plan.config.robot.legs()[i].limit_clearance(&m.joints));
         }
     });
     if let Some(e) = failure {
@@ -414,7 +414,7 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
         Joint::Coxa,
         T::zero(),
     );
-    for (i, leg) in plan.robot.legs().iter().enumerate() {
+    for (i, leg) in plan.config.robot.legs().iter().enumerate() {
         if plan.roles[i] == LegRole::Air {
             continue;
         }
@@ -465,7 +465,7 @@ fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
     period: T,
 ) -> Error {
     let j = joint.index();
-    let lim = plan.robot.legs()[i].limits().get(joint);
+    let lim = plan.config.robot.legs()[i].limits().get(joint);
     let (value, bound, kind) = if acceleration {
         (
             plan.acc_peaks[i][j] / period / period,
@@ -510,7 +510,7 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
     i: usize,
     goal: RateGoal<T>,
 ) -> Result<[T; 3], (T, RateFailure<T>)> {
-    let leg = &plan.robot.legs()[i];
+    let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
     let s2 = profile.peak_acceleration();
     let delta = unit.path().delta();

@@ -24,6 +24,8 @@ use crate::stability::{MassProperties, Plane};
 mod build;
 pub mod certify;
 mod extrema;
+#[cfg(feature = "serde")]
+mod file;
 pub mod foothold;
 mod plan;
 pub mod roles;
@@ -111,8 +113,24 @@ pub const PATH_SAMPLES: core::ops::RangeInclusive<usize> = 8..=4096;
 /// values cost).
 pub const VALIDATION_SAMPLES: core::ops::RangeInclusive<usize> = 8..=100_000;
 
-/// The planner's configuration, with named fields and a [`Default`] for the paper's robot.
+/// The planner's configuration, with named fields; [`PlannerConfig::new`] gives the defaults
+/// for a robot and [`PlannerConfig::paper`] those for the paper's.
+///
+/// With the `serde` feature it (de)serialises field by field, the robot as its description
+/// (checked as [`Robot`] deserialises); unknown fields are refused. The other values are
+/// checked when a planner plans with it, as for a configuration built in code.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct PlannerConfig<T: Real, const N: usize> {
     /// The robot: the single source of geometry and limits.
     pub robot: Robot<T, N>,
@@ -255,11 +273,28 @@ impl<T: Real> PlannerConfig<T, 6> {
 }
 
 /// What to plan: the measured state and the target attitude.
+///
+/// With the `serde` feature it (de)serialises field by field (unknown fields are refused);
+/// its values are checked when it is planned. Storing a [`PlannerConfig`] and a request is
+/// how to keep what to plan; a stored [`PosturePlan`] carries both.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(
+        deny_unknown_fields,
+        bound(
+            serialize = "T: Real + serde::Serialize",
+            deserialize = "T: Real + serde::Deserialize<'de>"
+        )
+    )
+)]
 pub struct PlanRequest<T: Real, const N: usize> {
     /// The measured joint angles of every leg (rad).
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub joints: [Vector3<T>; N],
     /// Which legs touch the ground.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub grounded: [bool; N],
     /// The measured attitude E_f.
     pub from: Attitude<T>,

@@ -10,11 +10,11 @@ use crate::kinematics::Branch;
 use crate::mapping::{leg_motion, swing_motion, LegMotion, PoseFrame, Stance};
 use crate::planner::certify::LegCertificate;
 use crate::planner::foothold::Swing;
-use crate::planner::LegRole;
+use crate::planner::{LegRole, PlanRequest, PlannerConfig};
 use crate::profile::{AttitudeSample, AttitudeTrajectory, Profile, Scaled};
 use crate::robot::Robot;
 use crate::scalar::{c, Real};
-use crate::stability::{pressure_centre, BodyMotion, MassProperties, Plane, SupportPolygon};
+use crate::stability::{pressure_centre, BodyMotion, Plane, SupportPolygon};
 
 /// The relative slack allowed on a rate or acceleration limit at validation: 1 ppm, which
 /// covers the golden-section peak search and nothing more. The shortest period is rounded up by
@@ -103,7 +103,10 @@ pub struct ValidationReport<T: Real, const N: usize> {
     /// The peak |θ̈| of each joint (rad/s²), from the normalised-time analysis. It is `+∞` for
     /// every moving joint when the profile's velocity steps (the linear baseline), which is the
     /// true value; such a plan is refused only where a joint has an acceleration limit.
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
+    ///
+    /// With `serde`, a peak that is not finite is written as none (JSON's `null`, which is
+    /// how JSON writes an infinity anyway) and read back as `+∞`.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array::unbounded"))]
     pub peak_accelerations: [[T; 3]; N],
     /// The shortest period the rate and acceleration limits allow (s).
     pub shortest_period: T,
@@ -123,44 +126,58 @@ pub struct ValidationReport<T: Real, const N: usize> {
 
 /// A planned posture adjustment. Build it with
 /// [`PosturePlanner`](crate::PosturePlanner); sample it with [`PosturePlan::sample`].
+///
+/// # Serialisation
+/// With the `serde` feature a plan serialises as what it was planned from, its
+/// [`PlannerConfig`] (the robot included) and its [`PlanRequest`], followed by everything
+/// planning found: the roles, the swings, the time law with its period, the support polygon
+/// and its plane, the report, and so on. Deserialising **plans that request again** with that
+/// configuration and the stored profile, and refuses the file unless every stored value agrees
+/// with the new plan to rounding (1e-9 relative in `f64`, 1e-5 in `f32`); the error names the
+/// first that does not (`report.min_margin`, `roles[3]`), with both values. The plan returned
+/// is the new one, so no edited period, role, report or plane is ever used, and nothing loads
+/// that the planner would refuse (its refusal is the error). A round trip gives an equal plan.
+/// Loading costs one planning run. To keep what to plan rather than a plan, serialise the
+/// [`PlannerConfig`] and the [`PlanRequest`] themselves.
+///
+/// # Example
+/// ```
+/// use hexapose::{HexapodPlanner, PlanRequest, PosturePlan, AnyProfile};
+/// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
+/// let json = serde_json::to_string(&plan).unwrap();
+/// let back: PosturePlan<f64, 6, AnyProfile<f64>> = serde_json::from_str(&json).unwrap();
+/// assert_eq!(back, plan);
+///
+/// // A period edited from 1.989 s to 0.2 s would drive the joints past their rate limits.
+/// let fast = json.replace("\"period\":1.988888888888889", "\"period\":0.2");
+/// let err = serde_json::from_str::<PosturePlan<f64, 6, AnyProfile<f64>>>(&fast).unwrap_err();
+/// assert!(err.to_string().contains("trajectory.profile.period is 0.2"), "{err}");
+/// # Ok::<(), hexapose::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(
-    feature = "serde",
-    serde(bound = "T: Real + serde::Serialize + serde::de::DeserializeOwned, \
-                   P: Profile<T> + Clone + serde::Serialize + serde::de::DeserializeOwned")
-)]
 pub struct PosturePlan<T: Real, const N: usize, P> {
-    pub(super) robot: Robot<T, N>,
+    /// What the plan was planned with: the robot, the mass, gravity, the threshold, ...
+    pub(super) config: PlannerConfig<T, N>,
+    /// What was planned: the measured joints, the grounded legs and the two attitudes.
+    pub(super) request: PlanRequest<T, N>,
     pub(super) stance: Stance<T, N>,
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) roles: [LegRole; N],
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) swings: [Option<Swing<T>>; N],
     /// The body-frame feet of the legs in the air (their joints are held), computed once.
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) held_feet: [Vector3<T>; N],
     /// The time law: the path E(s) and the profile stretched to the plan's period.
     pub(super) trajectory: AttitudeTrajectory<T, Scaled<T, P>>,
     pub(super) polygon: SupportPolygon<T, N>,
-    pub(super) mass: MassProperties<T>,
-    pub(super) gravity: T,
-    pub(super) threshold: T,
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) rate_peaks: [[T; 3]; N],
     /// Where each rate peak is, in normalised time.
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) rate_peak_taus: [[T; 3]; N],
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) acc_peaks: [[T; 3]; N],
     /// Where the smallest joint-limit clearance is, in normalised time.
     pub(super) min_clearance_tau: T,
     /// Proven upper bounds of each joint's |dq/dτ| (rad per unit of normalised time).
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) rate_bounds: [[T; 3]; N],
     pub(super) report: ValidationReport<T, N>,
     /// The branch each leg was measured in, which support and follower legs continue on.
-    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub(super) branches: [Branch<T>; N],
 }
 
@@ -254,7 +271,22 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
 
     /// The robot.
     pub fn robot(&self) -> &Robot<T, N> {
-        &self.robot
+        &self.config.robot
+    }
+
+    /// The configuration the plan was planned with (its robot, mass, gravity, threshold, ...).
+    /// Its [`profile`](PlannerConfig::profile) is the configured one; the profile this plan
+    /// runs is [`PosturePlan::profile`] (they differ for
+    /// [`plan_with_profile`](crate::PosturePlanner::plan_with_profile)).
+    pub fn config(&self) -> &PlannerConfig<T, N> {
+        &self.config
+    }
+
+    /// What was planned: the measured joints, the grounded legs, the start and target
+    /// attitudes. Planning it again with [`PosturePlan::config`] and [`PosturePlan::profile`]
+    /// gives this plan.
+    pub fn request(&self) -> &PlanRequest<T, N> {
+        &self.request
     }
 
     /// What validation measured.
@@ -378,7 +410,12 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
             omega_dot: at.omega_dot,
             acceleration: Vector3::zeros(),
         };
-        let p = pressure_centre(self.polygon.plane(), &self.mass, &motion, self.gravity)?;
+        let p = pressure_centre(
+            self.polygon.plane(),
+            &self.config.mass,
+            &motion,
+            self.config.gravity,
+        )?;
         Ok(PlanSample {
             time: at.t,
             s: at.sample.path.position,
@@ -409,7 +446,12 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
             omega_dot,
             acceleration: Vector3::zeros(),
         };
-        let p = pressure_centre(self.polygon.plane(), &self.mass, &motion, self.gravity)?;
+        let p = pressure_centre(
+            self.polygon.plane(),
+            &self.config.mass,
+            &motion,
+            self.config.gravity,
+        )?;
         Ok(self.polygon.margin(&p))
     }
 
@@ -458,7 +500,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         at: &Instant<T>,
         i: usize,
     ) -> Result<(LegMotion<T>, Vector3<T>), Error> {
-        let leg = &self.robot.legs()[i];
+        let leg = &self.config.robot.legs()[i];
         let (foot, velocity, acceleration) = match (self.roles[i], &self.swings[i]) {
             (LegRole::Follower, Some(sw)) => {
                 let (p, v, a) = sw.at(at.tau);
@@ -497,7 +539,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     ) -> Result<(Vector3<T>, Vector3<T>), Error> {
         let at = self.instant(unit, tau);
         let (motion, foot) = self.leg_at(&at, i)?;
-        let p = at.rotation.transpose() * foot - self.robot.legs()[i].mount();
+        let p = at.rotation.transpose() * foot - self.config.robot.legs()[i].mount();
         Ok((p, motion.rates))
     }
 
@@ -506,7 +548,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     /// bit (the solution there equals them to rounding).
     #[inline]
     fn leg_at(&self, at: &Instant<T>, i: usize) -> Result<(LegMotion<T>, Vector3<T>), Error> {
-        let leg = &self.robot.legs()[i];
+        let leg = &self.config.robot.legs()[i];
         let branch = Some(&self.branches[i]);
         let time = f64_of(at.t);
         let (mut motion, foot) = match self.roles[i] {
@@ -549,9 +591,9 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     pub(super) fn static_margin(&self, e: &Attitude<T>) -> Result<T, Error> {
         let p = pressure_centre(
             self.polygon.plane(),
-            &self.mass,
+            &self.config.mass,
             &BodyMotion::at_rest(e.matrix()),
-            self.gravity,
+            self.config.gravity,
         )?;
         Ok(self.polygon.margin(&p))
     }

@@ -61,11 +61,11 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
             report.min_margin = margin;
             report.min_margin_time = t;
         }
-        if margin < snapshot.threshold || !margin.is_finite() {
+        if margin < snapshot.config.stability_threshold || !margin.is_finite() {
             failure = Some(Error::Unstable {
                 time: f64_of(t),
                 margin: f64_of(margin),
-                threshold: f64_of(snapshot.threshold),
+                threshold: f64_of(snapshot.config.stability_threshold),
             });
         }
     });
@@ -83,11 +83,11 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
             report.min_margin = m;
             report.min_margin_time = tau * period;
         }
-        if m < snapshot.threshold || !m.is_finite() {
+        if m < snapshot.config.stability_threshold || !m.is_finite() {
             return Err(Error::Unstable {
                 time: f64_of(tau * period),
                 margin: f64_of(m),
-                threshold: f64_of(snapshot.threshold),
+                threshold: f64_of(snapshot.config.stability_threshold),
             });
         }
     }
