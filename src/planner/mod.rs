@@ -277,6 +277,17 @@ impl<T: Real> PlannerConfig<T, 6> {
 /// With the `serde` feature it (de)serialises field by field (unknown fields are refused);
 /// its values are checked when it is planned. Storing a [`PlannerConfig`] and a request is
 /// how to keep what to plan; a stored [`PosturePlan`] carries both.
+///
+/// # Example
+/// ```
+/// use hexapose::{PlanRequest, PlannerConfig};
+/// let request = PlanRequest::<f64, 6>::paper_section5();
+/// let json = serde_json::to_string(&request).unwrap();
+/// assert_eq!(serde_json::from_str::<PlanRequest<f64, 6>>(&json).unwrap(), request);
+/// let config = PlannerConfig::<f64, 6>::paper();
+/// let json = serde_json::to_string(&config).unwrap();
+/// assert_eq!(serde_json::from_str::<PlannerConfig<f64, 6>>(&json).unwrap(), config);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(
     feature = "serde",

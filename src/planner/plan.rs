@@ -278,6 +278,15 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     /// Its [`profile`](PlannerConfig::profile) is the configured one; the profile this plan
     /// runs is [`PosturePlan::profile`] (they differ for
     /// [`plan_with_profile`](crate::PosturePlanner::plan_with_profile)).
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{HexapodPlanner, PlanRequest, PlannerConfig};
+    /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
+    /// assert_eq!(plan.config(), &PlannerConfig::paper());
+    /// assert_eq!(&plan.config().robot, plan.robot());
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
     pub fn config(&self) -> &PlannerConfig<T, N> {
         &self.config
     }
@@ -285,6 +294,18 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     /// What was planned: the measured joints, the grounded legs, the start and target
     /// attitudes. Planning it again with [`PosturePlan::config`] and [`PosturePlan::profile`]
     /// gives this plan.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{HexapodPlanner, PlanRequest, PosturePlanner};
+    /// let request = PlanRequest::paper_section5();
+    /// let plan = HexapodPlanner::<f64>::paper().plan(&request)?;
+    /// assert_eq!(plan.request(), &request);
+    /// let again = PosturePlanner::new(*plan.config())
+    ///     .plan_with_profile(plan.request(), *plan.profile())?;
+    /// assert_eq!(again, plan);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
     pub fn request(&self) -> &PlanRequest<T, N> {
         &self.request
     }
