@@ -25,7 +25,7 @@ shift || true
 if [ $# -gt 0 ]; then
     targets=("$@")
 else
-    targets=(kinematics profiles planner robot_files)
+    targets=(kinematics profiles planner robot_files plan_json robot_roundtrip)
 fi
 sanitizer=${FUZZ_SANITIZER:-none}
 seed=${FUZZ_SEED:-1}
@@ -54,7 +54,7 @@ rm -f logs.build
 
 mkdir -p logs
 failed=0
-printf '\n%-12s %8s %14s  %s\n' target seconds "inputs tried" result
+printf '\n%-16s %8s %14s  %s\n' target seconds "inputs tried" result
 for t in "${targets[@]}"; do
     work=corpus-work/$t
     if [ "${FUZZ_KEEP_CORPUS:-0}" != 1 ]; then
@@ -95,7 +95,7 @@ for t in "${targets[@]}"; do
         artifact=$(grep -o 'Test unit written to [^ ]*' "$log" | tail -1 | sed 's/Test unit written to //')
         result="CRASH: $kind; input ${artifact:-?}; log fuzz/$log"
     fi
-    printf '%-12s %8s %14s  %s\n' "$t" "$secs" "${execs:-?}" "$result"
+    printf '%-16s %8s %14s  %s\n' "$t" "$secs" "${execs:-?}" "$result"
 done
 
 if [ $failed -ne 0 ]; then

@@ -361,3 +361,150 @@ fn jerk_limited_limits_decades_apart_are_refused() {
     }
     assert!((p.sample(p.duration()).position - 1.0).abs() < 1e-4);
 }
+
+/// The input classes of the `plan_json` and `robot_roundtrip` targets, as ordinary tests: text
+/// that is not a plan, a plan cut short, a plan whose values were forged (a support polygon's
+/// `len` past its vertices panicked in `margin` before), and robots read through every
+/// serde_json entry point.
+#[cfg(feature = "serde")]
+mod serde_inputs {
+    use hexapose::{
+        corner_hexapod, paper_prototype, quadruped, AnyProfile, HexapodPlanner, PlanRequest,
+        PosturePlan, Robot,
+    };
+    use serde_json::{json, Value};
+
+    type Plan = PosturePlan<f64, 6, AnyProfile<f64>>;
+
+    fn paper_json() -> String {
+        let plan = HexapodPlanner::<f64>::paper()
+            .plan(&PlanRequest::paper_section5())
+            .expect("plans");
+        serde_json::to_string(&plan).expect("serialises")
+    }
+
+    /// What the target checks of a plan that loads: finite samples, joints in their limits,
+    /// and a round trip to an equal plan.
+    fn plan_oracle(plan: &Plan) {
+        for k in 0..=16 {
+            let s = plan
+                .sample(plan.period() * k as f64 / 16.0)
+                .expect("samples");
+            assert!(s.margin.is_finite());
+            for (i, leg) in plan.robot().legs().iter().enumerate() {
+                leg.check_limits(&s.legs[i].joints).expect("in its limits");
+                assert!(s.legs[i].rates.iter().all(|r| r.is_finite()));
+            }
+        }
+        let back: Plan =
+            serde_json::from_str(&serde_json::to_string(plan).expect("json")).expect("back");
+        assert_eq!(&back, plan);
+    }
+
+    #[test]
+    fn text_that_is_no_plan_is_an_error() {
+        for text in ["", "{", "null", "[]", "{}", "\u{feff}{}", "{\"config\": 3}"] {
+            assert!(serde_json::from_str::<Plan>(text).is_err(), "{text:?}");
+        }
+        // The seed cut short anywhere is refused, never a panic.
+        let json = paper_json();
+        for cut in (0..json.len()).step_by(97) {
+            assert!(
+                serde_json::from_str::<Plan>(&json[..cut]).is_err(),
+                "cut at {cut}"
+            );
+        }
+        let plan: Plan = serde_json::from_str(&json).expect("the seed loads");
+        plan_oracle(&plan);
+    }
+
+    /// Forged values of every kind are refused, and none of them panics: before, a polygon
+    /// `len` of 7 in a six-legged plan loaded and `sample` indexed past the vertices.
+    #[test]
+    fn forged_plans_are_errors_not_panics() {
+        let value: Value = serde_json::from_str(&paper_json()).expect("json");
+        let edits: [(&str, Value); 8] = [
+            ("/polygon/len", json!(7)),
+            ("/polygon/len", json!(0)),
+            ("/trajectory/profile/period", json!(0.2)),
+            ("/trajectory/profile/period", json!(1e300)),
+            ("/roles/0", json!("air")),
+            ("/config/validation_samples", json!(3)),
+            ("/request/joints/0/0", json!(1e9)),
+            ("/branches/0/family", json!("behind")),
+        ];
+        for (at, new) in edits {
+            let mut v = value.clone();
+            *v.pointer_mut(at).expect(at) = new;
+            let r = std::panic::catch_unwind(|| serde_json::from_value::<Plan>(v));
+            match r {
+                Ok(Err(e)) => assert!(!e.to_string().is_empty()),
+                Ok(Ok(_)) => panic!("{at}: a forged plan loaded"),
+                Err(_) => panic!("{at}: loading panicked"),
+            }
+        }
+    }
+
+    /// A robot that loads from a str loads alike from a reader and from a `Value`, and its
+    /// serialisation loads back equal; a refused one is refused by each.
+    #[test]
+    fn robots_load_alike_through_every_entry_point() {
+        fn check<const N: usize>(text: &str) -> Option<Robot<f64, N>> {
+            let from_str = serde_json::from_str::<Robot<f64, N>>(text);
+            let from_reader = serde_json::from_reader::<_, Robot<f64, N>>(text.as_bytes());
+            let value: Value = serde_json::from_str(text).expect("JSON");
+            let from_value = serde_json::from_value::<Robot<f64, N>>(value);
+            match from_str {
+                Ok(robot) => {
+                    assert_eq!(from_reader.expect("reader"), robot);
+                    assert_eq!(from_value.expect("value"), robot);
+                    let json = serde_json::to_string(&robot).expect("json");
+                    let back: Robot<f64, N> =
+                        serde_json::from_reader(json.as_bytes()).expect("back");
+                    assert_eq!(back, robot);
+                    let toml_text = toml::to_string(&robot).expect("toml");
+                    assert_eq!(
+                        toml::from_str::<Robot<f64, N>>(&toml_text).expect("toml"),
+                        robot
+                    );
+                    Some(robot)
+                }
+                Err(_) => {
+                    assert!(from_reader.is_err(), "{text}");
+                    // A `Value` keeps the last of duplicate keys: it loads exactly when the
+                    // text it writes does.
+                    let value: Value = serde_json::from_str(text).expect("JSON");
+                    let from_text = serde_json::from_str::<Robot<f64, N>>(&value.to_string());
+                    assert_eq!(from_value.ok(), from_text.ok());
+                    None
+                }
+            }
+        }
+        let corner = serde_json::to_string(&corner_hexapod::<f64>()).expect("json");
+        assert_eq!(check::<6>(&corner), Some(corner_hexapod()));
+        let escaped = serde_json::to_string(&paper_prototype::<f64>())
+            .expect("json")
+            .replace("\"mount\"", "\"mou\\u006et\"");
+        assert_eq!(check::<6>(&escaped), Some(paper_prototype()));
+        let quad = serde_json::to_string_pretty(&quadruped::<f64>()).expect("json");
+        assert_eq!(check::<4>(&quad), Some(quadruped()));
+        assert_eq!(check::<6>(&quad), None);
+        let broken = corner.replacen("\"femur\":", "\"femur\":-", 1);
+        assert_eq!(check::<6>(&broken), None);
+        // Found by the robot_roundtrip target (an oracle that was too strict): a joint given
+        // twice, the first time without its `max`, is refused from the text, while a `Value`
+        // of the text keeps only the second, complete one.
+        let twice = corner.replacen(
+            "\"tibia\":{",
+            "\"tibia\":{\"min\":-1.0,\"max_rate\":1.0},\"tibia\":{",
+            1,
+        );
+        assert_ne!(twice, corner);
+        assert_eq!(check::<6>(&twice), None);
+        let value: Value = serde_json::from_str(&twice).expect("JSON");
+        assert_eq!(
+            serde_json::from_value::<Robot<f64, 6>>(value).ok(),
+            Some(corner_hexapod())
+        );
+    }
+}
