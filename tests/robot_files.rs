@@ -103,6 +103,18 @@ fn robot_deserialises_from_owned_keys() {
     )
     .expect("escaped toml key");
     assert_eq!(toml_escaped, robot);
+    // A `Robot` reads what a `RobotSpec` reads: any angle in degrees too.
+    let degrees = json.replacen(
+        &format!("\"min\":{}", robot.legs()[0].limits().coxa.min),
+        "\"min_deg\":-60",
+        1,
+    );
+    assert_ne!(degrees, json);
+    let from_degrees: Hexapod<f64> = serde_json::from_str(&degrees).expect("degrees");
+    assert_eq!(
+        from_degrees.legs()[0].limits().coxa.min,
+        (-60f64).to_radians()
+    );
     // The owned paths validate as the borrowed one does.
     let mut bad = value;
     bad["legs"][4]["links"]["tibia"] = serde_json::json!(-0.1);
