@@ -73,6 +73,62 @@ fn presets_round_trip_through_both_formats() {
     }
 }
 
+/// A validating `Robot` reads keys the parser hands over as owned strings as well as borrowed
+/// ones: from a reader, from a `serde_json::Value`, and a key with an escape in it, which the
+/// parser must unescape into a buffer of its own; in TOML too. Each refuses an invalid value
+/// the same way.
+#[test]
+fn robot_deserialises_from_owned_keys() {
+    let robot = corner_hexapod::<f64>();
+    let json = serde_json::to_string(&robot).expect("json");
+    let from_reader: Hexapod<f64> = serde_json::from_reader(json.as_bytes()).expect("from_reader");
+    assert_eq!(from_reader, robot);
+    let value = serde_json::to_value(robot).expect("value");
+    let from_value: Hexapod<f64> = serde_json::from_value(value.clone()).expect("from_value");
+    assert_eq!(from_value, robot);
+    // "l\u0065gs" is "legs" and "mou\u006et" is "mount", each spelt with an escape.
+    let escaped = json
+        .replace("\"legs\"", "\"l\\u0065gs\"")
+        .replace("\"mount\"", "\"mou\\u006et\"");
+    assert!(escaped.contains("\"mou\\u006et\":"), "{escaped}");
+    let from_escaped: Hexapod<f64> = serde_json::from_str(&escaped).expect("escaped keys");
+    assert_eq!(from_escaped, robot);
+    let from_toml: Hexapod<f64> =
+        toml::from_str(&toml::to_string(&robot).expect("toml")).expect("from toml");
+    assert_eq!(from_toml, robot);
+    let toml_escaped: Hexapod<f64> = toml::from_str(
+        &toml::to_string(&robot)
+            .expect("toml")
+            .replace("[[legs]]", "[[\"l\\u0065gs\"]]"),
+    )
+    .expect("escaped toml key");
+    assert_eq!(toml_escaped, robot);
+    // A `Robot` reads what a `RobotSpec` reads: any angle in degrees too.
+    let degrees = json.replacen(
+        &format!("\"min\":{}", robot.legs()[0].limits().coxa.min),
+        "\"min_deg\":-60",
+        1,
+    );
+    assert_ne!(degrees, json);
+    let from_degrees: Hexapod<f64> = serde_json::from_str(&degrees).expect("degrees");
+    assert_eq!(
+        from_degrees.legs()[0].limits().coxa.min,
+        (-60f64).to_radians()
+    );
+    // The owned paths validate as the borrowed one does.
+    let mut bad = value;
+    bad["legs"][4]["links"]["tibia"] = serde_json::json!(-0.1);
+    let err = serde_json::from_value::<Hexapod<f64>>(bad.clone()).expect_err("invalid");
+    assert!(
+        err.to_string()
+            .contains("legs[4].links.tibia: must be positive (got -0.1)"),
+        "{err}"
+    );
+    let text = serde_json::to_string(&bad).expect("json");
+    let err = serde_json::from_reader::<_, Hexapod<f64>>(text.as_bytes()).expect_err("invalid");
+    assert!(err.to_string().contains("legs[4].links.tibia"), "{err}");
+}
+
 const BROKEN_TOML_PATHS: [&str; 6] = [
     "legs[0].links.femur: must be positive (got -0.07)",
     "legs[2].mount[1]: is not finite (got inf)",
@@ -337,6 +393,41 @@ mod loaders {
             .starts_with("not a valid TOML robot description"));
         let err = Hexapod::<f64>::from_json_str("{").expect_err("syntax");
         assert!(err.to_string().contains("line 1"), "{err}");
+    }
+
+    /// A byte-order mark before a JSON description is skipped, as the TOML parser skips one
+    /// before a TOML description: a file saved by an editor that writes one loads either way.
+    #[test]
+    fn a_byte_order_mark_is_skipped_in_both_formats() {
+        let robot = corner_hexapod::<f64>();
+        let json = format!("\u{feff}{}", robot.to_json_string().expect("json"));
+        assert_eq!(
+            Hexapod::<f64>::from_json_str(&json).expect("json with a BOM"),
+            robot
+        );
+        let toml_text = format!("\u{feff}{}", robot.to_toml_string().expect("toml"));
+        assert_eq!(
+            Hexapod::<f64>::from_toml_str(&toml_text).expect("toml with a BOM"),
+            robot
+        );
+        let dir = std::env::temp_dir().join(format!("hexapose-bom-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("dir");
+        for (name, text) in [("robot.json", &json), ("robot.toml", &toml_text)] {
+            let path = dir.join(name);
+            std::fs::write(&path, text).expect("write");
+            assert_eq!(Hexapod::<f64>::load(&path).expect(name), robot, "{name}");
+        }
+        std::fs::remove_dir_all(&dir).expect("clean up");
+        // The mark is skipped once, at the start only: anywhere else it is not JSON.
+        let inside = robot
+            .to_json_string()
+            .expect("json")
+            .replacen('{', "{\u{feff}", 1);
+        assert!(Hexapod::<f64>::from_json_str(&inside).is_err());
+        // Its shape problems are still reported, with their paths.
+        let misshapen = format!("\u{feff}{}", r#"{"legs": 3}"#);
+        let err = Hexapod::<f64>::from_json_str(&misshapen).expect_err("misshapen");
+        assert!(matches!(err, LoadError::Shape { .. }), "{err:?}");
     }
 
     const MISSHAPEN_TOML: &str = include_str!("data/misshapen_paper.toml");

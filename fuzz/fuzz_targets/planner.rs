@@ -200,7 +200,9 @@ fn run<T: Float>(u: &mut Input<'_>, robot: Robot<T, 6>) {
         }
         // The fixed-rate iterator at a modest rate (at most a few hundred samples).
         let rate = T::of(8.0) / period;
-        for s in plan.samples(rate).take(64) {
+        // A positive finite rate is accepted (a rate of 8 per period is far under the cap).
+        let samples = plan.samples(rate).expect("a positive rate is accepted");
+        for s in samples.take(64) {
             oracle(s, |s| finite("iterated s", s.s));
         }
     });
