@@ -111,6 +111,9 @@ pub enum DriverFault {
     Timeout,
     /// Anything else.
     Other,
+    /// The driver refused the command before anything reached the bus (a joint target outside
+    /// the servo's calibrated range, say); the driver's own error names the leg and joint.
+    Refused,
 }
 
 impl fmt::Display for DriverFault {
@@ -120,6 +123,9 @@ impl fmt::Display for DriverFault {
             DriverFault::Device => "device failure",
             DriverFault::Timeout => "timeout",
             DriverFault::Other => "driver failure",
+            DriverFault::Refused => {
+                "command refused before it reached the bus (outside a servo's calibrated range)"
+            }
         })
     }
 }
@@ -276,6 +282,37 @@ pub enum Error {
         device: Device,
         /// The driver's own classification of the failure.
         fault: DriverFault,
+    },
+    /// A servo calibration value is invalid (see [`drivers`](crate::drivers)).
+    InvalidCalibration {
+        /// The leg (1-based).
+        leg: usize,
+        /// The joint.
+        joint: Joint,
+        /// The field, for example `"us_per_rad"`.
+        field: &'static str,
+        /// Why it is invalid, with what to do.
+        reason: &'static str,
+        /// The offending value, in the field's unit.
+        value: f64,
+    },
+    /// A joint target would need a servo command outside the range the servo's calibration
+    /// accepts; the driver refused it before anything reached the bus (it is never clipped).
+    CommandOutOfRange {
+        /// The leg (1-based).
+        leg: usize,
+        /// The joint.
+        joint: Joint,
+        /// The joint target (rad).
+        angle: f64,
+        /// The command it needs, in `unit`.
+        command: f64,
+        /// The lowest command the servo accepts, in `unit`.
+        min: f64,
+        /// The highest command the servo accepts, in `unit`.
+        max: f64,
+        /// The command's unit: `"µs"` for a pulse width, `"ticks"` for a Dynamixel position.
+        unit: &'static str,
     },
 }
 
@@ -464,6 +501,35 @@ impl fmt::Display for Error {
                 Seconds(max_age)
             ),
             Error::Driver { device, fault } => write!(f, "{device} driver: {fault}"),
+            Error::InvalidCalibration {
+                leg,
+                joint,
+                field,
+                reason,
+                value,
+            } => write!(
+                f,
+                "leg {leg}: {joint} calibration {field}: {reason} (got {})",
+                Plain(value)
+            ),
+            Error::CommandOutOfRange {
+                leg,
+                joint,
+                angle,
+                command,
+                min,
+                max,
+                unit,
+            } => write!(
+                f,
+                "leg {leg}: {joint} target {} needs {} {unit}, outside the servo's calibrated \
+                 range {} to {} {unit}: nothing was sent; keep the joint limits inside the \
+                 servo's range, or check the calibration",
+                Degrees(angle, "°"),
+                Compact(command, 1),
+                Plain(min),
+                Plain(max)
+            ),
         }
     }
 }
@@ -584,7 +650,9 @@ impl Error {
             | Error::InvalidRobot { leg, .. } => leg,
             Error::NoFoothold { leg }
             | Error::GroundContact { leg, .. }
-            | Error::OffGround { leg, .. } => Some(leg),
+            | Error::OffGround { leg, .. }
+            | Error::InvalidCalibration { leg, .. }
+            | Error::CommandOutOfRange { leg, .. } => Some(leg),
             _ => None,
         }
     }

@@ -43,6 +43,7 @@
 //! | [`stability`] | support plane and polygon, centre-of-pressure margin | §3.2, §4.1 (Eq. 11 replaced) |
 //! | [`planner`] | Algorithm 1 along the path, footholds, exact period, [`PosturePlan`] | §4-5, Eq. 23-26 |
 //! | [`control`], [`hal`] | the closed loop and the driver traits it runs through | Fig. 9 |
+//! | [`drivers`] | servo calibration; PCA9685, SSC-32, Dynamixel adapters (features) | |
 //! | [`model`] | the model behind all of it: frames, equations, errata, what is not reproduced | |
 //!
 //! Data flows one way: robot → kinematics → mapping → profiles → planner → control → hal; the
@@ -107,6 +108,7 @@ extern crate std;
 
 mod attitude;
 pub mod control;
+pub mod drivers;
 mod error;
 pub mod hal;
 pub mod kinematics;
