@@ -6,6 +6,7 @@
 //! | (always) | [`ServoCalibration`] | angle → pulse width, range check | |
 //! | `pca9685` | `Pca9685Servos` | `JointActuators` | the `pwm-pca9685` crate on an `embedded-hal` 1.0 I²C bus, one or more boards |
 //! | `ssc32` | `Ssc32` | `JointActuators` | the SSC-32 group move on an `embedded-io` 0.6 `Write` |
+//! | `dynamixel` | `Dynamixel` | `JointActuators`, `JointSensors` | Protocol 2.0 Sync Write / Sync Read on `embedded-io` 0.6 |
 //!
 //! Every adapter is `no_std` and allocation-free (build with
 //! `--no-default-features --features libm,<driver>`). Each checks every joint target before it
@@ -40,6 +41,8 @@ use crate::error::{DriverFault, Error};
 
 mod calibration;
 
+#[cfg(feature = "dynamixel")]
+mod dynamixel;
 #[cfg(feature = "pca9685")]
 mod pca9685;
 #[cfg(feature = "ssc32")]
@@ -49,11 +52,13 @@ mod ssc32;
 pub use calibration::CalibrationLoadError;
 pub use calibration::{Channel, ServoCalibration, ServoJoint};
 
+#[cfg(feature = "dynamixel")]
+pub use dynamixel::{crc16, dynamixel_packet, Dynamixel, DynamixelJoint, Model};
 /// The `embedded-hal` 1.0 traits the I²C adapters are generic over.
 #[cfg(feature = "pca9685")]
 pub use embedded_hal;
 /// The `embedded-io` 0.6 traits the serial adapters are generic over.
-#[cfg(feature = "ssc32")]
+#[cfg(any(feature = "ssc32", feature = "dynamixel"))]
 pub use embedded_io;
 #[cfg(feature = "pca9685")]
 pub use pca9685::{Pca9685Error, Pca9685Servos, PwmConfig};
