@@ -5,10 +5,10 @@
 
 mod example_support;
 
-use example_support::{assert_fails_cleanly, run};
+use example_support::{assert_fails_cleanly, assert_joint_table_aligned, run};
 
 /// Checks a pitch-and-roll demo's output: every leg's role, the period, and a joint table whose
-/// first and last rows are t = 0 and t = T.
+/// headers sit over their columns and whose first and last rows are t = 0 and t = T.
 fn check_demo(name: &str, legs: usize) {
     let (ok, out, err) = run(name, &["--rate", "5"]);
     assert!(ok, "{name}: {err}");
@@ -22,10 +22,12 @@ fn check_demo(name: &str, legs: usize) {
     }
     assert!(out.contains("mount yaw ψ =   45.0°"), "{out}");
     assert!(out.contains("period T = 1.98889 s"), "{out}");
+    // Every leg supports or follows: all are in the table.
+    assert_eq!(assert_joint_table_aligned(&out), legs, "{out}");
     let rows: Vec<Vec<f64>> = out
         .lines()
         .skip_while(|l| !l.starts_with("joint trajectories"))
-        .skip(2)
+        .skip(3)
         .map(|l| {
             l.split_whitespace()
                 .map(|x| x.parse().expect("number"))
@@ -98,6 +100,34 @@ fn custom_driver_runs_the_plan_through_the_controller() {
     );
     assert!(out.contains("abort: a jerk-limited stop"), "{out}");
     assert_fails_cleanly("custom_driver", &["--steps", "x"]);
+}
+
+/// The template's pretend IMU reads the attitude of the last step with a pitch-only bias: the
+/// correction goes against the bias in pitch and nowhere else. (Stamped with the current step's
+/// instant instead of the one it describes, each reading was a step behind the plan, the
+/// controller took the plan's motion between steps for an attitude error, and "corrected" yaw
+/// and roll as well.)
+#[test]
+fn custom_driver_corrects_a_pitch_bias_in_pitch_only() {
+    let (ok, out, err) = run("custom_driver", &[]);
+    assert!(ok, "{err}");
+    let corrections: Vec<Vec<f64>> = out
+        .lines()
+        .filter_map(|l| l.split_once('[')?.1.strip_suffix(']'))
+        .map(|c| {
+            c.split(", ")
+                .map(|x| x.parse().expect("a number"))
+                .collect()
+        })
+        .collect();
+    assert!(corrections.len() >= 10, "{out}");
+    for c in &corrections {
+        // Printed to 0.001°: yaw and roll print as ±0.000.
+        assert!(c[0].abs() < 5e-4 && c[2].abs() < 5e-4, "{c:?} in\n{out}");
+    }
+    // The pretend bias is +0.2° of pitch; by the end the correction is well against it.
+    let last = corrections.last().expect("rows");
+    assert!(last[1] < -0.1, "{last:?}");
 }
 
 #[test]

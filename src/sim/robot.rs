@@ -10,7 +10,9 @@ use super::rng::Rng;
 use super::servo::{apply_backlash, Servo};
 use crate::attitude::Attitude;
 use crate::error::{DriverFault, Error};
-use crate::hal::{AttitudeSensor, Device, ErrorType, ImuReading, JointActuators, JointSensors};
+use crate::hal::{
+    AttitudeSensor, Device, ErrorType, ImuReading, Instant, JointActuators, JointSensors,
+};
 use crate::mapping::{BodyPose, LegMotion};
 use crate::planner::PosturePlan;
 use crate::profile::Profile;
@@ -19,8 +21,9 @@ use crate::stability::Plane;
 
 /// The simulated robot; see the [module docs](crate::sim).
 ///
-/// Its clock starts at 0 s and moves only with [`SimRobot::advance_to`]; the IMU's timestamps
-/// are on that clock, so the caller passes the same times to the controller. Every hal method
+/// Its clock starts at 0 s ([`Instant::EPOCH`]) and moves only with [`SimRobot::advance_to`];
+/// the IMU's timestamps are on that clock, so the caller steps the controller at
+/// [`SimRobot::now`]. Every hal method
 /// fails with [`DriverFault`] only when a fault was injected ([`SimRobot::inject_fault`]) or,
 /// for a write, when a target is not finite ([`DriverFault::Device`]).
 #[derive(Clone, Debug)]
@@ -51,8 +54,9 @@ impl<const N: usize> SimRobot<N> {
     /// more than three); [`SimRobot::with_ground`] sets another.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] for an invalid configuration, [`Error::NonFinite`] for a
-    /// non-finite angle or attitude, [`Error::TooFewSupportLegs`] for fewer than three grounded
+    /// [`Error::InvalidParameter`] for an invalid configuration, [`Error::OutOfRange`] for a
+    /// setting the integrator cannot step (see [what it can step](SimConfig#what-the-integrator-can-step)),
+    /// [`Error::NonFinite`] for a non-finite angle or attitude, [`Error::TooFewSupportLegs`] for fewer than three grounded
     /// legs and [`Error::Degenerate`] for grounded feet on one line.
     ///
     /// # Example
@@ -138,7 +142,7 @@ impl<const N: usize> SimRobot<N> {
                 current: ImuReading {
                     attitude,
                     angular_velocity: Vector3::zeros(),
-                    time: 0.0,
+                    time: Instant::EPOCH,
                 },
                 next_index: 0,
             },
@@ -151,10 +155,9 @@ impl<const N: usize> SimRobot<N> {
             });
         }
         sim.body = UnitQuaternion::from_rotation_matrix(&sim.fit_rotation);
-        // The IMU has been running: its latest output describes the start, one latency ago.
-        let mut first = sim.imu_sample();
-        first.time = -imu_cfg.latency;
-        sim.imu.current = first;
+        // The IMU has been running: its latest output describes the robot standing at the start,
+        // as it stood until the clock started.
+        sim.imu.current = sim.imu_sample();
         Ok(sim)
     }
 
@@ -217,6 +220,23 @@ impl<const N: usize> SimRobot<N> {
     /// The simulation clock (s).
     pub fn time(&self) -> f64 {
         self.time
+    }
+
+    /// The simulation clock as an [`Instant`] (the epoch is 0 s): the instant to step the
+    /// controller at, on the clock of the IMU's timestamps.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::sim::{SimConfig, SimRobot};
+    /// use hexapose::{HexapodPlanner, Instant, PlanRequest};
+    /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
+    /// let mut sim = SimRobot::from_plan(&plan, SimConfig::default())?;
+    /// sim.advance_to(0.25)?;
+    /// assert_eq!(sim.now(), Instant::from_millis(250));
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn now(&self) -> Instant {
+        Instant::saturating_from_secs_f64(self.time)
     }
 
     /// The robot.
@@ -320,13 +340,17 @@ impl<const N: usize> SimRobot<N> {
     /// One sub-step of `dt` seconds.
     fn integrate(&mut self, dt: f64) {
         // Event times that coincide up to rounding would make sub-steps of 1e-18 s.
-        if dt < 1e-9 {
+        if dt < EVENT_RESOLUTION {
             return;
         }
         self.step_servos(dt);
         self.step_body(dt);
     }
 }
+
+/// Events (IMU samples, the end of an `advance_to`) closer than this (s) are one: a shorter
+/// sub-step is rounding and is skipped.
+pub(super) const EVENT_RESOLUTION: f64 = 1e-9;
 
 /// Where `device`'s injected fault is kept in [`SimRobot`]'s `faults`.
 fn fault_slot(device: Device) -> usize {
