@@ -6,6 +6,7 @@
 //! | (always) | [`ServoCalibration`] | angle → pulse width, range check | |
 //! | `pca9685` | `Pca9685Servos` | `JointActuators` | the `pwm-pca9685` crate on an `embedded-hal` 1.0 I²C bus, one or more boards |
 //! | `ssc32` | `Ssc32` | `JointActuators` | the SSC-32 group move on an `embedded-io` 0.6 `Write` |
+//! | `bno055` | `Bno055Imu` | `AttitudeSensor` | the `bno055` crate on an `embedded-hal` 1.0 I²C bus |
 //! | `dynamixel` | `Dynamixel` | `JointActuators`, `JointSensors` | Protocol 2.0 Sync Write / Sync Read on `embedded-io` 0.6 |
 //!
 //! Every adapter is `no_std` and allocation-free (build with
@@ -41,6 +42,8 @@ use crate::error::{DriverFault, Error};
 
 mod calibration;
 
+#[cfg(feature = "bno055")]
+mod bno055;
 #[cfg(feature = "dynamixel")]
 mod dynamixel;
 #[cfg(feature = "pca9685")]
@@ -52,10 +55,15 @@ mod ssc32;
 pub use calibration::CalibrationLoadError;
 pub use calibration::{Channel, ServoCalibration, ServoJoint};
 
+#[cfg(feature = "bno055")]
+pub use self::bno055::{Bno055Error, Bno055Imu, CalibrationStatus, RequiredCalibration};
+/// The BNO055 driver crate the adapter is built on, for its setup (`init`, `set_mode`).
+#[cfg(feature = "bno055")]
+pub use ::bno055 as bno055_crate;
 #[cfg(feature = "dynamixel")]
 pub use dynamixel::{crc16, dynamixel_packet, Dynamixel, DynamixelJoint, Model};
 /// The `embedded-hal` 1.0 traits the I²C adapters are generic over.
-#[cfg(feature = "pca9685")]
+#[cfg(any(feature = "pca9685", feature = "bno055"))]
 pub use embedded_hal;
 /// The `embedded-io` 0.6 traits the serial adapters are generic over.
 #[cfg(any(feature = "ssc32", feature = "dynamixel"))]
