@@ -411,7 +411,7 @@ impl fmt::Display for Error {
                 f,
                 "{}invalid robot description: {field} {reason} (got {})",
                 LegTag(leg),
-                Plain(value)
+                Short(value)
             ),
             Error::InvalidParameter {
                 name,
@@ -420,7 +420,7 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "invalid parameter {name}: {reason} (got {})",
-                Plain(value)
+                Short(value)
             ),
             Error::Degenerate { what } => write!(f, "degenerate geometry: {what}"),
             Error::TooFewSupportLegs {
@@ -540,7 +540,7 @@ impl fmt::Display for Error {
             } => write!(
                 f,
                 "leg {leg}: {joint} calibration {field}: {reason} (got {})",
-                Plain(value)
+                Short(value)
             ),
             Error::CommandOutOfRange {
                 leg,
@@ -557,8 +557,8 @@ impl fmt::Display for Error {
                  servo's range, or check the calibration",
                 Degrees(angle, "°"),
                 Compact(command, 1),
-                Plain(min),
-                Plain(max)
+                Short(min),
+                Short(max)
             ),
         }
     }
@@ -588,21 +588,6 @@ impl fmt::Display for Compact {
             write!(f, "{x:.3e}")
         } else {
             write!(f, "{x:.d$}")
-        }
-    }
-}
-
-/// A value as given, in its shortest exact form: plain (`60`, `0.25`) where that is short,
-/// exponent form (`5e-324`, `1e300`) beyond a million or below 10⁻⁴.
-struct Plain(f64);
-
-impl fmt::Display for Plain {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let x = self.0;
-        if x.is_finite() && x != 0.0 && !(1e-4..1e6).contains(&x.abs()) {
-            write!(f, "{x:e}")
-        } else {
-            write!(f, "{x}")
         }
     }
 }
