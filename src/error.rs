@@ -528,7 +528,7 @@ impl fmt::Display for Compact {
 
 /// A value as given, in its shortest exact form: plain (`60`, `0.25`) where that is short,
 /// exponent form (`5e-324`, `1e300`) beyond a million or below 10⁻⁴.
-struct Plain(f64);
+pub(crate) struct Plain(pub(crate) f64);
 
 impl fmt::Display for Plain {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

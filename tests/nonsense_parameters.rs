@@ -691,3 +691,25 @@ mod controller_settings {
         assert!(PostureController::new(plan, config).is_ok());
     }
 }
+
+#[test]
+fn a_huge_value_prints_in_exponent_form_in_the_report_and_the_file_error() {
+    // f64::MAX printed plainly is 309 digits; the report and a file's error give `1.7976931348623157e308`.
+    let mut specs = paper_prototype::<f64>().specs();
+    specs[4].limits.femur.max_rate = f64::MAX;
+    specs[0].links.coxa = -1e300;
+    let lines = report_lines(specs);
+    assert_eq!(
+        lines,
+        [
+            "legs[0].links.coxa: must not be negative (got -1e300)".to_string(),
+            "legs[4].limits.femur.max_rate: rate limit is above 100 rad/s, faster than any leg \
+             joint turns: is it in °/s? rates are in rad/s; write `max_rate_deg_s` for degrees \
+             (got 1.7976931348623157e308)"
+                .to_string(),
+        ]
+    );
+    for line in &lines {
+        assert!(line.len() < 300, "{line}");
+    }
+}

@@ -348,14 +348,15 @@ impl Problem {
 
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {} (got ", self.path(), self.finding.reason)?;
-        let v = self.finding.value;
-        // A tiny value in exponent form: `5e-324`, not 323 zeros and a 5.
-        if v != 0.0 && v.abs() < 1e-4 {
-            write!(f, "{v:e})")
-        } else {
-            write!(f, "{v})")
-        }
+        // As `Error` prints a value: `5e-324` and `1e300` in exponent form, not hundreds of
+        // digits.
+        write!(
+            f,
+            "{}: {} (got {})",
+            self.path(),
+            self.finding.reason,
+            crate::error::Plain(self.finding.value)
+        )
     }
 }
 
