@@ -13,7 +13,7 @@
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use crate::error::Error;
+use crate::error::{f64_of, Error};
 use crate::scalar::{all_finite, c, is_finite, Real};
 
 /// A plane: a unit normal pointing up (against gravity) and a point on it.
@@ -65,7 +65,29 @@ impl<T: Real> Plane<T> {
         Ok(Plane { normal: n, point })
     }
 
-    /// The horizontal plane at height `z` (m).
+    /// `Ok` for a finite plane with a unit normal, as [`Plane::new`] builds one. The fields are
+    /// public, so a plane built by hand is checked where it is used.
+    pub(crate) fn check(&self) -> Result<(), Error> {
+        if !all_finite(&self.normal) || !all_finite(&self.point) {
+            return Err(Error::NonFinite {
+                what: "support plane",
+                leg: None,
+            });
+        }
+        let len = self.normal.norm();
+        if (len - T::one()).abs() > c(1e-6) {
+            return Err(Error::InvalidParameter {
+                name: "support plane normal",
+                reason: "must be a unit vector (the value is its length): build the plane with \
+                         Plane::new, which normalises the normal",
+                value: f64_of(len),
+            });
+        }
+        Ok(())
+    }
+
+    /// The horizontal plane at height `z` (m). A NaN or infinite `z` gives a plane that the
+    /// polygon, the margin and the centre of pressure refuse.
     pub fn horizontal(z: T) -> Self {
         Plane {
             normal: Vector3::z(),
@@ -370,7 +392,10 @@ impl<T: Real> BodyMotion<T> {
 /// the magnitude; gravity points along −z of W). Returns the point on the plane.
 ///
 /// # Errors
-/// [`Error::Degenerate`] when the gravito-inertial force is parallel to the plane or zero.
+/// [`Error::Degenerate`] when the gravito-inertial force is parallel to the plane or zero;
+/// [`Error::NonFinite`] for a NaN or infinite plane, motion or gravity, and
+/// [`Error::InvalidParameter`] for a plane whose normal is not a unit vector (build it
+/// with [`Plane::new`]).
 ///
 /// # Example
 /// ```
@@ -390,6 +415,7 @@ pub fn pressure_centre<T: Real>(
     motion: &BodyMotion<T>,
     g: T,
 ) -> Result<Vector3<T>, Error> {
+    plane.check()?;
     let finite = motion.rotation.iter().all(|x| x.is_finite())
         && all_finite(&motion.position)
         && all_finite(&motion.omega)
@@ -437,7 +463,8 @@ pub fn pressure_centre<T: Real>(
 /// # Errors
 /// [`Error::TooFewSupportLegs`] for fewer than three used feet; [`Error::Degenerate`] when their
 /// projections are collinear; [`Error::NonFinite`] for a NaN or infinite point (it has no
-/// margin: it used to come out as the largest one, "maximally stable").
+/// margin: it used to come out as the largest one, "maximally stable"); those of
+/// [`SupportPolygon::new`] for the plane.
 ///
 /// # Example
 /// ```
@@ -487,7 +514,9 @@ impl<T: Real, const N: usize> SupportPolygon<T, N> {
     ///
     /// # Errors
     /// [`Error::TooFewSupportLegs`] for fewer than three used feet, [`Error::Degenerate`] when
-    /// their projections are collinear, [`Error::NonFinite`] for NaN feet.
+    /// their projections are collinear, [`Error::NonFinite`] for NaN feet or a NaN or
+    /// infinite plane, [`Error::InvalidParameter`] for a plane whose normal is not a unit vector
+    /// (build it with [`Plane::new`]).
     ///
     /// # Example
     /// ```
@@ -500,6 +529,7 @@ impl<T: Real, const N: usize> SupportPolygon<T, N> {
     /// # Ok::<(), hexapose::Error>(())
     /// ```
     pub fn new(plane: &Plane<T>, feet: &[Vector3<T>; N], used: &[bool; N]) -> Result<Self, Error> {
+        plane.check()?;
         let (u, v) = plane.basis();
         let mut pts = [Vector2::zeros(); N];
         let mut n = 0;
@@ -640,6 +670,67 @@ fn convex_hull<T: Real, const N: usize>(pts: &[Vector2<T>]) -> ([Vector2<T>; N],
 
 #[cfg(test)]
 mod tests {
+    /// A plane built by hand (its fields are public) with a NaN or infinite field, or with a
+    /// normal that is not a unit vector, is refused by the polygon, the margin and
+    /// the centre of pressure: `Plane::horizontal(f64::NAN)` gave a polygon of NaN vertices
+    /// inside an `Ok`, and a normal of length 2 scaled every margin.
+    #[test]
+    fn a_plane_with_a_nan_or_a_non_unit_normal_is_refused() {
+        let feet = [
+            Vector3::new(-1.0, -1.0, 0.0),
+            Vector3::new(1.0, -1.0, 0.0),
+            Vector3::new(0.0, 1.0, 0.0),
+        ];
+        let mass = MassProperties::paper_default();
+        let rest = BodyMotion::at_rest(nalgebra::Matrix3::identity());
+        let origin = Vector3::zeros();
+        for bad in [f64::NAN, f64::INFINITY] {
+            for plane in [
+                Plane::horizontal(bad),
+                Plane {
+                    normal: Vector3::new(0.0, bad, 1.0),
+                    point: Vector3::zeros(),
+                },
+            ] {
+                let refused = |r: Result<(), Error>| {
+                    assert_eq!(
+                        r,
+                        Err(Error::NonFinite {
+                            what: "support plane",
+                            leg: None
+                        }),
+                        "{plane:?}"
+                    )
+                };
+                refused(SupportPolygon::new(&plane, &feet, &[true; 3]).map(|_| ()));
+                refused(support_margin(&plane, &feet, &[true; 3], &origin).map(|_| ()));
+                refused(pressure_centre(&plane, &mass, &rest, 9.81).map(|_| ()));
+            }
+        }
+        for normal in [Vector3::new(0.0, 0.0, 2.0), Vector3::zeros()] {
+            let plane = Plane {
+                normal,
+                point: Vector3::zeros(),
+            };
+            let refused = |r: Result<(), Error>| match r {
+                Err(e @ Error::InvalidParameter { name, .. }) => {
+                    assert_eq!(name, "support plane normal");
+                    assert!(e.to_string().contains("Plane::new"), "{e}");
+                }
+                other => panic!("{normal:?}: {other:?}"),
+            };
+            refused(SupportPolygon::new(&plane, &feet, &[true; 3]).map(|_| ()));
+            refused(support_margin(&plane, &feet, &[true; 3], &origin).map(|_| ()));
+            refused(pressure_centre(&plane, &mass, &rest, 9.81).map(|_| ()));
+        }
+        // A unit normal built by hand passes.
+        let tilted = Plane {
+            normal: Vector3::new(0.6, 0.0, 0.8),
+            point: Vector3::zeros(),
+        };
+        assert!(SupportPolygon::new(&tilted, &feet, &[true; 3]).is_ok());
+    }
+
     #[test]
     fn a_non_finite_point_or_motion_has_no_margin() {
         let feet = [
