@@ -248,6 +248,7 @@ fn table(plan: &Plan, rate: f64) -> Result<String, String> {
         o,
         "shortest period Table 2's V_e = (5, 20, 15) deg/s would allow: {:.3} s",
         plan.shortest_period_with_rate_limits(ve)
+            .expect("Table 2's V_e are rate limits a robot accepts")
     );
     let _ = writeln!(o, "\npeak joint rates (deg/s) against the limits:");
     for (i, role) in plan.roles().iter().enumerate() {

@@ -45,6 +45,7 @@ pub use shape::ShapeProblem;
 pub use spec::{
     Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG, MAX_LENGTH, MIN_LENGTH,
 };
+pub(crate) use spec::{MAX_RATE, MIN_RATE};
 
 /// Which side of the body a leg is on. It fixes the side sign σ of [model: frames and legs](crate::model#frames-and-legs),
 /// so that θ1 > 0 swings the foot forward.

@@ -75,7 +75,7 @@ fn peak_joint_rates_are_the_model_table() {
     assert!(leg6_hip > PAPER_TABLE2_RATE_LIMITS_DEG_S[1]);
     // The second figure: what V_e would allow is several times longer than 1.98 s.
     let ve = PAPER_TABLE2_RATE_LIMITS_DEG_S.map(f64::to_radians);
-    assert!(plan.shortest_period_with_rate_limits(ve) > 3.0 * plan.period());
+    assert!(plan.shortest_period_with_rate_limits(ve).expect("V_e") > 3.0 * plan.period());
 }
 
 /// The reported peak joint rates are the peaks of the joint angles the plan itself samples:
@@ -592,5 +592,38 @@ fn the_plan_owns_one_time_law() {
         assert_eq!(rep.path, want.path);
         assert_eq!(rep.target, want.attitude);
         assert_eq!(rep.target_rates, want.rate);
+    }
+}
+
+/// Rate limits no joint has are refused by `shortest_period_with_rate_limits`, each with its
+/// joint, value, unit and range: a NaN limit was skipped (`max` ignores NaN) and the answer
+/// came from the other two joints, a negative one was skipped the same way, a zero one gave an
+/// infinite period, and 300 (°/s typed as rad/s) a period 57 times too short.
+#[test]
+fn rate_limits_no_joint_has_are_refused_by_the_shortest_period_question() {
+    let plan = HexapodPlanner::<f64>::paper()
+        .plan(&PlanRequest::paper_section5())
+        .expect("the Section 5 maneuver plans");
+    let ve = PAPER_TABLE2_RATE_LIMITS_DEG_S.map(f64::to_radians);
+    let good = plan
+        .shortest_period_with_rate_limits(ve)
+        .expect("Table 2's V_e");
+    for (j, name) in ["coxa rate limit", "femur rate limit", "tibia rate limit"]
+        .into_iter()
+        .enumerate()
+    {
+        for bad in [f64::NAN, f64::INFINITY, 0.0, -0.2, 5e-324, 300.0] {
+            let mut limits = ve;
+            limits[j] = bad;
+            match plan.shortest_period_with_rate_limits(limits) {
+                Err(e @ Error::OutOfRange { name: n, unit, .. }) => {
+                    assert_eq!((n, unit), (name, "rad/s"), "{e}");
+                    let text = e.to_string();
+                    assert!(text.contains("0.001 to 100 rad/s"), "{text}");
+                    assert!(text.len() < 300, "{text}");
+                }
+                other => panic!("{name} = {bad}: {other:?} (V_e gives {good})"),
+            }
+        }
     }
 }

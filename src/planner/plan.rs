@@ -12,7 +12,7 @@ use crate::planner::certify::LegCertificate;
 use crate::planner::foothold::Swing;
 use crate::planner::LegRole;
 use crate::profile::{AttitudeSample, AttitudeTrajectory, Profile, Scaled};
-use crate::robot::Robot;
+use crate::robot::{Robot, MAX_RATE, MIN_RATE};
 use crate::scalar::{c, Real};
 use crate::stability::{pressure_centre, BodyMotion, MassProperties, Plane, SupportPolygon};
 
@@ -266,6 +266,10 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     /// limits `limits` (rad/s, for θ1, θ2, θ3) and no acceleration limit: `max_ij P_ij / V_j`
     /// ([model: profiles](crate::model#profiles)). Use it to ask what Table 2's V_e would have allowed.
     ///
+    /// # Errors
+    /// [`Error::OutOfRange`] naming the joint for a limit outside 0.001..100 rad/s, the rate
+    /// limits a [`Robot`] accepts (NaN, zero, negative, or one in °/s).
+    ///
     /// # Example
     /// ```
     /// use hexapose::{HexapodPlanner, PlanRequest};
@@ -273,10 +277,29 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     /// let plan = HexapodPlanner::<f64>::paper().plan(&PlanRequest::paper_section5())?;
     /// let ve = PAPER_TABLE2_RATE_LIMITS_DEG_S.map(f64::to_radians);
     /// // V_e is far slower than the servos: the maneuver would need several seconds.
-    /// assert!(plan.shortest_period_with_rate_limits(ve) > plan.period());
+    /// assert!(plan.shortest_period_with_rate_limits(ve)? > plan.period());
+    /// // The servos' 300°/s typed as rad/s is refused.
+    /// assert!(plan.shortest_period_with_rate_limits([300.0; 3]).is_err());
     /// # Ok::<(), hexapose::Error>(())
     /// ```
-    pub fn shortest_period_with_rate_limits(&self, limits: [T; 3]) -> T {
+    pub fn shortest_period_with_rate_limits(&self, limits: [T; 3]) -> Result<T, Error> {
+        for (joint, &v) in Joint::ALL.iter().zip(&limits) {
+            if !(v >= c(MIN_RATE) && v <= c(MAX_RATE)) {
+                return Err(Error::OutOfRange {
+                    name: match joint {
+                        Joint::Coxa => "coxa rate limit",
+                        Joint::Femur => "femur rate limit",
+                        Joint::Tibia => "tibia rate limit",
+                    },
+                    value: f64_of(v),
+                    min: MIN_RATE,
+                    max: MAX_RATE,
+                    unit: "rad/s",
+                    hint: "the rate limits a robot's joints accept; rates are in rad/s (convert \
+                           °/s with to_radians)",
+                });
+            }
+        }
         let mut t = T::zero();
         for (i, role) in self.roles.iter().enumerate() {
             if *role == LegRole::Air {
@@ -286,7 +309,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
                 t = t.max(self.rate_peaks[i][j] / limits[j]);
             }
         }
-        t
+        Ok(t)
     }
 
     /// The plan at time `t` (s), clamped to `[0, T]`: the attitude with its rates and

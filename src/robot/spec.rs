@@ -71,8 +71,8 @@ const LEFT_ON_THE_RIGHT: &str = "is `left`, but the heel is right of the centre 
 
 /// The slowest and fastest joint rate limits accepted (rad/s): 0.001 rad/s (0.06°/s) and
 /// 100 rad/s (about 955 rpm), beyond what any leg joint turns, so a rate in °/s is refused.
-const MIN_RATE: f64 = 1e-3;
-const MAX_RATE: f64 = 100.0;
+pub(crate) const MIN_RATE: f64 = 1e-3;
+pub(crate) const MAX_RATE: f64 = 100.0;
 /// The lowest and highest joint acceleration limits accepted (rad/s²).
 const MIN_ACCELERATION: f64 = 1e-3;
 const MAX_ACCELERATION: f64 = 1e5;
