@@ -39,6 +39,8 @@ fn reading() -> impl Strategy<Value = Reading> {
     prop_oneof![
         4 => ([angle.clone(), angle.clone(), angle], 0.0f64..0.02)
             .prop_map(|(a, age)| Reading::Offset(a, age)),
+        // Any angle within two turns: beyond them a reading is refused (OutOfRange).
+        1 => prop::array::uniform3(-12.5f64..12.5).prop_map(Reading::Jump),
         1 => prop::array::uniform3(-1e6f64..1e6).prop_map(Reading::Jump),
         1 => (0usize..6, prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)])
             .prop_map(|(i, x)| Reading::NonFinite(i, x)),
@@ -182,6 +184,7 @@ fn run(
                     matches!(
                         e,
                         Error::NonFinite { .. }
+                            | Error::OutOfRange { .. }
                             | Error::StaleSensor { .. }
                             | Error::Driver {
                                 device: Device::AttitudeSensor,

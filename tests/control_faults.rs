@@ -270,3 +270,61 @@ fn a_plan_request_comes_from_the_sensors() {
         })
     ));
 }
+
+/// An IMU attitude no body has (an angle beyond two turns, such as 1e300 rad, finite but far
+/// out of range, or 90 for 90°) is refused like a NaN one, with the angle in degrees and what to
+/// do: it made a meaningless correction (and a NaN one inside an `Ok` step report). A wrapped
+/// reading (yaw + 2π) is still the same attitude, and accepted.
+#[test]
+fn an_imu_attitude_beyond_two_turns_is_refused() {
+    let plan = smooth();
+    for bad in [1e300, -1e300, 1e20, 90.0, -13.0] {
+        for axis in 0..3 {
+            let mut hw = Scripted::new();
+            let mut ctl = PostureController::new(*plan, ControllerConfig::default()).unwrap();
+            let mut refused = 0;
+            for k in 0..20 {
+                let now = at(1.0 + k as f64 * DT);
+                let mut a = plan.path_at(k as f64 * DT).attitude.to_vector();
+                if k >= 5 {
+                    a[axis] = bad;
+                }
+                hw.next = Ok(ImuReading {
+                    attitude: Attitude::from_vector(&a),
+                    angular_velocity: Default::default(),
+                    time: now,
+                });
+                match ctl.step(now, &mut hw) {
+                    Ok(report) => {
+                        assert!(k < 5, "axis {axis} = {bad} accepted: {report:?}");
+                        assert!(report.correction.is_finite(), "{report:?}");
+                    }
+                    Err(e) => {
+                        assert!(k >= 5, "{e}");
+                        assert!(matches!(e, Error::OutOfRange { .. }), "{e:?}");
+                        let text = e.to_string();
+                        assert!(text.contains('°') && text.len() < 400, "{text}");
+                        refused += 1;
+                    }
+                }
+                assert!(ctl.correction().is_finite(), "axis {axis} = {bad}");
+            }
+            assert_eq!(refused, 15);
+        }
+    }
+    // Within a turn, a wrapped yaw is the same attitude.
+    let mut hw = Scripted::new();
+    let mut ctl = PostureController::new(*plan, ControllerConfig::default()).unwrap();
+    for k in 0..10 {
+        let now = at(1.0 + k as f64 * DT);
+        let mut a = plan.path_at(k as f64 * DT).attitude;
+        a.yaw += 2.0 * std::f64::consts::PI;
+        hw.next = Ok(ImuReading {
+            attitude: a,
+            angular_velocity: Default::default(),
+            time: now,
+        });
+        let report = ctl.step(now, &mut hw).unwrap();
+        assert!(report.correction.to_vector().norm() < 1e-9, "{report:?}");
+    }
+}
