@@ -675,7 +675,7 @@ impl Error {
 
 /// A number for a message: up to six decimals without trailing zeros between 0.001 and 1e9,
 /// exponent form outside (`1e300`, not three hundred digits).
-struct Short(f64);
+pub(crate) struct Short(pub(crate) f64);
 
 impl fmt::Display for Short {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {

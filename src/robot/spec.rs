@@ -71,8 +71,8 @@ const LEFT_ON_THE_RIGHT: &str = "is `left`, but the heel is right of the centre 
 
 /// The slowest and fastest joint rate limits accepted (rad/s): 0.001 rad/s (0.06°/s) and
 /// 100 rad/s (about 955 rpm), beyond what any leg joint turns, so a rate in °/s is refused.
-const MIN_RATE: f64 = 1e-3;
-const MAX_RATE: f64 = 100.0;
+pub(crate) const MIN_RATE: f64 = 1e-3;
+pub(crate) const MAX_RATE: f64 = 100.0;
 /// The lowest and highest joint acceleration limits accepted (rad/s²).
 const MIN_ACCELERATION: f64 = 1e-3;
 const MAX_ACCELERATION: f64 = 1e5;
@@ -348,14 +348,15 @@ impl Problem {
 
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {} (got ", self.path(), self.finding.reason)?;
-        let v = self.finding.value;
-        // A tiny value in exponent form: `5e-324`, not 323 zeros and a 5.
-        if v != 0.0 && v.abs() < 1e-4 {
-            write!(f, "{v:e})")
-        } else {
-            write!(f, "{v})")
-        }
+        // As `Error` prints a value: `5e-324` and `1e300` in exponent form, not hundreds of
+        // digits.
+        write!(
+            f,
+            "{}: {} (got {})",
+            self.path(),
+            self.finding.reason,
+            crate::error::Short(self.finding.value)
+        )
     }
 }
 
