@@ -289,3 +289,97 @@ fn bad_replies_are_driver_errors_never_zeros() {
         assert_eq!(bus.read_joints().unwrap_err(), DriverError::Reply(kind));
     }
 }
+
+/// The Goal Positions of a Sync Write of 4-byte positions (no Profile Velocity), unstuffed, in
+/// the order sent.
+fn goal_positions(packet: &[u8]) -> Vec<(u8, i32)> {
+    let mut params = Vec::new();
+    for &b in &packet[8..packet.len() - 2] {
+        if b == 0xFD && params.ends_with(&[0xFF, 0xFF, 0xFD]) {
+            continue;
+        }
+        params.push(b);
+    }
+    assert_eq!(params[..4], [116, 0, 4, 0]);
+    params[4..]
+        .chunks(5)
+        .map(|c| (c[0], i32::from_le_bytes([c[1], c[2], c[3], c[4]])))
+        .collect()
+}
+
+proptest::proptest! {
+    /// Angle → position → angle, both ways the position travels: the Goal Position written is
+    /// the target to within half a position unit (rounded to the nearest), and reading that
+    /// position back as the Present Position gives the target to within one unit; a target
+    /// whose position is outside the limits sends nothing. Over random horns (zero, direction)
+    /// on both Protocol 2.0 series.
+    #[test]
+    fn angle_to_position_to_angle_within_one_unit(
+        in_range_angles in proptest::array::uniform18(-1.5f64..1.5),
+        wild in proptest::option::of((0usize..18, -3.3f64..3.3)),
+        zeros in proptest::array::uniform18(1000i32..3100),
+        forward in proptest::array::uniform18(proptest::bool::ANY),
+        mx in proptest::bool::ANY,
+    ) {
+        // Within ±1.5 rad (±978 units) of a zero in 1000..3100 every position is in 0..=4095;
+        // a wild joint anywhere in ±3.3 rad may not be.
+        let mut angles = in_range_angles;
+        if let Some((k, angle)) = wild {
+            angles[k] = angle;
+        }
+        let model = if mx { Model::Mx } else { Model::X };
+        let unit = 1.0 / model.ticks_per_rad();
+        let table: [[DynamixelJoint; 3]; 6] = core::array::from_fn(|leg| {
+            core::array::from_fn(|j| DynamixelJoint {
+                zero: zeros[3 * leg + j],
+                forward: forward[3 * leg + j],
+                ..DynamixelJoint::centred((3 * leg + j + 1) as u8, model)
+            })
+        });
+        let mut targets = [LegMotion::default(); 6];
+        for k in 0..18 {
+            targets[k / 3].joints[k % 3] = angles[k];
+        }
+        let mut bus = Dynamixel::<_, f64, 6>::new(Vec::new(), model, table).unwrap();
+        let in_range = (0..18).all(|k| {
+            let joint = Joint::from_index(k % 3).unwrap();
+            bus.position(k / 3, joint, angles[k]).is_ok()
+        });
+        let result = bus.write_joints(&targets);
+        let sent = bus.release();
+        if !in_range {
+            proptest::prop_assert!(result.is_err());
+            proptest::prop_assert!(sent.is_empty(), "a refused command sent {sent:?}");
+            return Ok(());
+        }
+        proptest::prop_assert!(result.is_ok(), "{result:?}");
+        let goals = goal_positions(&sent);
+        proptest::prop_assert_eq!(goals.len(), 18);
+        let reader = Dynamixel::<Vec<u8>, f64, 6>::new(Vec::new(), model, table).unwrap();
+        let mut replies = Vec::new();
+        for (k, &(id, ticks)) in goals.iter().enumerate() {
+            proptest::prop_assert_eq!(usize::from(id), k + 1);
+            let joint = Joint::from_index(k % 3).unwrap();
+            let back = reader.angle(k / 3, joint, ticks);
+            proptest::prop_assert!(
+                (back - angles[k]).abs() <= 0.5 * unit + 1e-12,
+                "ID {}: {} rad -> {ticks} -> {back} rad", k + 1, angles[k]
+            );
+            replies.extend(status(id, 0, ticks));
+        }
+        let mut servos = Dynamixel::<_, f64, 6>::new(
+            Port { sent: Vec::new(), reply: replies, at: 0 },
+            model,
+            table,
+        )
+        .unwrap();
+        let present = servos.read_joints().unwrap();
+        for k in 0..18 {
+            let q = present[k / 3][k % 3];
+            proptest::prop_assert!(
+                (q - angles[k]).abs() <= unit,
+                "ID {}: {} rad read back as {q} rad", k + 1, angles[k]
+            );
+        }
+    }
+}
