@@ -141,7 +141,13 @@ mod app {
             return Ok(());
         }
         let open = |what: &str| {
-            I2cdev::new(&args.bus).map_err(|e| format!("cannot open {} for {what}: {e}", args.bus))
+            I2cdev::new(&args.bus).map_err(|e| {
+                format!(
+                    "cannot open {} for {what}: {e} (is it an I²C bus? `ls /dev/i2c-*` lists \
+                     them; on a Raspberry Pi enable I²C with raspi-config)",
+                    args.bus
+                )
+            })
         };
         let boards = [(open("board 0")?, BOARDS[0]), (open("board 1")?, BOARDS[1])];
         let servos = Pca9685Servos::new(boards, cal, PwmConfig::default(), &mut Delay)

@@ -4,7 +4,10 @@
 //! and `dynamixel_serial` on a port that is a plain file writes the torque packet and then one
 //! well-formed Sync Write per 50 Hz step, the last at the plan's final pose.
 //!
-//! Run with `--features pca9685,ssc32,dynamixel,bno055,json,toml` (the examples' features).
+//! Run with the examples' features, after building them with the same ones (the runs use the
+//! binaries in `target/debug/examples/`, as `.ci/run` does):
+//! `cargo build --examples --features pca9685,ssc32,dynamixel,bno055,json,toml` then
+//! `cargo test --features pca9685,ssc32,dynamixel,bno055,json,toml --test examples_hardware`.
 
 #![cfg(feature = "toml")]
 
@@ -97,6 +100,10 @@ mod pca9685 {
             NAME,
             &[CALIBRATION, "--bus", "/dev/no-such-i2c-bus", "--imu"],
         );
+        // A device that is not an I²C bus.
+        assert_fails_cleanly(NAME, &[CALIBRATION, "--bus", "/dev/null"]);
+        let (_, _, err) = run(NAME, &[CALIBRATION, "--bus", "/dev/null"]);
+        assert!(err.contains("is it an I²C bus?"), "{err}");
         assert_fails_cleanly(NAME, &["robots/no-such.calibration.toml"]);
         assert_fails_cleanly(NAME, &[]);
         assert_fails_cleanly(NAME, &[CALIBRATION, "--frobnicate"]);
