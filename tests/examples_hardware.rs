@@ -184,6 +184,69 @@ mod dynamixel {
         }
     }
 
+    /// A status packet from `id` with a four-byte Present Position.
+    fn status(id: u8, position: i32) -> Vec<u8> {
+        let mut p = vec![0xFF, 0xFF, 0xFD, 0x00, id, 0x08, 0x00, 0x55, 0x00];
+        p.extend(position.to_le_bytes());
+        let crc = crc16(0, &p);
+        p.extend(crc.to_le_bytes());
+        p
+    }
+
+    /// The start pose is the servos' Present Position, not the paper's: a "port" file holding
+    /// 18 status replies (after room for the torque and Sync Read packets the example writes
+    /// over its start) is read as the servos, with ID 1 turned 20 units (1.8°) off the paper's
+    /// pose, and the first command is that measured pose.
+    #[test]
+    fn the_plan_starts_from_the_present_positions_read() {
+        let paper = PlanRequest::<f64, 6>::paper_section5().joints;
+        let ticks = |k: usize| {
+            let t = (2048.0 + paper[k / 3][k % 3] * 4096.0 / std::f64::consts::TAU).round() as i32;
+            if k == 0 {
+                t + 20
+            } else {
+                t
+            }
+        };
+        // Torque Enable (10 bytes of framing + 3) and the Sync Read of 18 IDs (10 + 4 + 18).
+        const WRITTEN: usize = 13 + 32;
+        let mut file = vec![0u8; WRITTEN];
+        for k in 0..18 {
+            file.extend(status(k as u8 + 1, ticks(k)));
+        }
+        let path =
+            std::env::temp_dir().join(format!("hexapose-dxl-read-{}.bin", std::process::id()));
+        std::fs::write(&path, &file).expect("write");
+        let (ok, out, err) = run(NAME, &[path.to_str().expect("utf-8")]);
+        let bytes = std::fs::read(&path).expect("read");
+        let _ = std::fs::remove_file(&path);
+        assert!(ok, "{err}\n{out}");
+        assert!(out.contains("measured start pose"), "{out}");
+        let replies = &bytes[WRITTEN..WRITTEN + 18 * 15];
+        assert_eq!(
+            replies,
+            &file[WRITTEN..],
+            "the replies were read, not overwritten"
+        );
+        let mut sent = packets(&bytes[..WRITTEN]);
+        sent.extend(packets(&bytes[WRITTEN + 18 * 15..]));
+        assert_eq!(sent[0], (0xFE, 0x03, vec![64, 0, 1]));
+        // Sync Read (0x82) of Present Position (132), 4 bytes, IDs 1 to 18.
+        let mut read = vec![132, 0, 4, 0];
+        read.extend(1..=18u8);
+        assert_eq!(sent[1], (0xFE, 0x82, read));
+        let first = &sent[2].2;
+        for (k, c) in first[4..].chunks(5).enumerate() {
+            let t = i32::from_le_bytes([c[1], c[2], c[3], c[4]]);
+            assert!(
+                (t - ticks(k)).abs() <= 1,
+                "ID {}: {t}, measured {}",
+                k + 1,
+                ticks(k)
+            );
+        }
+    }
+
     #[test]
     fn a_missing_port_or_silent_bus_is_one_clean_error() {
         assert_fails_cleanly(NAME, &["/dev/no-such-tty"]);
