@@ -6,7 +6,7 @@ use core::ops::{Add, Mul, Sub};
 
 use nalgebra::{Matrix3, Rotation3, UnitQuaternion, Vector3};
 
-use crate::error::Error;
+use crate::error::{f64_of, Error};
 use crate::scalar::{is_finite, Real};
 
 /// A body attitude, or a triple of Euler rates or accelerations in the same order (rad, rad/s,
@@ -24,6 +24,10 @@ pub struct Attitude<T> {
     /// γ: roll about y (rad); positive lowers the right side.
     pub roll: T,
 }
+
+/// The largest angle an attitude given to the planner or read from an IMU may have, either way
+/// (°): two turns. A turn and a half is a plan; a hundred turns is a unit mistake.
+pub const MAX_ATTITUDE_DEG: f64 = 720.0;
 
 impl<T: Real> Attitude<T> {
     /// An attitude from yaw, pitch and roll in radians.
@@ -56,7 +60,7 @@ impl<T: Real> Attitude<T> {
 
     /// `[yaw, pitch, roll]` in degrees.
     pub fn to_degrees(&self) -> [f64; 3] {
-        let d = |x: T| crate::error::f64_of(x).to_degrees();
+        let d = |x: T| f64_of(x).to_degrees();
         [d(self.yaw), d(self.pitch), d(self.roll)]
     }
 
@@ -82,6 +86,29 @@ impl<T: Real> Attitude<T> {
         } else {
             Err(Error::NonFinite { what, leg: None })
         }
+    }
+
+    /// `Ok(self)` when each angle is within [`MAX_ATTITUDE_DEG`] (two turns) of zero,
+    /// [`Error::OutOfRange`] naming the angle (`names` = yaw, pitch, roll) in degrees otherwise:
+    /// no body's attitude is further, so such a value is in the wrong unit (degrees given as
+    /// radians) or garbage.
+    pub(crate) fn check_within_two_turns(self, names: [&'static str; 3]) -> Result<Self, Error> {
+        let angles = [self.yaw, self.pitch, self.roll];
+        for (name, x) in names.into_iter().zip(angles) {
+            let deg = f64_of(x).to_degrees();
+            if deg.abs() > MAX_ATTITUDE_DEG {
+                return Err(Error::OutOfRange {
+                    name,
+                    value: deg,
+                    min: -MAX_ATTITUDE_DEG,
+                    max: MAX_ATTITUDE_DEG,
+                    unit: "°",
+                    hint: "no attitude is more than two turns from zero: angles are in radians \
+                           (is it in degrees?)",
+                });
+            }
+        }
+        Ok(self)
     }
 
     /// The rotation matrix `W_R_B = Rz(α)·Rx(β)·Ry(γ)` ([model: attitude](crate::model#attitude)).

@@ -649,24 +649,8 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         }
         // Finite but no attitude: an angle beyond two turns (1e300 rad made the wrapped error
         // meaningless and the correction NaN), or one in degrees.
-        for (name, x) in [
-            ("IMU yaw", r.attitude.yaw),
-            ("IMU pitch", r.attitude.pitch),
-            ("IMU roll", r.attitude.roll),
-        ] {
-            let deg = f64_of(x).to_degrees();
-            if deg.abs() > MAX_IMU_ANGLE_DEG {
-                return Err(Error::OutOfRange {
-                    name,
-                    value: deg,
-                    min: -MAX_IMU_ANGLE_DEG,
-                    max: MAX_IMU_ANGLE_DEG,
-                    unit: "°",
-                    hint: "no attitude is more than two turns from zero: the reading's angles \
-                           are in radians (is it in degrees?); check the IMU driver",
-                });
-            }
-        }
+        r.attitude
+            .check_within_two_turns(["IMU yaw", "IMU pitch", "IMU roll"])?;
         // Judged in f64 from the exact integer difference: no rounding of `T` moves a reading
         // across the bound.
         let max_age = f64_of(self.config.max_imu_age);
@@ -879,10 +863,6 @@ where
 fn seconds<T: Real>(later: Instant, earlier: Instant) -> T {
     c(later.secs_since(earlier))
 }
-
-/// The largest IMU angle accepted, either way (°): two turns. An IMU reports angles within a
-/// turn; beyond two the reading is no attitude (or is in degrees).
-const MAX_IMU_ANGLE_DEG: f64 = 720.0;
 
 /// Wraps an angle difference to (−π, π].
 fn wrap_angle<T: Real>(x: T) -> T {

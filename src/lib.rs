@@ -142,7 +142,7 @@ pub use robot::{
     LegSpec, LinkLengths, Robot, RobotSpec, Side,
 };
 
-pub use attitude::Attitude;
+pub use attitude::{Attitude, MAX_ATTITUDE_DEG};
 pub use mapping::{BodyPose, BodyRates, LegMotion, Stance};
 
 pub use planner::{

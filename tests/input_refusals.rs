@@ -183,3 +183,34 @@ fn an_unstable_start_names_its_support_legs() {
     );
     assert!(text.contains("legs 2, 3, 6"), "{text}");
 }
+
+#[test]
+fn an_attitude_beyond_two_turns_is_refused_up_front() {
+    // Before: a pitch of 1e29 rad (or 30 meaning 30°, times a hundred turns) reached the
+    // judgement and came back as "only 0 support legs" with every leg's reason, 620 characters
+    // that never said the number was no attitude.
+    use hexapose::Attitude;
+    let planner = HexapodPlanner::<f64>::paper();
+    let mut req = PlanRequest::<f64, 6>::paper_section5();
+    req.to = Attitude::new(0.0, 1e29, 0.0);
+    let err = planner.plan(&req).expect_err("no attitude");
+    let Error::OutOfRange { name, unit, .. } = err else {
+        panic!("{err:?}")
+    };
+    assert_eq!((name, unit), ("target pitch", "°"));
+    assert!(err.to_string().len() < 300, "{err}");
+    let mut req = PlanRequest::<f64, 6>::paper_section5();
+    req.from = Attitude::from_degrees([0.0, 0.0, -721.0]);
+    assert!(matches!(
+        planner.plan(&req),
+        Err(Error::OutOfRange {
+            name: "start roll",
+            ..
+        })
+    ));
+    // Two turns exactly is an attitude (the bound is inclusive), and so is a turn and a half.
+    let mut req = PlanRequest::<f64, 6>::paper_section5();
+    req.from = Attitude::from_degrees([540.0, 5.0, 0.0]);
+    req.to = Attitude::from_degrees([545.0, 18.0, 10.0]);
+    assert!(planner.plan(&req).is_ok());
+}

@@ -379,8 +379,12 @@ impl<T: Real, const N: usize> PlanRequest<T, N> {
     }
 
     fn validate(&self) -> Result<(), Error> {
-        self.from.check_finite("start attitude")?;
-        self.to.check_finite("target attitude")?;
+        self.from
+            .check_finite("start attitude")?
+            .check_within_two_turns(["start yaw", "start pitch", "start roll"])?;
+        self.to
+            .check_finite("target attitude")?
+            .check_within_two_turns(["target yaw", "target pitch", "target roll"])?;
         for (i, q) in self.joints.iter().enumerate() {
             if !all_finite(q) {
                 return Err(Error::NonFinite {
