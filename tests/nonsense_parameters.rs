@@ -229,6 +229,10 @@ fn the_presets_and_the_shipped_robot_files_still_load() {
     let mut files = 0;
     for entry in std::fs::read_dir(dir).expect("robots/") {
         let path = entry.expect("entry").path();
+        // Servo calibrations live beside the robot files; they are no robot descriptions.
+        if path.to_string_lossy().ends_with(".calibration.toml") {
+            continue;
+        }
         let text = std::fs::read_to_string(&path).expect("read");
         let spec: RobotSpec<f64, 6> = match path.extension().and_then(|e| e.to_str()) {
             Some("toml") => toml::from_str(&text).expect("toml"),
