@@ -8,6 +8,8 @@
 //!
 //! Options (angles in degrees, as in the paper):
 //! - `--from a,b,g` / `--to a,b,g`: E_f and E_a (default 0,5,0 and 5,18,10);
+//! - `--translate dx,dy,dz`: move the body origin by this much (cm, world frame) on the same
+//!   path parameter as the attitude (default 0,0,0: the paper's attitude-only change);
 //! - `--method smooth|jerk-limited|trapezoidal|linear` (default smooth: A = 8 s⁻³, T_a = 0.3 s);
 //! - `--period SECONDS`: a fixed period (default: the profile's own; 1.98889 s for the paper's
 //!   S-curve, and the same for the baselines so that they compare on one period);
@@ -21,8 +23,10 @@
 //!
 //! The CSV format is a contract: `# key: value` comment lines (`period_s`, `leg1`..`leg6` roles,
 //! `min_margin_m`, ...), then the header
-//! `t,yaw,pitch,roll,yaw_rate,pitch_rate,roll_rate,leg1_q1..leg6_q3,leg1_dq1..leg6_dq3`, in
-//! seconds, degrees and degrees per second, rows from t = 0 to t = period inclusive.
+//! `t,yaw,pitch,roll,yaw_rate,pitch_rate,roll_rate,leg1_q1..leg6_q3,leg1_dq1..leg6_dq3,x,y,z,x_rate,y_rate,z_rate`,
+//! in seconds, degrees, degrees per second, and for the body origin's position and velocity in
+//! the world frame centimetres and centimetres per second; rows from t = 0 to t = period
+//! inclusive.
 
 use std::fmt::Write as _;
 use std::process::ExitCode;
@@ -97,6 +101,10 @@ fn parse_args(argv: &[String]) -> Result<Args, String> {
         match flag.as_str() {
             "--from" => args.request.from = Attitude::from_degrees(parse_triple(&value("--from")?, "--from")?),
             "--to" => args.request.to = Attitude::from_degrees(parse_triple(&value("--to")?, "--to")?),
+            "--translate" => {
+                let d = parse_triple(&value("--translate")?, "--translate")?;
+                args.request = args.request.translated(Vector3::from(d) / 100.0);
+            }
             "--method" => {
                 let m = value("--method")?;
                 if !["smooth", "jerk-limited", "trapezoidal", "linear"].contains(&m.as_str()) {
@@ -146,7 +154,7 @@ fn parse_args(argv: &[String]) -> Result<Args, String> {
                 args.request.grounded = g;
             }
             "--help" | "-h" => {
-                return Err("usage: paper_maneuver [--from a,b,g] [--to a,b,g] [--method smooth|jerk-limited|trapezoidal|linear] [--period S] [--shortest] [--rate HZ] [--format table|csv|json] [--leg I=Q1,Q2,Q3]... [--grounded 1,2,3,6]".into())
+                return Err("usage: paper_maneuver [--from a,b,g] [--to a,b,g] [--translate dx,dy,dz] [--method smooth|jerk-limited|trapezoidal|linear] [--period S] [--shortest] [--rate HZ] [--format table|csv|json] [--leg I=Q1,Q2,Q3]... [--grounded 1,2,3,6]".into())
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
         }
@@ -204,6 +212,16 @@ fn table(plan: &Plan, rate: f64) -> Result<String, String> {
         o,
         "E_f = [{:.2}, {:.2}, {:.2}] deg  ->  E_a = [{:.2}, {:.2}, {:.2}] deg",
         f[0], f[1], f[2], t[0], t[1], t[2]
+    );
+    let path = plan.trajectory().path();
+    let (c0, c1) = (
+        path.start_position() * 100.0,
+        path.target_position() * 100.0,
+    );
+    let _ = writeln!(
+        o,
+        "c_f = [{:.2}, {:.2}, {:.2}] cm  ->  c_a = [{:.2}, {:.2}, {:.2}] cm (body origin, world)",
+        c0.x, c0.y, c0.z, c1.x, c1.y, c1.z
     );
     let _ = writeln!(o, "\nleg roles:");
     for (i, role) in plan.roles().iter().enumerate() {
@@ -314,7 +332,7 @@ fn csv(plan: &Plan, rate: f64) -> Result<String, String> {
     let _ = writeln!(o, "# min_margin_m: {:.9}", r.min_margin);
     let _ = writeln!(o, "# static_margin_m: {:.9}", r.static_margin);
     let _ = writeln!(o, "# shortest_period_s: {:.9}", r.shortest_period);
-    let _ = writeln!(o, "# units: s, deg, deg/s");
+    let _ = writeln!(o, "# units: s, deg, deg/s; x,y,z in cm and cm/s");
     let mut header = String::from("t,yaw,pitch,roll,yaw_rate,pitch_rate,roll_rate");
     for prefix in ["q", "dq"] {
         for i in 1..=6 {
@@ -323,6 +341,7 @@ fn csv(plan: &Plan, rate: f64) -> Result<String, String> {
             }
         }
     }
+    header.push_str(",x,y,z,x_rate,y_rate,z_rate");
     let _ = writeln!(o, "{header}");
     for s in plan.samples(rate).map_err(|e| e.to_string())? {
         let s = s.map_err(|e| e.to_string())?;
@@ -342,6 +361,9 @@ fn csv(plan: &Plan, rate: f64) -> Result<String, String> {
             for q in leg.rates.iter() {
                 let _ = write!(o, ",{:.6}", deg(*q));
             }
+        }
+        for x in s.position.iter().chain(s.velocity.iter()) {
+            let _ = write!(o, ",{:.6}", x * 100.0);
         }
         let _ = writeln!(o);
     }

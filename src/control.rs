@@ -467,6 +467,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
             &target,
             &corrected,
             &target_rates,
+            (&on_path.position, &on_path.velocity),
             follower_time,
             follower_scale,
         ) {
@@ -685,21 +686,29 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         self.correction = (e * cfg.proportional_gain + self.integral).map(|x| x.clamp(-cb, cb));
     }
 
-    /// The fixed-feet mapping at the corrected attitude.
-    /// Maps the corrected attitude `attitude` with the feet fixed; `planned` is the plan's own
-    /// attitude at this point of the path (where the legs in the air keep their feet).
+    /// Maps the corrected attitude `attitude` with the feet fixed, the body origin where the
+    /// plan has it (`origin`: its position and velocity; the correction is on the attitude
+    /// only, as the IMU measures only that); `planned` is the plan's own attitude at this point
+    /// of the path (where the legs in the air keep their feet).
     fn map(
         &self,
         planned: &Attitude<T>,
         attitude: &Attitude<T>,
         rates: &Attitude<T>,
+        origin: (&Vector3<T>, &Vector3<T>),
         follower_time: T,
         follower_scale: T,
     ) -> Result<[LegMotion<T>; N], Error> {
         let robot = self.plan.robot();
         let stance = self.plan.stance();
-        let pose = BodyPose::from_attitude(*attitude);
-        let body_rates = BodyRates::from_attitude_rates(*rates);
+        let pose = BodyPose {
+            position: *origin.0,
+            attitude: *attitude,
+        };
+        let body_rates = BodyRates {
+            velocity: *origin.1,
+            attitude_rates: *rates,
+        };
         let frame = PoseFrame::new(&pose, &body_rates);
         let mut out = [LegMotion::default(); N];
         for (i, o) in out.iter_mut().enumerate() {
@@ -717,12 +726,13 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
                     ),
                     None => leg_motion(leg, &frame, &stance.feet[i], branch),
                 },
-                LegRole::Air => Ok(self.air_leg(i, planned, attitude, &frame)),
+                LegRole::Air => Ok(self.air_leg(i, planned, attitude, origin.0, &frame)),
             }
             .map_err(|e| e.with_leg(i + 1))?;
             // At the measured pose, with the follower not yet lifted, the joints are the
             // measured ones, bit for bit, as the plan's first sample is.
             let at_start = *attitude == self.plan.trajectory().start()
+                && *origin.0 == self.plan.trajectory().path().start_position()
                 && (self.plan.roles()[i] == LegRole::Support
                     || (self.plan.roles()[i] == LegRole::Follower && follower_time <= T::zero()));
             if at_start {
@@ -733,7 +743,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
     }
 
     /// A leg in the air: the plan holds its joints, which puts its foot at
-    /// `R(E_planned)·foot_in_body(held)` in the world. Under a correction its foot stays there,
+    /// `R(E_planned)·foot_in_body(held) + c` in the world. Under a correction its foot stays there,
     /// so a correction never tilts an air foot down onto the ground (a held foot moves with the
     /// body, and a few degrees at a 0.2 m lever are centimetres). Without a correction, or where
     /// that point has no solution on the held pose's branch, the leg keeps its held joints.
@@ -742,6 +752,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
         i: usize,
         planned: &Attitude<T>,
         corrected: &Attitude<T>,
+        origin: &Vector3<T>,
         frame: &PoseFrame<T>,
     ) -> LegMotion<T> {
         let held = self.plan.stance().held[i];
@@ -753,7 +764,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PostureController<T, N, P> {
             return hold;
         }
         let leg = &self.plan.robot().legs()[i];
-        let foot = planned.matrix() * leg.foot_in_body(&held);
+        let foot = planned.matrix() * leg.foot_in_body(&held) + origin;
         // On the held pose's own branch: a correction moves the foot by millimetres, and the
         // joints by about as much, never to another solution.
         match leg_motion(leg, frame, &foot, Some(&self.plan.branches()[i])) {
@@ -850,12 +861,12 @@ where
         fault: hal::Error::kind(&e),
     })?;
     let from = reading.attitude.check_finite("measured attitude")?;
-    Ok(PlanRequest {
+    Ok(PlanRequest::attitude(
         joints,
         grounded,
         from,
-        to: to.check_finite("target attitude")?,
-    })
+        to.check_finite("target attitude")?,
+    ))
 }
 
 /// `later − earlier` in seconds in `T` (negative when `earlier` is later): the difference is

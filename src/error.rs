@@ -487,7 +487,7 @@ impl fmt::Display for Error {
                 at_s,
             } => write!(
                 f,
-                "leg {leg}: its foot is in the air, but the body's turn brings it to {} above \
+                "leg {leg}: its foot is in the air, but the body's motion brings it to {} above \
                  the ground at s = {at_s:.4} of the path, not above the {} clearance: lift the \
                  leg higher, or count it as grounded",
                 Metres(height),

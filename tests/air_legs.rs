@@ -6,12 +6,12 @@ use hexapose::nalgebra::Vector3;
 use hexapose::{paper_prototype, Attitude, Error, PlanRequest, PlannerConfig, PosturePlanner};
 
 fn standing() -> PlanRequest<f64, 6> {
-    PlanRequest {
-        joints: [Vector3::new(0.0, 0.2, -1.6); 6],
-        grounded: [true; 6],
-        from: Attitude::zero(),
-        to: Attitude::from_degrees([2.0, 3.0, 2.0]),
-    }
+    PlanRequest::attitude(
+        [Vector3::new(0.0, 0.2, -1.6); 6],
+        [true; 6],
+        Attitude::zero(),
+        Attitude::from_degrees([2.0, 3.0, 2.0]),
+    )
 }
 
 /// A leg flagged as in the air whose foot stands where the grounded feet do (on the ground)

@@ -32,12 +32,12 @@ fn case() -> (Robot<f64, 6>, PlanRequest<f64, 6>) {
     let robot = Robot::new(specs).expect("valid limits");
     let mut joints = [Vector3::new(0.0, 0.2, -1.6); 6];
     joints[0] = Vector3::new((-5f64).to_radians(), 25f64.to_radians(), -1.6);
-    let request = PlanRequest {
+    let request = PlanRequest::attitude(
         joints,
-        grounded: [true; 6],
-        from: Attitude::zero(),
-        to: Attitude::from_degrees([25.0, 10.0, 0.0]),
-    };
+        [true; 6],
+        Attitude::zero(),
+        Attitude::from_degrees([25.0, 10.0, 0.0]),
+    );
     (robot, request)
 }
 

@@ -11,12 +11,12 @@ use hexapose::{
 
 /// The paper's six legs on the ground at a common stance, the body level.
 fn standing() -> PlanRequest<f64, 6> {
-    PlanRequest {
-        joints: [Vector3::new(0.0, 0.2, -1.6); 6],
-        grounded: [true; 6],
-        from: Attitude::zero(),
-        to: Attitude::zero(),
-    }
+    PlanRequest::attitude(
+        [Vector3::new(0.0, 0.2, -1.6); 6],
+        [true; 6],
+        Attitude::zero(),
+        Attitude::zero(),
+    )
 }
 
 fn plan(

@@ -53,6 +53,10 @@ fn csv_contract() {
             }
         }
     }
+    // The body origin, after the last joint column.
+    for name in ["x", "y", "z", "x_rate", "y_rate", "z_rate"] {
+        want.push(name.into());
+    }
     assert_eq!(header, want);
     let rows: Vec<Vec<f64>> = lines
         .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())

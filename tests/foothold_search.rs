@@ -8,7 +8,7 @@
 
 use hexapose::kinematics::Branch;
 use hexapose::planner::foothold::footholds;
-use hexapose::{corner_hexapod, paper_prototype, quadruped, Attitude, Leg, Plane};
+use hexapose::{corner_hexapod, paper_prototype, quadruped, Attitude, BodyPose, Leg, Plane};
 use nalgebra::{Matrix3, Vector3};
 
 /// The leg's mid-range pose: the middle of every joint range.
@@ -82,8 +82,13 @@ fn gaps() -> Vec<(String, f64)> {
         for (plane_name, plane) in [("level", Plane::horizontal(z)), ("tilted", tilted(z))] {
             for (at_name, at) in [("target", target), ("level", level)] {
                 for (i, leg) in legs.iter().enumerate() {
-                    let Ok((cands, count)) = footholds(leg, i + 1, &plane, &at, &branch(leg))
-                    else {
+                    let Ok((cands, count)) = footholds(
+                        leg,
+                        i + 1,
+                        &plane,
+                        &BodyPose::from_attitude(at),
+                        &branch(leg),
+                    ) else {
                         continue;
                     };
                     assert!(count > 0);

@@ -145,12 +145,12 @@ fn planner_refuses_a_period_whose_time_scaling_overflows() {
     let mut req = PlanRequest::<f64, 6>::paper_section5();
     req.from = Attitude::zero();
     req.to = Attitude::zero();
-    let req = PlanRequest {
-        joints: req.joints.map(|q| q.map(|x| x as f32)),
-        grounded: req.grounded,
-        from: Attitude::zero(),
-        to: Attitude::zero(),
-    };
+    let req = PlanRequest::attitude(
+        req.joints.map(|q| q.map(|x| x as f32)),
+        req.grounded,
+        Attitude::zero(),
+        Attitude::zero(),
+    );
     let config = PlannerConfig {
         profile: AnyProfile::jerk_limited(4.9921494, 20.0, 50.226067).expect("valid limits"),
         period: PeriodChoice::Fixed(1.0126513e-32),
@@ -178,12 +178,12 @@ fn planner_refuses_a_period_whose_time_scaling_overflows() {
 #[test]
 fn planner_report_has_no_nan_accelerations() {
     let base = PlanRequest::<f64, 6>::paper_section5();
-    let req = PlanRequest {
-        joints: base.joints.map(|q| q.map(|x| x as f32)),
-        grounded: base.grounded,
-        from: Attitude::zero(),
-        to: Attitude::zero(),
-    };
+    let req = PlanRequest::attitude(
+        base.joints.map(|q| q.map(|x| x as f32)),
+        base.grounded,
+        Attitude::zero(),
+        Attitude::zero(),
+    );
     let planned = AnyProfile::linear(3.8501545e-34f32).and_then(|profile| {
         let config = PlannerConfig {
             profile,

@@ -307,12 +307,12 @@ mod stability_threshold {
         let robot = hexapose::quadruped::<f64>();
         let mut config = PlannerConfig::new(robot);
         config.stability_threshold = 0.5;
-        let request = PlanRequest {
-            joints: [hexapose::nalgebra::Vector3::new(0.0, 0.3, -1.6); 4],
-            grounded: [true; 4],
-            from: hexapose::Attitude::zero(),
-            to: hexapose::Attitude::from_degrees([0.0, 2.0, 0.0]),
-        };
+        let request = PlanRequest::attitude(
+            [hexapose::nalgebra::Vector3::new(0.0, 0.3, -1.6); 4],
+            [true; 4],
+            hexapose::Attitude::zero(),
+            hexapose::Attitude::from_degrees([0.0, 2.0, 0.0]),
+        );
         let err = PosturePlanner::new(config)
             .plan(&request)
             .expect_err("0.5 m");

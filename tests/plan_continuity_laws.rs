@@ -154,12 +154,12 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
         grounded[a] = false;
         joints[a].y += 0.5;
     }
-    let request = PlanRequest {
+    let request = PlanRequest::attitude(
         joints,
         grounded,
-        from: Attitude::zero(),
-        to: Attitude::from_degrees(c.to),
-    };
+        Attitude::zero(),
+        Attitude::from_degrees(c.to),
+    );
     Some((robot, request))
 }
 

@@ -118,12 +118,12 @@ fn stance_request(
     to: [f64; 3],
     grounded: [bool; 6],
 ) -> PlanRequest<f64, 6> {
-    PlanRequest {
-        joints: [q; 6],
+    PlanRequest::attitude(
+        [q; 6],
         grounded,
-        from: Attitude::from_degrees(from),
-        to: Attitude::from_degrees(to),
-    }
+        Attitude::from_degrees(from),
+        Attitude::from_degrees(to),
+    )
 }
 
 proptest! {

@@ -87,12 +87,12 @@ fn parse_args(argv: &[String], default_to: [f64; 3]) -> Result<Args, String> {
 
 fn report<const N: usize>(demo: &Demo<N>, args: &Args) -> Result<String, String> {
     let q = Vector3::from(demo.stance_deg).map(f64::to_radians);
-    let request = PlanRequest {
-        joints: [q; N],
-        grounded: [true; N],
-        from: Attitude::zero(),
-        to: Attitude::from_degrees(args.to),
-    };
+    let request = PlanRequest::attitude(
+        [q; N],
+        [true; N],
+        Attitude::zero(),
+        Attitude::from_degrees(args.to),
+    );
     let config = PlannerConfig {
         period: if args.shortest {
             PeriodChoice::Shortest

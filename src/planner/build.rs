@@ -5,10 +5,11 @@
 use nalgebra::Vector3;
 
 use crate::error::{f64_of, Blocked, BlockedLegs, Cause, Error, Joint, LimitKind};
-use crate::mapping::{BodyPose, Stance};
+use crate::mapping::Stance;
 use crate::planner::certify::{
-    certify_leg, prove_rates, swing_acceleration_bounds, swing_jerk_bounds, swing_speed_bounds,
-    turn_rate_bound, LegCertificate, Motion, RateFailure, RateGoal, SwingFoot, VISIT_BUDGET,
+    certify_leg, fixed_foot_reach, prove_rates, swing_acceleration_bounds, swing_jerk_bounds,
+    swing_speed_bounds, turn_rate_bound, LegCertificate, Motion, RateFailure, RateGoal, SwingFoot,
+    VISIT_BUDGET,
 };
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
@@ -41,7 +42,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     profile: P,
 ) -> Result<PosturePlan<T, N, P>, Error> {
     let robot = &config.robot;
-    let start = BodyPose::from_attitude(request.from);
+    let start = request.start_pose();
     let stance = Stance::measure(robot, &request.joints, request.grounded, &start)?;
 
     // Every leg starts from its measured joints: legs in the air hold them, grounded legs
@@ -52,8 +53,8 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     }
 
     // Step 1: Algorithm 1 along the whole path.
-    let target = request.target();
-    let path = AttitudePath::new(request.from, target)?;
+    let target = request.target_pose();
+    let path = AttitudePath::between(start, target)?;
     let judgement = judge(robot, &stance, &path, config.path_samples);
     let roles = judgement.map(|j| j.role);
     let support = roles.map(|r| r == LegRole::Support);
@@ -323,9 +324,10 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
                 threshold,
                 support,
             }) => {
-                let e = plan.trajectory.attitude(c(time));
+                let s = plan.trajectory.sample(c(time)).path.position;
+                let pose = plan.trajectory.path().pose_at(s);
                 let static_ok = plan
-                    .static_margin(&e)
+                    .static_margin(&pose)
                     .is_ok_and(|m| m >= plan.config.stability_threshold);
                 if matches!(config.period, PeriodChoice::Shortest) && static_ok && attempts < 16 {
                     period *= c(1.25);
@@ -536,7 +538,10 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
     let s2 = profile.peak_acceleration();
-    let delta = unit.path().delta();
+    let path = unit.path();
+    let delta = path.delta();
+    let origin = path.start_position();
+    let shift = path.translation().norm();
     let (far, speed, accel, swing) = match (plan.roles[i], &plan.swings[i]) {
         (LegRole::Follower, Some(sw)) => {
             let d = (sw.to - sw.from).norm();
@@ -545,13 +550,18 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
             let (b2, l2) = swing_acceleration_bounds::<T>(sw.shape);
             let (b3, l3) = swing_jerk_bounds::<T>(sw.shape);
             (
-                sw.from.norm() + d + lift,
+                (sw.from - origin).norm() + d + lift + shift,
                 d * b1 + lift * l1,
                 d * b2 + lift * l2,
                 Some((*sw, d * b3 + lift * l3)),
             )
         }
-        _ => (plan.stance.feet[i].norm(), T::zero(), T::zero(), None),
+        _ => (
+            fixed_foot_reach(&plan.stance.feet[i], path),
+            T::zero(),
+            T::zero(),
+            None,
+        ),
     };
     let motion = Motion {
         turn: turn_rate_bound(&delta),
@@ -562,6 +572,8 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
         far,
         speed,
         accel,
+        origin,
+        shift,
         swing,
     };
     prove_rates(
@@ -575,9 +587,9 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
 }
 
 /// Proves that a foot held at `foot` in the body frame stays more than `clearance` above
-/// `plane` while the body turns along `path` (the body at the origin): its height
-/// `h(s) = n·(R(E(s))·f − p₀)` changes at most `L = (|Δα| + |Δβ| + |Δγ|)·|f|` per unit of s, so
-/// on an interval of half-width `h` around `m` it is at least `h(m) − h·L`. Intervals are halved
+/// `plane` while the body moves along `path`: its height `h(s) = n·(R(E(s))·f + c(s) − p₀)`
+/// changes at most `L = (|Δα| + |Δβ| + |Δγ|)·|f| + |Δc|` per unit of s, so on an interval of
+/// half-width `h` around `m` it is at least `h(m) − h·L`. Intervals are halved
 /// until that bound clears, or a midpoint does not (the refusal names it). Returns the proven
 /// lower bound of the height.
 fn prove_air_height<T: Real>(
@@ -590,9 +602,14 @@ fn prove_air_height<T: Real>(
 ) -> Result<T, Error> {
     let delta = path.delta();
     let eps = T::default_epsilon();
-    let slope = turn_rate_bound(&delta) * foot.norm() * (T::one() + c::<T>(64.0) * eps);
-    let round = c::<T>(64.0) * eps * (foot.norm() + plane.point.norm());
-    let height = |s: T| plane.height_of(&(path.at(s).matrix() * foot));
+    let grow = T::one() + c::<T>(64.0) * eps;
+    let slope = turn_rate_bound(&delta) * foot.norm() * grow + path.translation().norm() * grow;
+    let far = path
+        .start_position()
+        .norm()
+        .max(path.target_position().norm());
+    let round = c::<T>(64.0) * eps * (foot.norm() + plane.point.norm() + far);
+    let height = |s: T| plane.height_of(&(path.at(s).matrix() * foot + path.position_at(s)));
     let start = start.clamp(1, 4096);
     let n: T = c(start as f64);
     let mut lowest = T::max_value().unwrap_or(T::one());

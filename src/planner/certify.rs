@@ -139,8 +139,8 @@ pub(crate) fn turn_rate_bound<T: Real>(delta: &Attitude<T>) -> T {
     delta.yaw.abs() + delta.pitch.abs() + delta.roll.abs()
 }
 
-/// A support leg: the foot fixed at `foot` in W, the body turning along E(s) about the world
-/// origin (the body's position is fixed at the origin during an attitude adjustment).
+/// A support leg: the foot fixed at `foot` in W, the body turning along E(s) and its origin
+/// moving along c(s).
 pub(crate) struct FixedFoot<'a, T: Real> {
     pub(crate) mount: Vector3<T>,
     pub(crate) foot: Vector3<T>,
@@ -149,16 +149,26 @@ pub(crate) struct FixedFoot<'a, T: Real> {
 
 impl<T: Real> FootPath<T> for FixedFoot<'_, T> {
     fn foot(&self, s: T) -> Vector3<T> {
-        self.path.at(s).matrix().transpose() * self.foot - self.mount
+        self.path.at(s).matrix().transpose() * (self.foot - self.path.position_at(s)) - self.mount
     }
 
     fn speed_bound(&self) -> T {
-        // d/ds (Rᵀ F) = −Rᵀ (ω_s × F).
-        turn_rate_bound(&self.path.delta()) * self.foot.norm()
+        // d/ds (Rᵀ (F − c)) = −Rᵀ (ω_s × (F − c)) − Rᵀ Δc, and |F − c(s)| is convex in s,
+        // so largest at an end.
+        turn_rate_bound(&self.path.delta()) * fixed_foot_reach(&self.foot, self.path)
+            + self.path.translation().norm()
     }
 }
 
-/// A follower: the foot on its swing in τ, the body along E(s(τ)) at period 1.
+/// The largest distance `|F − c(s)|` of a point fixed in W from the body origin along `path`:
+/// the distance is convex in s, so it is the larger of its two ends.
+pub(crate) fn fixed_foot_reach<T: Real>(foot: &Vector3<T>, path: &AttitudePath<T>) -> T {
+    (foot - path.start_position())
+        .norm()
+        .max((foot - path.target_position()).norm())
+}
+
+/// A follower: the foot on its swing in τ, the body along E(s(τ)), c(s(τ)) at period 1.
 pub(crate) struct SwingFoot<'a, T: Real, P> {
     pub(crate) mount: Vector3<T>,
     pub(crate) swing: &'a Swing<T>,
@@ -168,18 +178,21 @@ pub(crate) struct SwingFoot<'a, T: Real, P> {
 impl<T: Real, P: Profile<T>> FootPath<T> for SwingFoot<'_, T, P> {
     fn foot(&self, tau: T) -> Vector3<T> {
         let (p, _, _) = self.swing.at(tau);
-        self.unit.attitude(tau).matrix().transpose() * p - self.mount
+        let body = self.unit.sample(tau);
+        body.attitude.matrix().transpose() * (p - body.position) - self.mount
     }
 
     fn speed_bound(&self) -> T {
         let (b1, l1) = swing_speed_bounds::<T>(self.swing.shape);
         let d = (self.swing.to - self.swing.from).norm();
         let lift = self.swing.height.abs();
-        let foot_speed = d * b1 + lift * l1;
-        let farthest = self.swing.from.norm() + d + lift;
-        let omega =
-            turn_rate_bound(&self.unit.path().delta()) * self.unit.profile().peak_velocity();
-        // d/dτ (Rᵀ P) = Rᵀ (P' − ω_τ × P).
+        let path = self.unit.path();
+        let shift = path.translation().norm();
+        let s1 = self.unit.profile().peak_velocity();
+        let foot_speed = d * b1 + lift * l1 + shift * s1;
+        let farthest = (self.swing.from - path.start_position()).norm() + d + lift + shift;
+        let omega = turn_rate_bound(&path.delta()) * s1;
+        // With r = P − c: d/dτ (Rᵀ r) = Rᵀ (r' − ω_τ × r), |r'| ≤ |P'| + |Δc|·|s'|.
         foot_speed + omega * farthest
     }
 }
@@ -381,11 +394,16 @@ pub(crate) struct Motion<T: Real> {
     /// whose velocity steps: it moves at constant `s'` between its steps).
     pub(crate) s1: T,
     pub(crate) s2: T,
-    /// `|P|` in W at most (the fixed foot's, or the swing's farthest point).
+    /// `|P − c|` in W at most: the foot's distance from the body origin (the fixed foot's, or
+    /// the swing's farthest point, the body's translation included).
     pub(crate) far: T,
     /// `|dP/dτ|` and `|d²P/dτ²|` of the foot in W at most (zero for a support leg).
     pub(crate) speed: T,
     pub(crate) accel: T,
+    /// Where the body origin starts (c_f) and `|Δc|`, how far it moves along the path: the
+    /// origin's own speed and acceleration are `|Δc|·|s'|` and `|Δc|·|s''|`.
+    pub(crate) origin: Vector3<T>,
+    pub(crate) shift: T,
     /// A follower's swing and the largest `|d³P/dτ³|` of it, to bound the foot's speed and
     /// acceleration on each interval from their values at its midpoint.
     pub(crate) swing: Option<(Swing<T>, T)>,
@@ -495,13 +513,17 @@ pub(crate) fn prove_rates<T: Real>(
                 Some((sw, jerk)) => {
                     let (pm, vm, am) = sw.at(m);
                     (
-                        (pm.norm() + h * motion.speed).min(motion.far),
+                        ((pm - motion.origin).norm() + h * motion.speed + motion.shift)
+                            .min(motion.far),
                         (vm.norm() + h * motion.accel).min(motion.speed),
                         (am.norm() + h * *jerk).min(motion.accel),
                     )
                 }
                 None => (motion.far, motion.speed, motion.accel),
             };
+            // The foot relative to the body origin: r = P − c, r' = P' − Δc·s', r'' = P'' − Δc·s''.
+            let speed = speed + motion.shift * sd;
+            let accel = accel + motion.shift * motion.s2;
             let v_bound = (speed + omega * far) * grow;
             let a_bound = (accel + (omega_dot + omega * omega) * far + two * omega * speed) * grow;
             let delta = h * v_bound + c::<T>(64.0) * eps * (p.norm() + l1 + reach_hi);

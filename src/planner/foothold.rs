@@ -23,9 +23,9 @@
 
 use nalgebra::Vector3;
 
-use crate::attitude::Attitude;
 use crate::error::Error;
 use crate::kinematics::Branch;
+use crate::mapping::BodyPose;
 use crate::planner::SwingShape;
 use crate::robot::Leg;
 use crate::scalar::{c, Real};
@@ -111,16 +111,18 @@ impl<T: Real> Swing<T> {
     }
 }
 
-/// The foothold score of a world point for `leg` at attitude `at`: the smallest joint clearance
-/// over that joint's half-range, or `None` where the point is unreachable or out of limits.
+/// The foothold score of a world point for `leg` with the body at `position` turned by
+/// `at_rt`ᵀ: the smallest joint clearance over that joint's half-range, or `None` where the
+/// point is unreachable or out of limits.
 fn score<T: Real>(
     leg: &Leg<T>,
     branch: &Branch<T>,
     at_rt: &nalgebra::Matrix3<T>,
+    position: &Vector3<T>,
     x: &Vector3<T>,
 ) -> Option<T> {
     let q = leg
-        .solve_on(&(at_rt * x - leg.mount()), branch)
+        .solve_on(&(at_rt * (x - position) - leg.mount()), branch)
         .ok()?
         .joints;
     let lim = leg.limits();
@@ -162,7 +164,7 @@ fn insert<T: Real>(
     }
 }
 
-/// The foothold candidates of a follower leg on `plane` at the target attitude, best first
+/// The foothold candidates of a follower leg on `plane` at the target pose, best first
 /// (see the module docs for the approximation), each solved on `branch` (the branch the leg
 /// stands in, so that its swing never changes solution). Each is `(point, score)`; `count` says
 /// how many were found.
@@ -174,10 +176,10 @@ fn insert<T: Real>(
 /// # Example
 /// ```
 /// use hexapose::planner::foothold::footholds;
-/// use hexapose::{paper_prototype, Attitude, Plane};
+/// use hexapose::{paper_prototype, Attitude, BodyPose, Plane};
 /// let robot = paper_prototype::<f64>();
 /// let ground = Plane::horizontal(-0.11);
-/// let target = Attitude::from_degrees([5.0, 18.0, 10.0]);
+/// let target = BodyPose::from_attitude(Attitude::from_degrees([5.0, 18.0, 10.0]));
 /// let leg = &robot.legs()[0];
 /// let branch = leg.branch(&hexapose::nalgebra::Vector3::new(0.3, -0.1, -1.0));
 /// let (cands, count) = footholds(leg, 1, &ground, &target, &branch)?;
@@ -189,10 +191,11 @@ pub fn footholds<T: Real>(
     leg: &Leg<T>,
     leg_number: usize,
     plane: &Plane<T>,
-    at: &Attitude<T>,
+    at: &BodyPose<T>,
     branch: &Branch<T>,
 ) -> Result<(Candidates<T>, usize), Error> {
-    let r = at.matrix();
+    let r = at.attitude.matrix();
+    let position = &at.position;
     let rt = r.transpose();
     let lim = leg.limits();
     let two: T = c(2.0);
@@ -201,7 +204,7 @@ pub fn footholds<T: Real>(
         (lim.femur.min + lim.femur.max) / two,
         (lim.tibia.min + lim.tibia.max) / two,
     );
-    let centre = plane.project_vertically(&(r * leg.foot_in_body(&mid)));
+    let centre = plane.project_vertically(&(r * leg.foot_in_body(&mid) + position));
     let links = leg.links();
     let reach = links.coxa + links.femur + links.tibia;
     // A basis of the plane aligned with the body's heading at the target, so that the grid,
@@ -224,7 +227,7 @@ pub fn footholds<T: Real>(
     for a in -coarse..=coarse {
         for b in -coarse..=coarse {
             let x = centre + u * (step * c::<T>(a as f64)) + v * (step * c::<T>(b as f64));
-            if let Some(s) = score(leg, branch, &rt, &x) {
+            if let Some(s) = score(leg, branch, &rt, position, &x) {
                 insert(&mut best, &mut count, x, s);
             }
         }
@@ -242,7 +245,7 @@ pub fn footholds<T: Real>(
                 continue;
             }
             let x = seed + u * (fstep * c::<T>(a as f64)) + v * (fstep * c::<T>(b as f64));
-            if let Some(s) = score(leg, branch, &rt, &x) {
+            if let Some(s) = score(leg, branch, &rt, position, &x) {
                 insert(&mut best, &mut count, x, s);
             }
         }

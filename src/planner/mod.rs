@@ -16,6 +16,7 @@ use nalgebra::Vector3;
 
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error};
+use crate::mapping::BodyPose;
 use crate::profile::{AnyProfile, Profile};
 use crate::robot::{paper_prototype, Robot};
 use crate::scalar::{all_finite, c, is_finite, Real};
@@ -346,7 +347,31 @@ pub struct PlanRequest<T: Real, const N: usize> {
     /// an unwrapped target (181°, or 540° for a turn and a half) asks for exactly that turn.
     /// See [`PlanRequest::target`].
     pub to: Attitude<T>,
+    /// The measured position c_f of the body origin (the CoM) in the world frame W (m). The
+    /// feet are placed in W from it, so a [`Ground::Given`] plane is in the same frame. Zero
+    /// (W's origin at the body) unless the robot knows where it stands.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "Vector3::zeros", skip_serializing_if = "is_zero")
+    )]
+    pub from_position: Vector3<T>,
+    /// The target position c_a of the body origin in W (m): `from_position` for a change of
+    /// attitude only. The body's position and attitude move on one path parameter s.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default = "Vector3::zeros", skip_serializing_if = "is_zero")
+    )]
+    pub to_position: Vector3<T>,
 }
+
+#[cfg(feature = "serde")]
+fn is_zero<T: Real>(v: &Vector3<T>) -> bool {
+    v.iter().all(|x| *x == T::zero())
+}
+
+/// How far from W's origin a requested body position may be (m): a legged robot's body moves
+/// by centimetres while its feet stay put; a larger value is a unit mistake (mm for m).
+pub const MAX_POSITION_M: f64 = 100.0;
 
 impl<T: Real, const N: usize> PlanRequest<T, N> {
     /// The attitude the plan ends at: [`to`](Self::to), with a yaw in (−180°, 180°] moved by a
@@ -378,6 +403,93 @@ impl<T: Real, const N: usize> PlanRequest<T, N> {
         to
     }
 
+    /// A change of attitude only, from `from` to `to`, the body origin staying at W's origin.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::{Attitude, PlanRequest};
+    /// let paper = PlanRequest::<f64, 6>::paper_section5();
+    /// let req = PlanRequest::attitude(paper.joints, paper.grounded, paper.from, paper.to);
+    /// assert_eq!(req, paper);
+    /// ```
+    pub fn attitude(
+        joints: [Vector3<T>; N],
+        grounded: [bool; N],
+        from: Attitude<T>,
+        to: Attitude<T>,
+    ) -> Self {
+        PlanRequest {
+            joints,
+            grounded,
+            from,
+            to,
+            from_position: Vector3::zeros(),
+            to_position: Vector3::zeros(),
+        }
+    }
+
+    /// A change of the whole body pose, from `from` (the measured attitude and position) to
+    /// `to`.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::nalgebra::Vector3;
+    /// use hexapose::{BodyPose, HexapodPlanner, PlanRequest};
+    /// let paper = PlanRequest::<f64, 6>::paper_section5();
+    /// // The paper's attitude change with the body raised by 1 cm.
+    /// let to = BodyPose { position: Vector3::new(0.0, 0.0, 0.01), attitude: paper.to };
+    /// let req = PlanRequest::pose(paper.joints, paper.grounded, BodyPose::from_attitude(paper.from), to);
+    /// let plan = HexapodPlanner::paper().plan(&req)?;
+    /// hexapose::approx::assert_relative_eq!(plan.sample(plan.period())?.position.z, 0.01);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn pose(
+        joints: [Vector3<T>; N],
+        grounded: [bool; N],
+        from: BodyPose<T>,
+        to: BodyPose<T>,
+    ) -> Self {
+        PlanRequest {
+            joints,
+            grounded,
+            from: from.attitude,
+            to: to.attitude,
+            from_position: from.position,
+            to_position: to.position,
+        }
+    }
+
+    /// The same request with the body moved by `translation` (m, in W) on the way: the target
+    /// position becomes `from_position + translation`.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::nalgebra::Vector3;
+    /// use hexapose::PlanRequest;
+    /// let up = PlanRequest::<f64, 6>::paper_section5().translated(Vector3::new(0.0, 0.0, 0.02));
+    /// assert_eq!(up.to_position, Vector3::new(0.0, 0.0, 0.02));
+    /// ```
+    pub fn translated(mut self, translation: Vector3<T>) -> Self {
+        self.to_position = self.from_position + translation;
+        self
+    }
+
+    /// The measured body pose (c_f, E_f).
+    pub fn start_pose(&self) -> BodyPose<T> {
+        BodyPose {
+            position: self.from_position,
+            attitude: self.from,
+        }
+    }
+
+    /// The pose the plan ends at: c_a and [`target`](Self::target).
+    pub fn target_pose(&self) -> BodyPose<T> {
+        BodyPose {
+            position: self.to_position,
+            attitude: self.target(),
+        }
+    }
+
     fn validate(&self) -> Result<(), Error> {
         self.from
             .check_finite("start attitude")?
@@ -385,6 +497,36 @@ impl<T: Real, const N: usize> PlanRequest<T, N> {
         self.to
             .check_finite("target attitude")?
             .check_within_two_turns(["target yaw", "target pitch", "target roll"])?;
+        for (position, what, names) in [
+            (
+                &self.from_position,
+                "start position",
+                ["start x", "start y", "start z"],
+            ),
+            (
+                &self.to_position,
+                "target position",
+                ["target x", "target y", "target z"],
+            ),
+        ] {
+            for (name, x) in names.into_iter().zip(position.iter()) {
+                let x = f64_of(*x);
+                if !x.is_finite() {
+                    return Err(Error::NonFinite { what, leg: None });
+                }
+                if x.abs() > MAX_POSITION_M {
+                    return Err(Error::OutOfRange {
+                        name,
+                        value: x,
+                        min: -MAX_POSITION_M,
+                        max: MAX_POSITION_M,
+                        unit: "m",
+                        hint: "body positions are in metres in the world frame (is it in \
+                               millimetres?)",
+                    });
+                }
+            }
+        }
         for (i, q) in self.joints.iter().enumerate() {
             if !all_finite(q) {
                 return Err(Error::NonFinite {
@@ -426,6 +568,8 @@ impl<T: Real> PlanRequest<T, 6> {
             grounded: [true, true, true, false, false, true],
             from: Attitude::from_degrees([0.0, 5.0, 0.0]),
             to: Attitude::from_degrees([5.0, 18.0, 10.0]),
+            from_position: Vector3::zeros(),
+            to_position: Vector3::zeros(),
         }
     }
 }

@@ -7,7 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error, Joint};
 use crate::kinematics::Branch;
-use crate::mapping::{leg_motion, swing_motion, LegMotion, PoseFrame, Stance};
+use crate::mapping::{leg_motion, swing_motion, BodyPose, LegMotion, PoseFrame, Stance};
 use crate::planner::certify::LegCertificate;
 use crate::planner::foothold::Swing;
 use crate::planner::{LegRole, PlanRequest, PlannerConfig};
@@ -39,6 +39,13 @@ pub struct PlanSample<T: Real, const N: usize> {
     pub attitude_rates: Attitude<T>,
     /// The Euler accelerations Ë(t) (rad/s²).
     pub attitude_accelerations: Attitude<T>,
+    /// The body origin c(t) in W (m); the request's `from_position` throughout a change of
+    /// attitude only.
+    pub position: Vector3<T>,
+    /// Its velocity ċ(t) in W (m/s).
+    pub velocity: Vector3<T>,
+    /// Its acceleration c̈(t) in W (m/s²).
+    pub linear_acceleration: Vector3<T>,
     /// Every leg's joint angles and rates.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub legs: [LegMotion<T>; N],
@@ -465,10 +472,10 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         }
         let motion = BodyMotion {
             rotation: at.rotation,
-            position: Vector3::zeros(),
+            position: at.sample.position,
             omega: at.frame_omega,
             omega_dot: at.omega_dot,
-            acceleration: Vector3::zeros(),
+            acceleration: at.sample.linear_acceleration,
         };
         let p = pressure_centre(
             self.polygon.plane(),
@@ -482,6 +489,9 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
             attitude: at.sample.attitude,
             attitude_rates: at.sample.rate,
             attitude_accelerations: at.sample.acceleration,
+            position: at.sample.position,
+            velocity: at.sample.velocity,
+            linear_acceleration: at.sample.linear_acceleration,
             legs,
             feet,
             margin: self.polygon.margin(&p),
@@ -501,10 +511,10 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
             sample.attitude.motion(&sample.rate, &sample.acceleration);
         let motion = BodyMotion {
             rotation,
-            position: Vector3::zeros(),
+            position: sample.position,
             omega,
             omega_dot,
-            acceleration: Vector3::zeros(),
+            acceleration: sample.linear_acceleration,
         };
         let p = pressure_centre(
             self.polygon.plane(),
@@ -537,8 +547,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         let sample = trajectory.sample(t);
         let (rotation, omega, omega_dot) =
             sample.attitude.motion(&sample.rate, &sample.acceleration);
-        let frame =
-            PoseFrame::from_rotation(&rotation, &Vector3::zeros(), &omega, &Vector3::zeros());
+        let frame = PoseFrame::from_rotation(&rotation, &sample.position, &omega, &sample.velocity);
         Instant {
             t,
             tau: t / period,
@@ -552,8 +561,8 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     }
 
     /// Support or follower leg `i`'s motion and joint accelerations at an instant, for the
-    /// analysis: the foot's acceleration in the heel frame is
-    /// `Rᵀ·(P̈ − ω̇ × P − 2·ω × Ṗ + ω × (ω × P))` (P in W, the body at the origin), and the
+    /// analysis: with `r = P − c` the foot relative to the body origin in W, the foot's
+    /// acceleration in the heel frame is `Rᵀ·(r̈ − ω̇ × r − 2·ω × ṙ + ω × (ω × r))`, and the
     /// joints' follows in closed form ([`Leg::accelerations_at`](crate::Leg::accelerations_at)).
     pub(super) fn leg_with_acceleration(
         &self,
@@ -570,11 +579,14 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         };
         let w = &at.frame_omega;
         let rt = at.rotation.transpose();
-        let p = rt * foot - leg.mount();
-        let v = rt * (velocity - w.cross(&foot));
+        let r = foot - at.sample.position;
+        let r_dot = velocity - at.sample.velocity;
+        let r_ddot = acceleration - at.sample.linear_acceleration;
+        let p = rt * r - leg.mount();
+        let v = rt * (r_dot - w.cross(&r));
         let a = rt
-            * (acceleration - at.omega_dot.cross(&foot) - w.cross(&velocity) * c::<T>(2.0)
-                + w.cross(&w.cross(&foot)));
+            * (r_ddot - at.omega_dot.cross(&r) - w.cross(&r_dot) * c::<T>(2.0)
+                + w.cross(&w.cross(&r)));
         let time = f64_of(at.t);
         let named = |e: Error| e.with_leg(i + 1).at_time(time);
         let sol = leg.solve_on(&p, &self.branches[i]).map_err(named)?;
@@ -599,7 +611,8 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
     ) -> Result<(Vector3<T>, Vector3<T>), Error> {
         let at = self.instant(unit, tau);
         let (motion, foot) = self.leg_at(&at, i)?;
-        let p = at.rotation.transpose() * foot - self.config.robot.legs()[i].mount();
+        let p = at.rotation.transpose() * (foot - at.sample.position)
+            - self.config.robot.legs()[i].mount();
         Ok((p, motion.rates))
     }
 
@@ -637,7 +650,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
                         joints: self.stance.held[i],
                         rates: Vector3::zeros(),
                     },
-                    at.rotation * self.held_feet[i],
+                    at.rotation * self.held_feet[i] + at.sample.position,
                 ))
             }
         };
@@ -647,12 +660,16 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         Ok((motion, foot))
     }
 
-    /// The static margin (at rest) at attitude `e`.
-    pub(super) fn static_margin(&self, e: &Attitude<T>) -> Result<T, Error> {
+    /// The static margin (at rest) at pose `pose`.
+    pub(super) fn static_margin(&self, pose: &BodyPose<T>) -> Result<T, Error> {
+        let motion = BodyMotion {
+            position: pose.position,
+            ..BodyMotion::at_rest(pose.attitude.matrix())
+        };
         let p = pressure_centre(
             self.polygon.plane(),
             &self.config.mass,
-            &BodyMotion::at_rest(e.matrix()),
+            &motion,
             self.config.gravity,
         )?;
         Ok(self.polygon.margin(&p))

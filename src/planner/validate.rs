@@ -21,7 +21,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
 ) -> Result<(), Error> {
     let period = plan.period();
     let mut report = plan.report;
-    report.static_margin = plan.static_margin(&plan.trajectory.start())?;
+    report.static_margin = plan.static_margin(&plan.trajectory.path().pose_at(T::zero()))?;
     report.min_margin = T::max_value().unwrap_or(T::one());
     report.min_clearance_time = plan.min_clearance_tau * period;
     report.checked_instants = 0;

@@ -1,8 +1,12 @@
-//! The attitude path E(s) = E_f + (E_a − E_f)·s and the time law E(t) = E(s(t)) (Eq. 12).
+//! The body's path E(s) = E_f + (E_a − E_f)·s, c(s) = c_f + (c_a − c_f)·s and the time law
+//! E(t) = E(s(t)), c(t) = c(s(t)) (Eq. 12, with the body's position beside its attitude).
+
+use nalgebra::Vector3;
 
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error};
-use crate::scalar::Real;
+use crate::mapping::BodyPose;
+use crate::scalar::{all_finite, Real};
 
 use super::common::representable;
 use super::{Profile, ProfileSample, Scaled};
@@ -11,7 +15,14 @@ use super::{Profile, ProfileSample, Scaled};
 /// first three time derivatives (Euler rates, not an angular velocity; see
 /// [`Attitude::angular_velocity`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound(
+        serialize = "T: Real + serde::Serialize",
+        deserialize = "T: Real + serde::Deserialize<'de>"
+    ))
+)]
 pub struct AttitudeSample<T> {
     /// The path parameter s(t) ∈ [0, 1] with ṡ, s̈ and s⃛: the profile's sample.
     pub path: ProfileSample<T>,
@@ -23,10 +34,20 @@ pub struct AttitudeSample<T> {
     pub acceleration: Attitude<T>,
     /// E⃛(t), the Euler jerk (rad/s³).
     pub jerk: Attitude<T>,
+    /// c(t), the body origin (the CoM) in the world frame W (m); constant for a path that
+    /// changes the attitude only.
+    pub position: Vector3<T>,
+    /// ċ(t), its velocity in W (m/s).
+    pub velocity: Vector3<T>,
+    /// c̈(t), its acceleration in W (m/s²).
+    pub linear_acceleration: Vector3<T>,
 }
 
 /// The straight path from E_f to E_a in Euler space, as a function of the path parameter
-/// s ∈ [0, 1]: E(s) = E_f + (E_a − E_f)·s.
+/// s ∈ [0, 1]: E(s) = E_f + (E_a − E_f)·s; and, for a path built with
+/// [`between`](Self::between), the straight segment of the body origin from c_f to c_a on the
+/// same s: c(s) = c_f + (c_a − c_f)·s. [`new`](Self::new) keeps the body origin at W's origin,
+/// as the paper does.
 ///
 /// Every profile moves the body along this same path; a profile only decides s(t) (see the
 /// [model](crate::model#support-leg-judgement)). So reachability and joint limits are properties
@@ -60,15 +81,32 @@ pub struct AttitudePath<T> {
     start: Attitude<T>,
     target: Attitude<T>,
     delta: Attitude<T>,
+    start_position: Vector3<T>,
+    target_position: Vector3<T>,
+    translation: Vector3<T>,
 }
 
 /// The serialised form of an [`AttitudePath`]: its two ends, rebuilt through
-/// [`AttitudePath::new`].
+/// [`AttitudePath::between`]. The positions are left out when they are zero (an attitude-only
+/// path reads and writes as it always did).
 #[cfg(feature = "serde")]
 #[derive(serde::Serialize, serde::Deserialize)]
-struct PathParams<T> {
+#[serde(bound(
+    serialize = "T: Real + serde::Serialize",
+    deserialize = "T: Real + serde::Deserialize<'de>"
+))]
+struct PathParams<T: Real> {
     start: Attitude<T>,
     target: Attitude<T>,
+    #[serde(default = "Vector3::zeros", skip_serializing_if = "is_zero")]
+    start_position: Vector3<T>,
+    #[serde(default = "Vector3::zeros", skip_serializing_if = "is_zero")]
+    target_position: Vector3<T>,
+}
+
+#[cfg(feature = "serde")]
+fn is_zero<T: Real>(v: &Vector3<T>) -> bool {
+    v.iter().all(|x| *x == T::zero())
 }
 
 #[cfg(feature = "serde")]
@@ -77,6 +115,8 @@ impl<T: Real> From<AttitudePath<T>> for PathParams<T> {
         PathParams {
             start: p.start,
             target: p.target,
+            start_position: p.start_position,
+            target_position: p.target_position,
         }
     }
 }
@@ -85,7 +125,16 @@ impl<T: Real> From<AttitudePath<T>> for PathParams<T> {
 impl<T: Real> TryFrom<PathParams<T>> for AttitudePath<T> {
     type Error = Error;
     fn try_from(p: PathParams<T>) -> Result<Self, Error> {
-        AttitudePath::new(p.start, p.target)
+        AttitudePath::between(
+            BodyPose {
+                position: p.start_position,
+                attitude: p.start,
+            },
+            BodyPose {
+                position: p.target_position,
+                attitude: p.target,
+            },
+        )
     }
 }
 
@@ -96,13 +145,55 @@ impl<T: Real> AttitudePath<T> {
     /// [`Error::NonFinite`] when either attitude, or their difference, has a NaN or infinite
     /// component.
     pub fn new(start: Attitude<T>, target: Attitude<T>) -> Result<Self, Error> {
-        let start = start.check_finite("start attitude")?;
-        let target = target.check_finite("target attitude")?;
-        let delta = (target - start).check_finite("attitude change")?;
+        AttitudePath::between(
+            BodyPose::from_attitude(start),
+            BodyPose::from_attitude(target),
+        )
+    }
+
+    /// The path of the whole body pose from `start` (E_f, c_f) to `target` (E_a, c_a): the
+    /// attitude and the body origin both move on one path parameter s.
+    ///
+    /// # Errors
+    /// [`Error::NonFinite`] when either pose, or their difference, has a NaN or infinite
+    /// component.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::nalgebra::Vector3;
+    /// use hexapose::{Attitude, AttitudePath, BodyPose};
+    /// let start = BodyPose::from_attitude(Attitude::zero());
+    /// let lowered = BodyPose {
+    ///     position: Vector3::new(0.0, 0.0, -0.02),
+    ///     attitude: Attitude::from_degrees([0.0, 5.0, 0.0]),
+    /// };
+    /// let path = AttitudePath::between(start, lowered)?;
+    /// assert_eq!(path.position_at(1.0), lowered.position);
+    /// hexapose::approx::assert_relative_eq!(path.position_at(0.5).z, -0.01, epsilon = 1e-15);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn between(start: BodyPose<T>, target: BodyPose<T>) -> Result<Self, Error> {
+        let non_finite = |what| Error::NonFinite { what, leg: None };
+        let start_attitude = start.attitude.check_finite("start attitude")?;
+        let target_attitude = target.attitude.check_finite("target attitude")?;
+        let delta = (target_attitude - start_attitude).check_finite("attitude change")?;
+        if !all_finite(&start.position) {
+            return Err(non_finite("start position"));
+        }
+        if !all_finite(&target.position) {
+            return Err(non_finite("target position"));
+        }
+        let translation = target.position - start.position;
+        if !all_finite(&translation) {
+            return Err(non_finite("body translation"));
+        }
         Ok(AttitudePath {
-            start,
-            target,
+            start: start_attitude,
+            target: target_attitude,
             delta,
+            start_position: start.position,
+            target_position: target.position,
+            translation,
         })
     }
 
@@ -121,6 +212,21 @@ impl<T: Real> AttitudePath<T> {
         self.delta
     }
 
+    /// c_f, the body origin at s = 0 (m, in W).
+    pub fn start_position(&self) -> Vector3<T> {
+        self.start_position
+    }
+
+    /// c_a, the body origin at s = 1 (m, in W).
+    pub fn target_position(&self) -> Vector3<T> {
+        self.target_position
+    }
+
+    /// c_a − c_f: dc/ds, the same everywhere on the path (m); zero for an attitude-only path.
+    pub fn translation(&self) -> Vector3<T> {
+        self.translation
+    }
+
     /// E(s) = E_f + (E_a − E_f)·s; exactly E_a at s = 1.
     pub fn at(&self, s: T) -> Attitude<T> {
         if s == T::one() {
@@ -130,8 +236,25 @@ impl<T: Real> AttitudePath<T> {
         }
     }
 
-    /// The attitude and its time derivatives when the path parameter moves as `s` (Eq. 12):
-    /// E(s), Ė = ΔE·ṡ, Ë = ΔE·s̈, E⃛ = ΔE·s⃛.
+    /// c(s) = c_f + (c_a − c_f)·s; exactly c_a at s = 1.
+    pub fn position_at(&self, s: T) -> Vector3<T> {
+        if s == T::one() {
+            self.target_position
+        } else {
+            self.start_position + self.translation * s
+        }
+    }
+
+    /// The body pose (c(s), E(s)).
+    pub fn pose_at(&self, s: T) -> BodyPose<T> {
+        BodyPose {
+            position: self.position_at(s),
+            attitude: self.at(s),
+        }
+    }
+
+    /// The pose and its time derivatives when the path parameter moves as `s` (Eq. 12):
+    /// E(s), Ė = ΔE·ṡ, Ë = ΔE·s̈, E⃛ = ΔE·s⃛; c(s), ċ = Δc·ṡ, c̈ = Δc·s̈.
     pub fn sample(&self, s: ProfileSample<T>) -> AttitudeSample<T> {
         AttitudeSample {
             path: s,
@@ -139,6 +262,9 @@ impl<T: Real> AttitudePath<T> {
             rate: self.delta * s.velocity,
             acceleration: self.delta * s.acceleration,
             jerk: self.delta * s.jerk,
+            position: self.position_at(s.position),
+            velocity: self.translation * s.velocity,
+            linear_acceleration: self.translation * s.acceleration,
         }
     }
 }

@@ -23,11 +23,13 @@ pub(crate) fn maneuvers() -> Vec<Maneuver> {
     ];
     let mut out = Vec::new();
     let section5 = PlanRequest::<f64, 6>::paper_section5();
-    let standing = |to: [f64; 3]| PlanRequest {
-        joints: [Vector3::new(0.0, 0.3, -1.6); 6],
-        grounded: [true; 6],
-        from: Attitude::zero(),
-        to: Attitude::from_degrees(to),
+    let standing = |to: [f64; 3]| {
+        PlanRequest::attitude(
+            [Vector3::new(0.0, 0.3, -1.6); 6],
+            [true; 6],
+            Attitude::zero(),
+            Attitude::from_degrees(to),
+        )
     };
     let section5_targets = [
         [5.0, 18.0, 10.0],
@@ -129,11 +131,11 @@ pub(crate) fn ring<const N: usize>() -> (Robot<f64, N>, PlanRequest<f64, N>) {
         }
     });
     let robot = Robot::new(specs).expect("a valid ring");
-    let request = PlanRequest {
-        joints: [Vector3::new(0.0, 0.3, -1.6); N],
-        grounded: [true; N],
-        from: Attitude::zero(),
-        to: Attitude::from_degrees([4.0, 5.0, -3.0]),
-    };
+    let request = PlanRequest::attitude(
+        [Vector3::new(0.0, 0.3, -1.6); N],
+        [true; N],
+        Attitude::zero(),
+        Attitude::from_degrees([4.0, 5.0, -3.0]),
+    );
     (robot, request)
 }
