@@ -269,6 +269,18 @@ pub enum Error {
         /// The follower leg (1-based).
         leg: usize,
     },
+    /// The body cannot be shifted so that a leg can be lifted with the margin asked for.
+    NoStableShift {
+        /// The leg to lift (1-based).
+        leg: usize,
+        /// The best static margin without that leg that the shift reaches (m).
+        margin: f64,
+        /// The margin asked for (m).
+        required: f64,
+        /// `true` when the joint limits (or reach) of the grounded legs stop the shift short
+        /// of the other feet's best point; `false` when even that point gives too little.
+        limited: bool,
+    },
     /// A sensor reading is older than allowed, or its timestamp went backwards.
     StaleSensor {
         /// The reading's age (s); negative when the timestamp went backwards.
@@ -505,6 +517,23 @@ impl fmt::Display for Error {
                 Metres(distance),
                 Metres(tolerance)
             ),
+            Error::NoStableShift {
+                leg,
+                margin,
+                required,
+                limited,
+            } => write!(
+                f,
+                "leg {leg}: cannot be lifted with a {} margin: {}, the margin without it is at \
+                 most {}; ground another leg, or ask for less margin",
+                Metres(required),
+                if limited {
+                    "the other legs' joint limits stop the body's shift"
+                } else {
+                    "the other feet's support polygon is too small: even at its deepest point"
+                },
+                Metres(margin)
+            ),
             Error::NoFoothold { leg } => write!(
                 f,
                 "leg {leg}: no reachable in-limit foothold on the ground plane for this \
@@ -664,6 +693,7 @@ impl Error {
             | Error::HalfTurn { leg, .. }
             | Error::InvalidRobot { leg, .. } => leg,
             Error::NoFoothold { leg }
+            | Error::NoStableShift { leg, .. }
             | Error::GroundContact { leg, .. }
             | Error::OffGround { leg, .. }
             | Error::InvalidCalibration { leg, .. }

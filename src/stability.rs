@@ -741,6 +741,47 @@ impl<T: Real, const N: usize> SupportPolygon<T, N> {
         Vector2::new(d.dot(&self.u), d.dot(&self.v))
     }
 
+    /// The world point of the plane at 2-D plane coordinates `p` (the inverse of
+    /// [`to_plane`](Self::to_plane) on the plane).
+    pub fn from_plane(&self, p: &Vector2<T>) -> Vector3<T> {
+        self.plane.point + self.u * p.x + self.v * p.y
+    }
+
+    /// The polygon's deepest point, the centre of its largest inscribed circle, with its margin
+    /// (that circle's radius, m): the point of the plane where [`margin`](Self::margin) is
+    /// largest. The margin is a concave function of the point (the negated signed distance of a
+    /// convex set), so it is found by nested golden-section searches over the polygon's
+    /// bounding box, each narrowed to 10⁻¹² of its width: the point is within about
+    /// 10⁻¹²·(the polygon's size) of a deepest one. No allocation.
+    ///
+    /// # Example
+    /// ```
+    /// use hexapose::approx::assert_relative_eq;
+    /// use hexapose::nalgebra::Vector3;
+    /// use hexapose::stability::SupportPolygon;
+    /// use hexapose::Plane;
+    /// // A 3-4-5 right triangle: its incircle has radius (3 + 4 − 5)/2 = 1, centred at (1, 1).
+    /// let feet = [Vector3::new(0.0, 0.0, 0.0), Vector3::new(4.0, 0.0, 0.0), Vector3::new(0.0, 3.0, 0.0)];
+    /// let poly = SupportPolygon::new(&Plane::horizontal(0.0), &feet, &[true; 3])?;
+    /// let (centre, radius) = poly.deepest_point();
+    /// assert_relative_eq!(radius, 1.0, epsilon = 1e-9);
+    /// assert_relative_eq!(centre, Vector3::new(1.0, 1.0, 0.0), epsilon = 1e-6);
+    /// # Ok::<(), hexapose::Error>(())
+    /// ```
+    pub fn deepest_point(&self) -> (Vector3<T>, T) {
+        let verts = self.vertices();
+        let (mut lo, mut hi) = (verts[0], verts[0]);
+        for p in verts {
+            lo = Vector2::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Vector2::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        let margin = |x: T, y: T| self.margin(&self.from_plane(&Vector2::new(x, y)));
+        let best_y = |x: T| golden_max(|y| margin(x, y), lo.y, hi.y);
+        let (x, _) = golden_max(|x| best_y(x).1, lo.x, hi.x);
+        let (y, m) = best_y(x);
+        (self.from_plane(&Vector2::new(x, y)), m)
+    }
+
     /// The signed distance from `point` (projected on the plane) to the polygon's boundary:
     /// positive inside, negative outside (m); NaN for a NaN or infinite point.
     pub fn margin(&self, point: &Vector3<T>) -> T {
@@ -772,6 +813,36 @@ impl<T: Real, const N: usize> SupportPolygon<T, N> {
         } else {
             -min_seg
         }
+    }
+}
+
+/// The maximum of a concave (or unimodal) `f` on `[a, b]` by golden-section search, narrowed
+/// to 10⁻¹² of the width (58 steps): `(x, f(x))`.
+fn golden_max<T: Real>(f: impl Fn(T) -> T, a: T, b: T) -> (T, T) {
+    let r: T = c(0.618_033_988_749_894_9);
+    let (mut a, mut b) = (a, b);
+    let mut x1 = b - (b - a) * r;
+    let mut x2 = a + (b - a) * r;
+    let (mut f1, mut f2) = (f(x1), f(x2));
+    for _ in 0..58 {
+        if f1 < f2 {
+            a = x1;
+            x1 = x2;
+            f1 = f2;
+            x2 = a + (b - a) * r;
+            f2 = f(x2);
+        } else {
+            b = x2;
+            x2 = x1;
+            f2 = f1;
+            x1 = b - (b - a) * r;
+            f1 = f(x1);
+        }
+    }
+    if f1 < f2 {
+        (x2, f2)
+    } else {
+        (x1, f1)
     }
 }
 

@@ -82,6 +82,69 @@ fn csv_contract() {
     }
 }
 
+/// `--translate` moves the body origin (cm) on the paper's path: the position columns run from
+/// zero to the translation, their rates are zero at both ends, and the table prints c_a.
+#[test]
+fn the_translation_reaches_the_position_columns_and_the_table() {
+    let (ok, out, err) = run(&[
+        "--format",
+        "csv",
+        "--translate",
+        "0.5,-0.4,1.5",
+        "--rate",
+        "50",
+    ]);
+    assert!(ok, "{err}");
+    let mut lines = out.lines().skip_while(|l| l.starts_with('#'));
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).expect("column");
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().expect("number")).collect())
+        .collect();
+    let (first, last) = (&rows[0], rows.last().expect("rows"));
+    for (name, want) in [("x", 0.5), ("y", -0.4), ("z", 1.5)] {
+        assert_eq!(first[col(name)], 0.0);
+        assert!(
+            (last[col(name)] - want).abs() < 1e-6,
+            "{name}: {}",
+            last[col(name)]
+        );
+    }
+    for name in ["x_rate", "y_rate", "z_rate"] {
+        assert!(first[col(name)].abs() < 1e-9 && last[col(name)].abs() < 1e-9);
+    }
+    // Halfway in s the body is halfway: z follows the same s as the pitch.
+    let mid = rows
+        .iter()
+        .min_by(|a, b| {
+            let f = |r: &Vec<f64>| (r[col("pitch")] - 11.5).abs();
+            f(a).total_cmp(&f(b))
+        })
+        .expect("rows");
+    let s = (mid[col("pitch")] - 5.0) / 13.0;
+    assert!(
+        (mid[col("z")] - 1.5 * s).abs() < 1e-5,
+        "{} at s = {s}",
+        mid[col("z")]
+    );
+    let (ok, table, err) = run(&["--translate", "0.5,-0.4,1.5"]);
+    assert!(ok, "{err}");
+    assert!(table.contains("c_a = [0.50, -0.40, 1.50] cm"), "{table}");
+    // Without it, the columns are there and zero.
+    let (ok, out, _) = run(&["--format", "csv", "--rate", "10"]);
+    assert!(ok);
+    let row = out.lines().last().expect("row");
+    assert!(
+        row.ends_with(",0.000000,0.000000,0.000000,0.000000,0.000000,0.000000"),
+        "{row}"
+    );
+    let (ok, _, err) = run(&["--translate", "0,0,-1"]);
+    assert!(
+        !ok && err.contains("leg 4"),
+        "lowering onto leg 4's raised foot: {err}"
+    );
+}
+
 #[test]
 fn table_reports_the_key_figures() {
     let (ok, out, err) = run(&[]);

@@ -30,6 +30,7 @@ mod file;
 pub mod foothold;
 mod plan;
 pub mod roles;
+pub mod targets;
 pub mod timing;
 mod validate;
 
