@@ -1,5 +1,6 @@
 //! Every example runs: `quadruped` and `phantomx` plan and print, `custom_driver` drives the
-//! controller, `load_robot` reports every problem, and bad arguments fail with one clean line.
+//! controller, `level_on_slope` levels the simulated robot,
+//! `load_robot` reports every problem, and bad arguments fail with one clean line.
 //! The figures example, `plot_paper`, is run by the `hexapose-tools` member
 //! (`tools/tests/plot_paper.rs`).
 
@@ -142,4 +143,39 @@ fn load_robot_reports_every_problem() {
         "{err}"
     );
     assert!(err.lines().count() >= 6, "{err}");
+}
+
+/// The robot on a 10° slope levels itself in closed loop: its body ends within a tenth of a
+/// degree of horizontal (the simulated IMU's bias is what is left) at the height asked.
+#[test]
+fn level_on_slope_levels_the_body_in_closed_loop() {
+    let (ok, out, err) = run("level_on_slope", &[]);
+    assert!(ok, "{err}");
+    let numbers = |line: &str| -> Vec<f64> {
+        line.split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+            .filter_map(|w| w.parse().ok())
+            .collect()
+    };
+    let before = out
+        .lines()
+        .find(|l| l.starts_with("before:"))
+        .expect("before");
+    let after = out
+        .lines()
+        .find(|l| l.starts_with("after:"))
+        .expect("after");
+    let (b, a) = (numbers(before), numbers(after));
+    // yaw, pitch, roll (°) and the height (cm).
+    assert!(b[1].abs() > 8.0 && b[2].abs() > 4.0, "{before}");
+    assert!(a[1].abs() < 0.1 && a[2].abs() < 0.1, "{after}");
+    assert!((a[3] - 9.0).abs() < 0.05, "{after}");
+    let (ok, out, err) = run("level_on_slope", &["--height", "7.5", "--slope", "6"]);
+    assert!(ok, "{err}");
+    let after = out
+        .lines()
+        .find(|l| l.starts_with("after:"))
+        .expect("after");
+    assert!((numbers(after)[3] - 7.5).abs() < 0.05, "{after}");
+    assert_fails_cleanly("level_on_slope", &["--height", "x"]);
+    assert_fails_cleanly("level_on_slope", &["--height", "500"]);
 }
