@@ -382,3 +382,27 @@ fn positions_out_of_range_are_refused_in_metres() {
     );
     assert!(err.to_string().contains("millimetres"), "{err}");
 }
+
+/// f32 plans move the body too, and agree with f64 to f32's rounding.
+#[test]
+fn f32_plans_carry_the_translation() {
+    let shift = Vector3::new(0.005, -0.004, 0.01);
+    let r64 = PlanRequest::<f64, 6>::paper_section5().translated(shift);
+    let r32 = PlanRequest::<f32, 6>::paper_section5().translated(shift.map(|x| x as f32));
+    let p64 = PosturePlanner::new(PlannerConfig::paper())
+        .plan(&r64)
+        .unwrap();
+    let p32 = PosturePlanner::new(PlannerConfig::<f32, 6>::paper())
+        .plan(&r32)
+        .unwrap();
+    assert_eq!(p64.roles(), p32.roles());
+    for k in 0..=20 {
+        let t = p64.period() * k as f64 / 20.0;
+        let (a, b) = (p64.sample(t).unwrap(), p32.sample(t as f32).unwrap());
+        assert!((a.position - b.position.map(f64::from)).norm() < 1e-6);
+        for i in 0..6 {
+            let d = a.legs[i].joints - b.legs[i].joints.map(f64::from);
+            assert!(d.abs().max() < 2e-3, "leg {} at t = {t}: {d:?}", i + 1);
+        }
+    }
+}

@@ -3,7 +3,8 @@
 //! at its natural and its shortest period; the same on a fixed set of 32 varied maneuvers
 //! (`support/maneuvers.rs`); planning on ring robots of 6 and 96 legs (the cost should grow
 //! linearly with the legs); and sampling the plan at 1 kHz with all 18 joint angles and rates,
-//! the attitude and the margin.
+//! the attitude and the margin; and the Section 5 plan with the body raised 1 cm, planned and
+//! sampled, beside the attitude-only one.
 //!
 //! Run with `cargo bench -p hexapose-tools --bench planner`. Sampling throughput is reported in
 //! samples per second.
@@ -28,6 +29,12 @@ fn bench(c: &mut Criterion) {
     });
     g.bench_function("plan_section5/f32", |b| {
         b.iter(|| p32.plan(black_box(&req32)).unwrap().period())
+    });
+    // The same maneuver with the body raised 1 cm on the way: what planning the body's position
+    // costs beside the attitude-only plan.
+    let raised = req64.translated(nalgebra::Vector3::new(0.0, 0.0, 0.01));
+    g.bench_function("plan_section5_raised/f64", |b| {
+        b.iter(|| p64.plan(black_box(&raised)).unwrap().period())
     });
     let shortest = PosturePlanner::new(PlannerConfig {
         period: PeriodChoice::Shortest,
@@ -63,6 +70,17 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             let mut acc = 0.0;
             for s in black_box(&plan64).samples(1000.0).unwrap() {
+                let s = s.unwrap();
+                acc += s.margin + s.legs[5].rates.z;
+            }
+            acc
+        })
+    });
+    let plan_raised = p64.plan(&raised).unwrap();
+    g.bench_function("sample_1khz_raised/f64", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for s in black_box(&plan_raised).samples(1000.0).unwrap() {
                 let s = s.unwrap();
                 acc += s.margin + s.legs[5].rates.z;
             }
