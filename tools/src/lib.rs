@@ -7,8 +7,11 @@
 //!   that the jerk-limited profile is time-optimal against `rsruckig` (`rsruckig`), and the run
 //!   of the figures example (`plot_paper`);
 //! - `examples/plot_paper.rs`: the paper's figures as SVG into `docs/figures/`
-//!   (`cargo run --release -p hexapose-tools --example plot_paper`).
-//!
-//! The library itself has nothing public.
+//!   (`cargo run --release -p hexapose-tools --example plot_paper`);
+//! - [`viewer`] and `src/bin/viewer.rs`: a local web page that plans with hexapose as you move
+//!   its sliders and shows the plan in 3D
+//!   (`cargo run --release -p hexapose-tools --bin viewer`).
 
 #![forbid(unsafe_code)]
+
+pub mod viewer;
