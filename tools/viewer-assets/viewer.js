@@ -22,6 +22,7 @@ const state = {
   playing: true,
   time: 0,
   legsInScene: 0,
+  sceneRoles: [],
   lastRequest: null,
   robotFile: null,
   webgl: false,
@@ -128,6 +129,7 @@ function buildRobot(points, roles, refusedLeg) {
     legMeshes.push({ segments, joints, group });
   }
   state.legsInScene = legMeshes.length;
+  state.sceneRoles = legMeshes.map((m) => m.group.userData.role);
 }
 
 function poseRobot(points) {
@@ -476,6 +478,7 @@ function showRefusal(err, request) {
     poseRobot(err.preview.points_m);
   } else {
     state.legsInScene = 0;
+    state.sceneRoles = [];
   }
   drawPlots();
 }
