@@ -264,16 +264,31 @@ fn the_page_draws_replans_and_refuses_in_chromium() {
     );
     assert_eq!(refusal["hidden"], false);
     assert_eq!(refusal["message"].as_str(), Some(e.to_string().as_str()));
-    let leg = match e {
+    // The legs that cannot support (the first is the one the error names), or its one leg.
+    let legs: Vec<usize> = match e {
         hexapose::Error::TooFewSupportLegs { blocked, .. } => {
-            blocked.iter().next().expect("a blocked leg").leg
+            blocked.iter().map(|b| b.leg).collect()
         }
-        hexapose::Error::JointLimit { leg: Some(l), .. } => l,
+        hexapose::Error::JointLimit { leg: Some(l), .. } => vec![l],
         other => panic!("expected a refusal that names a leg, got {other}"),
     };
+    let leg = legs[0];
     assert_eq!(refusal["leg"], leg.to_string());
-    assert_eq!(refusal["marked"], serde_json::json!([leg.to_string()]));
-    assert_eq!(refusal["scene"][leg - 1], "refused");
+    let marked: Vec<String> = legs.iter().map(|l| l.to_string()).collect();
+    assert_eq!(refusal["marked"], serde_json::json!(marked));
+    for (i, role) in refusal["scene"]
+        .as_array()
+        .expect("the scene's legs")
+        .iter()
+        .enumerate()
+    {
+        assert_eq!(
+            role == "refused",
+            legs.contains(&(i + 1)),
+            "leg {}: {role}",
+            i + 1
+        );
+    }
     let words = refusal["words"].as_str().expect("words");
     assert!(words.contains(&format!("leg {leg}")), "{words}");
     screenshot(&tab, "03-refused-yaw-30.png");

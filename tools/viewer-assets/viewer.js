@@ -100,8 +100,9 @@ function polyline(points, color, z = 0, dashed = false) {
   return line;
 }
 
-// Builds the robot's meshes for `legCount` legs, coloured by `roles` (names) and the refused leg.
-function buildRobot(points, roles, refusedLeg) {
+// Builds the robot's meshes, coloured by `roles` (names); the legs in `refusedLegs` (1-based)
+// are drawn as refused.
+function buildRobot(points, roles, refusedLegs) {
   const n = points.length;
   // The body: the heels' polygon, ordered by angle around their centre in the first pose.
   const heels = points.map((leg) => leg[0]);
@@ -116,7 +117,7 @@ function buildRobot(points, roles, refusedLeg) {
   bodyMesh = new THREE.Mesh(bodyGeom, material(0x3b4552, { side: THREE.DoubleSide, transparent: true, opacity: 0.85 }));
   dynamic.add(bodyMesh);
   for (let i = 0; i < n; i++) {
-    const role = refusedLeg === i + 1 ? 'refused' : roles[i] || 'air';
+    const role = refusedLegs.includes(i + 1) ? 'refused' : roles[i] || 'air';
     const mat = material(COLORS[role]);
     const segments = [0, 1, 2].map(() => new THREE.Mesh(unitCylinder, mat));
     const joints = [0, 1, 2, 3].map(() => new THREE.Mesh(unitSphere, mat));
@@ -414,7 +415,7 @@ function showPlan(plan, request) {
   $('refusal').hidden = true;
   document.querySelectorAll('#legs-table tr.refused').forEach((tr) => tr.classList.remove('refused'));
   clearDynamic();
-  buildRobot(plan.samples[0].points_m, plan.roles, null);
+  buildRobot(plan.samples[0].points_m, plan.roles, []);
   buildPlanOverlays(plan);
   $('period').textContent = plan.period_s.toFixed(5);
   $('period').dataset.periodS = String(plan.period_s);
@@ -455,13 +456,16 @@ function refusalWords(err) {
 }
 
 function showRefusal(err, request) {
+  // Every leg the refusal names: those that cannot support (with their reasons), or its one leg.
+  const refused = err.blocked && err.blocked.length ? err.blocked.map((b) => b.leg) : err.leg ? [err.leg] : [];
+  state.refusedLegs = refused;
   state.plan = null;
   state.refusal = err;
   document.body.dataset.planState = 'refused';
   $('refusal').hidden = false;
   $('refusal').dataset.leg = err.leg ? String(err.leg) : '';
   $('refusal').dataset.kind = err.kind || '';
-  $('refusal-title').textContent = err.leg ? `Refused at leg ${err.leg}` : 'Refused';
+  $('refusal-title').textContent = refused.length > 1 ? `Refused: legs ${refused.join(', ')} cannot hold` : err.leg ? `Refused at leg ${err.leg}` : 'Refused';
   $('refusal-words').textContent = refusalWords(err);
   $('refusal-message').textContent = err.message;
   $('status').textContent = 'refused';
@@ -470,11 +474,11 @@ function showRefusal(err, request) {
   $('min-margin').textContent = '–';
   $('roles').innerHTML = '';
   $('report').textContent = err.message;
-  document.querySelectorAll('#legs-table tr').forEach((tr) => tr.classList.toggle('refused', err.leg && tr.dataset.leg === String(err.leg)));
+  document.querySelectorAll('#legs-table tr').forEach((tr) => tr.classList.toggle('refused', refused.includes(Number(tr.dataset.leg))));
   clearDynamic();
   if (err.preview) {
     const roles = (request?.grounded || []).map((g) => (g ? 'support' : 'air'));
-    buildRobot(err.preview.points_m, roles, err.leg || null);
+    buildRobot(err.preview.points_m, roles, refused);
     poseRobot(err.preview.points_m);
   } else {
     state.legsInScene = 0;
