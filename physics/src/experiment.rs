@@ -390,7 +390,7 @@ pub fn run<P: Profile<f64> + Clone, const N: usize>(
             body_omega: robot.body_omega(),
             measured_cop,
             predicted_cop,
-            static_cop: robot.ground().project_vertically(&robot.centre_of_mass()),
+            static_cop: robot.static_pressure_centre(),
             predicted_margin: sample.margin,
             measured_margin: measured_cop.map(|p| polygon.margin(&p)),
             normal_forces: robot.contacts().map(|c| c.normal_force),

@@ -5,7 +5,9 @@ use hexapose::hal::{
     self, AttitudeSensor, ErrorType, ImuReading, Instant, JointActuators, JointSensors,
 };
 use hexapose::nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
-use hexapose::{Attitude, DriverFault, Error, LegMotion, Plane, PosturePlan, Robot};
+use hexapose::{
+    Attitude, DriverFault, Error, LegMotion, MassProperties, Plane, PosturePlan, Robot,
+};
 use rapier3d_f64::math::{Pose, Rotation, Vector};
 use rapier3d_f64::prelude::MassProperties as EngineMass;
 use rapier3d_f64::prelude::{
@@ -495,18 +497,97 @@ impl<const N: usize> PhysicsRobot<N> {
         Some(self.plane.project(&p))
     }
 
+    /// The static centre of pressure of the whole robot (legs included): its CoM projected
+    /// along gravity onto the contact surface (the ground plane a foot radius lower), then
+    /// moved along the normal onto the plan's plane, as [`centre_of_pressure`](Self::centre_of_pressure)
+    /// is. At rest the measured CoP is this point.
+    pub fn static_pressure_centre(&self) -> Vector3<f64> {
+        let n = self.plane.normal;
+        let r = self.config.foot_radius;
+        let contact = Plane {
+            normal: n,
+            point: self.plane.point - n * r,
+        };
+        contact.project_vertically(&self.centre_of_mass()) + n * r
+    }
+
     /// The whole robot's centre of mass (body and every link) in W (m).
     pub fn centre_of_mass(&self) -> Vector3<f64> {
-        let mut m = 0.0;
-        let mut s = Vector3::zeros();
-        let all = core::iter::once(self.body).chain(self.links.iter().flatten().copied());
-        for h in all {
-            if let Some(b) = self.world.bodies.get(h) {
-                m += b.mass();
-                s += to_lib(b.center_of_mass()) * b.mass();
+        let (m, s) = self
+            .mass_elements()
+            .iter()
+            .fold((0.0, Vector3::zeros()), |(m, s), (mi, ci, _)| {
+                (m + mi, s + ci * *mi)
+            });
+        s / m
+    }
+
+    /// The whole robot's mass properties (body, load and every link) in the form the planner
+    /// takes, in the body frame at the present pose: total mass, inertia about the whole CoM,
+    /// and the whole CoM's offset from the body origin. The planner neglects the legs' masses;
+    /// giving it these tells it where the real robot's mass is (the legs' share as it stands
+    /// now: they move a little during a maneuver).
+    pub fn whole_mass_properties(&self) -> MassProperties<f64> {
+        let com = self.centre_of_mass();
+        let mut mass = 0.0;
+        let mut inertia = Matrix3::zeros();
+        for (m, c, i) in self.mass_elements() {
+            let d = c - com;
+            // Parallel axis: m·(|d|²·1 − d·dᵀ).
+            inertia += i + (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * m;
+            mass += m;
+        }
+        let rb = self.body_rotation().to_rotation_matrix().into_inner();
+        let inertia_b = rb.transpose() * inertia * rb;
+        MassProperties {
+            mass,
+            inertia: (inertia_b + inertia_b.transpose()) / 2.0,
+            com_offset: rb.transpose() * (com - self.body_position()),
+        }
+    }
+
+    /// Every rigid body's mass (kg), CoM in W (m) and inertia about its CoM in W (kg·m²), from
+    /// the configuration and the bodies' present poses.
+    fn mass_elements(&self) -> Vec<(f64, Vector3<f64>, Matrix3<f64>)> {
+        let mut out = Vec::with_capacity(1 + 3 * N);
+        let pose = |h: RigidBodyHandle| {
+            self.world.bodies.get(h).map(|b| {
+                let p = b.position();
+                (
+                    to_lib(p.translation),
+                    rot_to_lib(&p.rotation).to_rotation_matrix().into_inner(),
+                )
+            })
+        };
+        if let Some((t, r)) = pose(self.body) {
+            let mp = self.config.body;
+            out.push((
+                mp.mass,
+                t + r * mp.com_offset,
+                r * mp.inertia * r.transpose(),
+            ));
+        }
+        let c = self.config;
+        let masses = [c.links.coxa, c.links.femur, c.links.tibia];
+        for (i, leg) in self.robot.legs().iter().enumerate() {
+            let l = leg.links();
+            let lens = [l.coxa, l.femur, l.tibia];
+            for k in 0..3 {
+                if let Some((t, r)) = pose(self.links[i][k]) {
+                    let (m, len, rad) = (masses[k], lens[k], c.link_radius);
+                    let axial = m * rad * rad / 2.0;
+                    let transverse = m * (3.0 * rad * rad + len * len) / 12.0;
+                    let local =
+                        Matrix3::from_diagonal(&Vector3::new(axial, transverse, transverse));
+                    out.push((
+                        m,
+                        t + r * Vector3::new(len / 2.0, 0.0, 0.0),
+                        r * local * r.transpose(),
+                    ));
+                }
             }
         }
-        s / m
+        out
     }
 
     /// The body's rotation body → world.
