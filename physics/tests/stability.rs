@@ -50,6 +50,12 @@ fn case(offset: f64) -> (Result<f64, Error>, RunSummary) {
 fn a_refused_maneuver_forced_open_loop_tips_and_a_small_margin_one_stands() {
     // 10 cm of body offset: the whole CoM about 6 cm off centre, beyond the edge.
     let (refused, tipping) = case(0.10);
+    eprintln!(
+        "10 cm: planner {refused:?}; tipped {}, tilt {:.1}°, smallest measured margin {:.1} mm",
+        tipping.tipped,
+        tipping.max_tilt_error.to_degrees(),
+        tipping.min_measured_margin * 1e3
+    );
     match refused {
         Err(Error::Unstable { margin, .. }) => assert!(margin < 0.0, "{margin}"),
         other => panic!("the planner should refuse it as unstable: {other:?}"),
@@ -60,6 +66,12 @@ fn a_refused_maneuver_forced_open_loop_tips_and_a_small_margin_one_stands() {
 
     // 7 cm: accepted with a margin between 0.5 and 2 cm; the robot stays on its feet.
     let (accepted, standing) = case(0.07);
+    eprintln!(
+        "7 cm: planner {accepted:?}; tipped {}, tilt {:.1}°, smallest measured margin {:.1} mm",
+        standing.tipped,
+        standing.max_tilt_error.to_degrees(),
+        standing.min_measured_margin * 1e3
+    );
     let margin = accepted.expect("the planner accepts it");
     assert!(margin > 0.005 && margin < 0.02, "{margin}");
     assert!(!standing.tipped, "{standing:?}");
