@@ -5,7 +5,7 @@
 //! a body with the planner's [`MassProperties`](hexapose::MassProperties), three links per leg
 //! with masses and inertias ([`LinkMasses`]), revolute joints driven by position motors that
 //! model servos ([`ServoModel`]: stiffness, damping, torque limit, speed limit), foot spheres
-//! with Coulomb friction on a ground box, and gravity. [`PhysicsRobot`] implements the
+//! with Coulomb friction on footings under the plan's feet, and gravity. [`PhysicsRobot`] implements the
 //! `hexapose::hal` traits (with the kinematic simulator's IMU model: rate, latency, bias,
 //! noise), so [`hexapose::PostureController`] drives it unchanged.
 //!

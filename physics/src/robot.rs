@@ -76,9 +76,10 @@ impl hal::Error for PhysicsFault {
 }
 
 /// The hexapod (any `N` legs) as rigid bodies in rapier3d: a body, three links per leg joined by
-/// motorised revolute joints, a foot sphere at each tibia's end, and a ground box whose top face
-/// is the plan's ground plane lowered by the foot radius (so a foot sphere's centre, the
-/// kinematic foot point, rests on the plan's plane).
+/// motorised revolute joints, a foot sphere at each tibia's end, and the ground: boxes parallel
+/// to the plan's ground plane whose top faces lie a foot radius below the foot centres they
+/// carry (so a foot sphere's centre, the kinematic foot point, rests where the plan puts it);
+/// see [`PhysicsRobot::from_plan`].
 ///
 /// The world frame is the library's W: z up, origin at the body origin at the start.
 pub struct PhysicsRobot<const N: usize> {
