@@ -92,8 +92,12 @@ fn table() -> Result<(), String> {
         }
     );
     println!(
-        "Robot: PhysicsConfig::hobby_hexapod (assumed: body 2 kg box, links 40/50/30 g, servos \
+        "Robot: PhysicsConfig::hobby_hexapod (assumed: body {} kg, links {}/{}/{} g, servos \
          k = {} N·m/rad, d = {} N·m·s/rad, {} N·m, friction {}, foot radius {} mm).",
+        config.body.mass,
+        config.links.coxa * 1e3,
+        config.links.femur * 1e3,
+        config.links.tibia * 1e3,
         config.servo.stiffness,
         config.servo.damping,
         config.servo.max_torque,
