@@ -7,6 +7,7 @@
 //!
 //! The units of a robot file are in the [robot module docs](crate::robot#robot-files).
 
+#[cfg(feature = "toml")]
 use std::format;
 use std::io;
 use std::path::{Path, PathBuf};
