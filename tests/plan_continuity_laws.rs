@@ -1,6 +1,6 @@
 //! Laws every returned plan obeys, over random robots (3 to 8 legs in a ring, coxa ranges up to
 //! ±200°, knee-down and knee-up tibias), random stances and maneuvers, every profile, and
-//! natural, fixed (up to very long) and shortest periods. Each `Ok` plan is sampled densely and
+//! natural, fixed (up to very long) and shortest periods, with and without a body translation. Each `Ok` plan is sampled densely and
 //! must give: the measured joints as its first sample, exactly; no joint moving between two
 //! samples by more than its rate limit allows (plus rounding); a sample at every instant; every
 //! joint inside its limits; the margin above its threshold.
@@ -24,6 +24,8 @@ struct Case {
     coxa_frac: f64,
     air_leg: Option<usize>,
     to: [f64; 3],
+    /// The body's translation (cm), zero in about half the cases.
+    shift: [f64; 3],
     profile: usize,
     period: usize,
     fixed: f64,
@@ -36,6 +38,7 @@ fn case() -> impl Strategy<Value = Case> {
         (
             proptest::option::of(0usize..8),
             proptest::array::uniform3(-12.0f64..12.0),
+            prop_oneof![Just([0.0; 3]), proptest::array::uniform3(-3.0f64..3.0)],
         ),
         (
             0usize..6,
@@ -47,7 +50,7 @@ fn case() -> impl Strategy<Value = Case> {
             |(
                 links,
                 (coxa_deg, knee_up, femur, coxa_frac),
-                (air_leg, to),
+                (air_leg, to, shift),
                 (profile, period, fixed),
             )| Case {
                 links,
@@ -57,6 +60,7 @@ fn case() -> impl Strategy<Value = Case> {
                 coxa_frac,
                 air_leg,
                 to,
+                shift,
                 profile,
                 period,
                 fixed,
@@ -159,7 +163,8 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
         grounded,
         Attitude::zero(),
         Attitude::from_degrees(c.to),
-    );
+    )
+    .translated(Vector3::from(c.shift) / 100.0);
     Some((robot, request))
 }
 
@@ -286,7 +291,7 @@ proptest! {
 fn the_random_cases_plan_often_enough() {
     use proptest::strategy::ValueTree;
     let mut runner = proptest::test_runner::TestRunner::deterministic();
-    let (mut planned, mut followers, mut knee_up, mut wide) = (0, 0, 0, 0);
+    let (mut planned, mut followers, mut knee_up, mut wide, mut shifted) = (0, 0, 0, 0, 0);
     let draws = 60;
     for _ in 0..draws {
         let c = case().new_tree(&mut runner).expect("draw").current();
@@ -295,9 +300,10 @@ fn the_random_cases_plan_often_enough() {
         followers += usize::from(follower);
         knee_up += usize::from(ok && c.knee_up);
         wide += usize::from(ok && c.coxa_deg > 180.0);
+        shifted += usize::from(ok && c.shift != [0.0; 3]);
     }
     assert!(
-        planned >= draws / 4 && followers >= 2 && knee_up >= 2 && wide >= 1,
-        "{planned} of {draws} planned: {followers} with a follower, {knee_up} knee-up, {wide} past ±180°"
+        planned >= draws / 4 && followers >= 2 && knee_up >= 2 && wide >= 1 && shifted >= 2,
+        "{planned} of {draws} planned: {followers} with a follower, {knee_up} knee-up, {wide} past ±180°, {shifted} translated"
     );
 }
