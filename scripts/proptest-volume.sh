@@ -16,5 +16,5 @@ cases=${1:-20000}
 echo "PROPTEST_CASES=$cases"
 start=$(date +%s)
 PROPTEST_CASES=$cases cargo test --test kinematics_laws --test profiles --test planner_laws \
-    --test certified_limits
+    --test certified_limits --test pose_planning
 echo "proptest volume: $cases cases in $(( $(date +%s) - start )) s"

@@ -128,7 +128,10 @@ fn check_plan(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+    // 128 cases, or a tenth of PROPTEST_CASES (scripts/proptest-volume.sh).
+    #![proptest_config(ProptestConfig::with_cases(
+        std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).map(|n: u32| n / 10).unwrap_or(128).max(32)
+    ))]
 
     #[test]
     fn support_feet_stay_fixed_while_the_whole_pose_changes(
