@@ -1,5 +1,5 @@
 //! Every example runs: `quadruped` and `phantomx` plan and print, `custom_driver` drives the
-//! controller, `level_on_slope` levels the simulated robot,
+//! controller, `level_on_slope` levels the simulated robot, `prepare_lift` shifts the body before a lift,
 //! `load_robot` reports every problem, and bad arguments fail with one clean line.
 //! The figures example, `plot_paper`, is run by the `hexapose-tools` member
 //! (`tools/tests/plot_paper.rs`).
@@ -178,4 +178,26 @@ fn level_on_slope_levels_the_body_in_closed_loop() {
     assert!((numbers(after)[3] - 7.5).abs() < 0.05, "{after}");
     assert_fails_cleanly("level_on_slope", &["--height", "x"]);
     assert_fails_cleanly("level_on_slope", &["--height", "500"]);
+}
+
+/// Preparing to lift leg 1: the shift raises the margin without it from 4.75 cm to above the
+/// 6 cm asked for; asking for more than the other feet allow is one clean error line.
+#[test]
+fn prepare_lift_shifts_the_body_before_a_leg_lifts() {
+    let (ok, out, err) = run("prepare_lift", &[]);
+    assert!(ok, "{err}");
+    let margin = |prefix: &str| -> f64 {
+        let line = out.lines().find(|l| l.starts_with(prefix)).expect(prefix);
+        let after = line.split("margin without leg 1: ").nth(1).expect("margin");
+        after
+            .split(' ')
+            .next()
+            .expect("number")
+            .parse()
+            .expect("number")
+    };
+    assert!(margin("before:") < 6.0, "{out}");
+    assert!(margin("after:") >= 6.0, "{out}");
+    assert_fails_cleanly("prepare_lift", &["--margin", "20"]);
+    assert_fails_cleanly("prepare_lift", &["--leg", "7"]);
 }

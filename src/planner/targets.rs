@@ -218,12 +218,21 @@ impl<T: Real, const N: usize> PlanRequest<T, N> {
             }
         }
         let reached = polygon.margin(&(cop + shift * lambda));
+        if best < margin || !best.is_finite() {
+            // No shift could do it: the deepest point itself is too shallow.
+            return Err(Error::NoStableShift {
+                leg: leg + 1,
+                margin: f64_of(best),
+                required: f64_of(margin),
+                limited: false,
+            });
+        }
         if reached < margin || !reached.is_finite() {
             return Err(Error::NoStableShift {
                 leg: leg + 1,
                 margin: f64_of(reached),
                 required: f64_of(margin),
-                limited: blocked.is_some() && best >= margin,
+                limited: true,
             });
         }
         let mut out = self;
