@@ -96,17 +96,65 @@ fn library_plan<const N: usize>(
         period,
         ..PlannerConfig::new(robot)
     };
-    let request = PlanRequest {
-        joints: [Vector3::from(joints_deg).map(f64::to_radians); N],
-        grounded: [true; N],
-        from: Attitude::zero(),
-        to: Attitude::from_degrees(to),
-    };
+    let request = PlanRequest::attitude(
+        [Vector3::from(joints_deg).map(f64::to_radians); N],
+        [true; N],
+        Attitude::zero(),
+        Attitude::from_degrees(to),
+    );
     let plan = PosturePlanner::new(config).plan(&request)?;
     Ok((
         plan.roles().iter().map(|r| r.name().to_string()).collect(),
         plan.period(),
     ))
+}
+
+/// A body translation (cm) comes back as the library plans it: the last sample's body is
+/// where the library's plan ends, and the legs are drawn from it; out of range is a 400.
+#[test]
+fn a_translated_body_is_planned_as_the_library_plans_it() {
+    let viewer = start();
+    let mut request = paper_request();
+    request["translate_cm"] = json!([0.5, -0.5, 1.0]);
+    let (status, v) = post(&viewer, &request);
+    assert_eq!(status, 200, "{v}");
+    let library = hexapose::HexapodPlanner::<f64>::paper()
+        .plan(&PlanRequest::paper_section5().translated(Vector3::new(0.005, -0.005, 0.01)))
+        .expect("the raised maneuver plans");
+    assert_eq!(v["period_s"].as_f64(), Some(library.period()));
+    let last = v["samples"]
+        .as_array()
+        .expect("samples")
+        .last()
+        .expect("last")
+        .clone();
+    let end = library.sample(library.period()).expect("the end");
+    assert_eq!(
+        last["position_m"],
+        json!([end.position.x, end.position.y, end.position.z])
+    );
+    // Each leg's drawn foot is its foot in the world, body translation included.
+    for i in [1, 2, 5] {
+        let foot = &last["points_m"][i][3];
+        for k in 0..3 {
+            let drawn = foot[k].as_f64().expect("a number");
+            assert!(
+                (drawn - end.feet[i][k]).abs() < 1e-9,
+                "leg {}: {foot} against {:?}",
+                i + 1,
+                end.feet[i]
+            );
+        }
+    }
+    request["translate_cm"] = json!([0.0, 0.0, 50.0]);
+    let (status, v) = post(&viewer, &request);
+    assert_eq!(status, 400, "{v}");
+    assert!(
+        v["error"]["message"]
+            .as_str()
+            .is_some_and(|m| m.contains("translate_cm[2]")),
+        "{v}"
+    );
 }
 
 #[test]

@@ -359,6 +359,7 @@ function formRequest() {
   return {
     robot: state.robotFile ? { file: state.robotFile } : { preset: currentPreset().name },
     stance, grounded, from_deg: triple('from'), to_deg: triple('to'),
+    translate_cm: ['x', 'y', 'z'].map((a) => readNumber($(`move-${a}`), `body translation ${a}`)),
     method: $('method').value, period,
   };
 }
@@ -491,7 +492,7 @@ function showRefusal(err, request) {
 // Wiring.
 function onFormChange() { schedulePlan(); }
 
-['to-yaw', 'to-pitch', 'to-roll'].forEach((id) => $(id).addEventListener('input', () => {
+['to-yaw', 'to-pitch', 'to-roll', 'move-x', 'move-y', 'move-z'].forEach((id) => $(id).addEventListener('input', () => {
   $(`${id}-value`).textContent = $(id).value;
   onFormChange();
 }));

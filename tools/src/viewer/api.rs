@@ -182,6 +182,10 @@ pub struct ViewRequest {
     pub from_deg: [f64; 3],
     /// The target attitude E_a (yaw, pitch, roll; degrees).
     pub to_deg: [f64; 3],
+    /// The body origin's move on the way (x, y, z in the world frame; cm), within
+    /// ±[`TRANSLATE_RANGE_CM`]; zero when absent.
+    #[serde(default)]
+    pub translate_cm: [f64; 3],
     /// The profile.
     pub method: Method,
     /// The period.
@@ -221,6 +225,10 @@ fn check_triple(field: &str, v: [f64; 3]) -> Result<[f64; 3], BadRequest> {
     }
     Ok(v)
 }
+
+/// The largest body translation a request may ask for on each axis (cm): a body moves by
+/// centimetres while its feet stay put.
+pub const TRANSLATE_RANGE_CM: f64 = 10.0;
 
 fn check_range(
     field: &str,
@@ -315,6 +323,15 @@ pub fn to_planner<const N: usize>(
 ) -> Result<(PlannerConfig<f64, N>, PlanRequest<f64, N>), Refusal> {
     let from = check_triple("from_deg", request.from_deg)?;
     let to = check_triple("to_deg", request.to_deg)?;
+    let mut translate = [0.0; 3];
+    for (k, x) in request.translate_cm.iter().enumerate() {
+        translate[k] = check_range(
+            &format!("translate_cm[{k}]"),
+            *x,
+            (-TRANSLATE_RANGE_CM, TRANSLATE_RANGE_CM),
+            "cm",
+        )?;
+    }
     if request.grounded.len() != N {
         return Err(BadRequest::new(
             "grounded",
@@ -352,12 +369,13 @@ pub fn to_planner<const N: usize>(
         period,
         ..PlannerConfig::new(*robot)
     };
-    let plan_request = PlanRequest {
+    let plan_request = PlanRequest::attitude(
         joints,
         grounded,
-        from: Attitude::from_degrees(from),
-        to: Attitude::from_degrees(to),
-    };
+        Attitude::from_degrees(from),
+        Attitude::from_degrees(to),
+    )
+    .translated(Vector3::from(translate) / 100.0);
     Ok((config, plan_request))
 }
 
@@ -515,7 +533,7 @@ fn render<const N: usize>(plan: &Plan<N>, rate: f64) -> Result<Value, Error> {
             .map(|(leg, m)| {
                 leg_points(leg, &m.joints)
                     .iter()
-                    .map(|p| v3(&(rot * p)))
+                    .map(|p| v3(&(rot * p + s.position)))
                     .collect()
             })
             .collect();
@@ -527,6 +545,7 @@ fn render<const N: usize>(plan: &Plan<N>, rate: f64) -> Result<Value, Error> {
             "t": s.time,
             "attitude_deg": s.attitude.to_degrees(),
             "attitude_rates_deg_s": s.attitude_rates.to_degrees(),
+            "position_m": v3(&s.position),
             "joints_deg": s.legs.iter().map(|m| deg3(&m.joints)).collect::<Vec<_>>(),
             "rates_deg_s": s.legs.iter().map(|m| deg3(&m.rates)).collect::<Vec<_>>(),
             "feet_m": s.feet.iter().map(v3).collect::<Vec<_>>(),
