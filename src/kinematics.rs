@@ -11,6 +11,14 @@
 //!
 //! which is Eq. 1 exactly for the paper's legs (ψ = π, σ = -1 on the left; ψ = 0, σ = +1 on the
 //! right).
+//!
+//! **Joint values.** Every joint vector a [`Leg`] method takes or returns (and so every joint
+//! vector of the mapping, the planner, the controller and the simulator) is in the joints' own
+//! values q, related to the model angles θ of the equations by the leg's
+//! [`LegZeros`](crate::LegZeros): `q = direction·θ + offset` per joint. The equations
+//! are evaluated in θ, converted here and nowhere else; limits are checked and reported in q,
+//! and rates and accelerations are q̇ = direction·θ̇ and q̈ = direction·θ̈. Without zeros (the
+//! identity) q is θ, bit for bit.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -22,7 +30,8 @@ use crate::scalar::{all_finite, atan2, c, Real};
 /// rates reuse, so that no trigonometric function is evaluated twice.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LegSolution<T: Real> {
-    /// The joint angles (θ1, θ2, θ3) (rad).
+    /// The joint values (rad): the model angles (θ1, θ2, θ3) through the leg's
+    /// [`LegZeros`](crate::LegZeros), which are the angles themselves without zeros.
     pub joints: Vector3<T>,
     cos_phi: T,
     sin_phi: T,
@@ -197,9 +206,10 @@ impl<T: Real> Leg<T> {
     /// rates need it).
     #[inline(always)]
     fn geometry(&self, q: &Vector3<T>) -> LegSolution<T> {
-        let (s1, c1) = q.x.sin_cos();
-        let (s2, c2) = q.y.sin_cos();
-        let (s23, c23) = sum_sin_cos(s2, c2, q.z);
+        let theta = self.spec.zeros.to_model(q);
+        let (s1, c1) = theta.x.sin_cos();
+        let (s2, c2) = theta.y.sin_cos();
+        let (s23, c23) = sum_sin_cos(s2, c2, theta.z);
         let l = &self.spec.links;
         let (cos_phi, sin_phi) = self.foot_direction(c1, s1);
         LegSolution {
@@ -309,7 +319,7 @@ impl<T: Real> Leg<T> {
         let (cu, su, rho) = self.heel_direction(p);
         let ahead = self.solve_family(Family::Ahead, Knee::Down, cu, su, rho, p.z);
         let ahead_err = match ahead {
-            Ok(s) => match self.check_limits(&s.joints) {
+            Ok(s) => match self.check_limits(&self.spec.zeros.to_joints(&s.joints)) {
                 Ok(q) => return Ok(LegSolution { joints: q, ..s }),
                 Err(e) => e,
             },
@@ -317,7 +327,7 @@ impl<T: Real> Leg<T> {
         };
         let behind = self.solve_family(Family::Behind, Knee::Down, cu, su, rho, p.z);
         match behind {
-            Ok(s) => match self.check_limits(&s.joints) {
+            Ok(s) => match self.check_limits(&self.spec.zeros.to_joints(&s.joints)) {
                 Ok(q) => Ok(LegSolution { joints: q, ..s }),
                 // Report the more natural family's reason, unless only the other one reaches.
                 Err(e) => Err(if matches!(ahead_err, Error::OutOfReach { .. }) {
@@ -360,9 +370,10 @@ impl<T: Real> Leg<T> {
     /// assert_eq!(leg.branch(&Vector3::new(0.0, 0.3, 1.2)).knee(), Knee::Up);
     /// ```
     pub fn branch(&self, q: &Vector3<T>) -> Branch<T> {
-        let (s2, c2) = q.y.sin_cos();
-        let (s3, _) = q.z.sin_cos();
-        let (_, c23) = sum_sin_cos(s2, c2, q.z);
+        let theta = self.spec.zeros.to_model(q);
+        let (s2, c2) = theta.y.sin_cos();
+        let (s3, _) = theta.z.sin_cos();
+        let (_, c23) = sum_sin_cos(s2, c2, theta.z);
         let l = &self.spec.links;
         let r = l.coxa + l.femur * c2 + l.tibia * c23;
         Branch {
@@ -413,10 +424,13 @@ impl<T: Real> Leg<T> {
         let (cu, su, rho) = self.heel_direction(p);
         let s = self.solve_family(branch.family, branch.knee, cu, su, rho, p.z)?;
         let r = &branch.reference;
+        // Joint values and model angles differ by a sign and a shift, so unwrapping in joint
+        // values keeps the same half-turn window.
+        let q = self.spec.zeros.to_joints(&s.joints);
         let q = Vector3::new(
-            unwrap_towards(s.joints.x, r.x),
-            unwrap_towards(s.joints.y, r.y),
-            unwrap_towards(s.joints.z, r.z),
+            unwrap_towards(q.x, r.x),
+            unwrap_towards(q.y, r.y),
+            unwrap_towards(q.z, r.z),
         );
         let joints = self.check_limits(&q)?;
         Ok(LegSolution { joints, ..s })
@@ -626,7 +640,7 @@ impl<T: Real> Leg<T> {
             });
         }
         let sol = LegSolution {
-            s3: q.z.sin(),
+            s3: self.spec.zeros.tibia.to_model(q.z).sin(),
             ..self.geometry(q)
         };
         self.rates_at(&sol, foot_velocity)
@@ -674,11 +688,11 @@ impl<T: Real> Leg<T> {
         let vv = v.y * sol.cos_phi - v.x * sol.sin_phi;
         let det = l.femur * l.tibia * sol.s3;
         let rl = sol.r - l.coxa;
-        let rates = Vector3::new(
+        let rates = self.spec.zeros.rates_to_joints(&Vector3::new(
             vv / (self.sigma * sol.r),
             l.tibia * (sol.c23 * vu + sol.s23 * v.z) / det,
             -(rl * vu + sol.z * v.z) / det,
-        );
+        ));
         // A finite but huge foot velocity can overflow the rates (found by fuzzing).
         if !all_finite(&rates) {
             return Err(Error::NonFinite {
@@ -734,6 +748,8 @@ impl<T: Real> Leg<T> {
                 reason: "straight knee or foot on the coxa axis",
             });
         }
+        // The model's rates (a direction of -1 is its own inverse).
+        let rates = &self.spec.zeros.rates_to_joints(rates);
         let rl = sol.r - l.coxa;
         // l2·c2 and l2·s2 from the solution's r, z and θ2 + θ3.
         let l2c2 = rl - l.tibia * sol.c23;
@@ -752,11 +768,11 @@ impl<T: Real> Leg<T> {
         let qz = -l2s2 * rates.y * rates.y - l.tibia * sol.s23 * w23 * w23;
         let (wu, wz) = (r_ddot - qr, a.z - qz);
         let det = l.femur * l.tibia * sol.s3;
-        let acc = Vector3::new(
+        let acc = self.spec.zeros.rates_to_joints(&Vector3::new(
             theta1,
             l.tibia * (sol.c23 * wu + sol.s23 * wz) / det,
             -(rl * wu + sol.z * wz) / det,
-        );
+        ));
         if !all_finite(&acc) {
             return Err(Error::NonFinite {
                 what: "joint accelerations",
@@ -771,7 +787,8 @@ impl<T: Real> LegSolution<T> {
     /// The Jacobian at this solution (Eq. 4, corrected), without trigonometry.
     pub fn jacobian(&self, leg: &Leg<T>) -> Matrix3<T> {
         let l = leg.links();
-        jacobian_from(
+        let z = &leg.spec.zeros;
+        let mut j = jacobian_from(
             leg.side_sign(),
             l.coxa,
             l.tibia,
@@ -781,7 +798,14 @@ impl<T: Real> LegSolution<T> {
             self.z,
             self.s23,
             self.c23,
-        )
+        );
+        // ∂P/∂q = ∂P/∂θ·diag(direction): column j turns with joint j.
+        for (k, joint) in [z.coxa, z.femur, z.tibia].iter().enumerate() {
+            if joint.direction != T::one() {
+                j.column_mut(k).neg_mut();
+            }
+        }
+        j
     }
 
     /// `r = l1 + l2·c2 + l3·c23`, the foot's signed horizontal distance from the coxa axis (m).
@@ -834,6 +858,108 @@ mod tests {
 
     fn deg(v: [f64; 3]) -> Vector3<f64> {
         Vector3::new(v[0], v[1], v[2]).map(f64::to_radians)
+    }
+
+    /// A leg with zero offsets and directions, and its limits seen through them.
+    fn zeroed<T: Real>(leg: &Leg<T>, zeros: crate::LegZeros<T>) -> Leg<T> {
+        let mut spec = *leg.spec();
+        spec.zeros = zeros;
+        for j in Joint::ALL {
+            let z = zeros.get(j);
+            let lim = leg.limits().get(j);
+            let (a, b) = (z.to_joint(lim.min), z.to_joint(lim.max));
+            let out = match j {
+                Joint::Coxa => &mut spec.limits.coxa,
+                Joint::Femur => &mut spec.limits.femur,
+                Joint::Tibia => &mut spec.limits.tibia,
+            };
+            out.min = a.min(b);
+            out.max = a.max(b);
+        }
+        Leg::new(spec).expect("valid zeros")
+    }
+
+    fn zeros_law<T: Real>(tol: f64) {
+        let robot = paper_prototype::<T>();
+        let zeros = crate::LegZeros {
+            coxa: crate::JointZero {
+                offset: c(0.4),
+                direction: -T::one(),
+            },
+            femur: crate::JointZero {
+                offset: c(-1.1),
+                direction: T::one(),
+            },
+            tibia: crate::JointZero {
+                offset: c(2.0),
+                direction: -T::one(),
+            },
+        };
+        let tol: T = c(tol);
+        for (i, plain) in robot.legs().iter().enumerate() {
+            let leg = zeroed(plain, zeros);
+            let theta = Vector3::new(c::<T>(0.1 * i as f64 - 0.2), c(0.3), c(-1.4));
+            let q = zeros.to_joints(&theta);
+            // Forward kinematics reads joint values.
+            assert!((leg.forward(&q) - plain.forward(&theta)).amax() < tol);
+            // Inverse kinematics returns them, on either solver.
+            let p = plain.forward(&theta);
+            assert!((leg.inverse(&p).expect("ik") - q).amax() < tol);
+            let on = leg.solve_on(&p, &leg.branch(&q)).expect("ik on branch");
+            assert!((on.joints - q).amax() < tol);
+            assert_eq!(leg.branch(&q).family(), plain.branch(&theta).family());
+            assert_eq!(leg.branch(&q).knee(), plain.branch(&theta).knee());
+            // The Jacobian is ∂P/∂q and the rates are q̇ = direction·θ̇.
+            let qd = Vector3::new(c::<T>(0.3), c(-0.2), c(0.5));
+            let v = leg.jacobian(&q) * qd;
+            let theta_dot = zeros.rates_to_joints(&qd);
+            assert!((v - plain.jacobian(&theta) * theta_dot).amax() < tol);
+            assert!((on.jacobian(&leg) - leg.jacobian(&q)).amax() < tol);
+            assert!((leg.joint_rates(&q, &v).expect("rates") - qd).amax() < tol * c(10.0));
+            assert!((leg.rates_at(&on, &v).expect("rates") - qd).amax() < tol * c(10.0));
+            let a = Vector3::new(c::<T>(0.01), c(-0.02), c(0.03));
+            let plain_sol = plain.solve_on(&p, &plain.branch(&theta)).expect("ik");
+            let acc = leg.accelerations_at(&on, &qd, &a).expect("acc");
+            let plain_acc = plain
+                .accelerations_at(&plain_sol, &theta_dot, &a)
+                .expect("acc");
+            assert!((acc - zeros.rates_to_joints(&plain_acc)).amax() < tol * c(100.0));
+            // Limits and clearances are in joint values.
+            assert!((leg.limit_clearance(&q) - plain.limit_clearance(&theta)).abs() < tol);
+        }
+    }
+
+    #[test]
+    fn zeros_convert_at_the_leg_f64() {
+        zeros_law::<f64>(1e-12);
+    }
+
+    #[test]
+    fn zeros_convert_at_the_leg_f32() {
+        zeros_law::<f32>(1e-4);
+    }
+
+    /// The identity's conversions return their input, bit for bit, even −0 and NaN.
+    #[test]
+    fn identity_zero_is_bit_exact() {
+        let z = crate::JointZero::<f64>::identity();
+        for x in [
+            0.0,
+            -0.0,
+            1.5,
+            -3.0e-300,
+            f64::NAN,
+            f64::INFINITY,
+            f64::MIN_POSITIVE,
+        ] {
+            assert_eq!(z.to_joint(x).to_bits(), x.to_bits());
+            assert_eq!(z.to_model(x).to_bits(), x.to_bits());
+        }
+        let z = crate::JointZero::<f32>::identity();
+        for x in [0.0f32, -0.0, 1.5, -3.0e-30, f32::NAN] {
+            assert_eq!(z.to_joint(x).to_bits(), x.to_bits());
+            assert_eq!(z.to_model(x).to_bits(), x.to_bits());
+        }
     }
 
     #[test]
@@ -1063,6 +1189,7 @@ mod tests {
                     femur: wide(-180.0, 180.0),
                     tibia: wide(-179.9, 0.0),
                 },
+                zeros: crate::LegZeros::identity(),
             })
             .expect("valid leg");
             for k in 0..17_800 {

@@ -138,8 +138,8 @@ pub use nalgebra;
 // The main flow, in the order data flows: robot → attitude and pose → planner and plan →
 // profiles → controller; and the error. Everything else is reached through its module.
 pub use robot::{
-    corner_hexapod, paper_prototype, quadruped, DegreeLimits, Hexapod, JointLimits, Leg, LegLimits,
-    LegSpec, LinkLengths, Robot, RobotSpec, Side,
+    corner_hexapod, paper_prototype, quadruped, DegreeLimits, Hexapod, JointLimits, JointZero, Leg,
+    LegLimits, LegSpec, LegZeros, LinkLengths, Robot, RobotSpec, Side,
 };
 
 pub use attitude::{Attitude, MAX_ATTITUDE_DEG};

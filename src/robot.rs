@@ -20,27 +20,45 @@
 //! `LoadError::Shape` problem naming the path and both keys. A degree value `x` becomes
 //! exactly `x.to_radians()` (in `f64`, then converted to `T`). Saved files use radians, the
 //! canonical form, and load back to an equal robot.
+//!
+//! A leg may also have a `zeros` table relating each joint's value to the model angle
+//! ([`JointZero`]): `zeros.femur = { offset_deg = 45, direction = -1 }`. Every joint in it, and
+//! both fields of each, may be left out (offset 0, direction 1); a leg without `zeros` has joint
+//! values equal to the model angles, and is saved without it.
+//!
+//! With the `urdf` feature, `Robot::load` also reads a `.urdf` file (module `robot::urdf`).
 
 use nalgebra::Vector3;
 
 use crate::error::{Error, Joint};
 use crate::scalar::{c, Real};
 
-#[cfg(any(feature = "json", feature = "toml"))]
+#[cfg(any(feature = "json", feature = "toml", feature = "urdf"))]
 mod load;
 mod presets;
-#[cfg(any(feature = "json", feature = "toml"))]
+#[cfg(any(feature = "json", feature = "toml", feature = "urdf"))]
+// With `urdf` alone only the error type is used: no JSON or TOML text is checked.
+#[cfg_attr(not(any(feature = "json", feature = "toml")), allow(dead_code))]
 mod shape;
 mod spec;
-#[cfg(any(feature = "json", feature = "toml"))]
-#[cfg_attr(docsrs, doc(cfg(any(feature = "json", feature = "toml"))))]
+#[cfg(feature = "urdf")]
+#[cfg_attr(docsrs, doc(cfg(feature = "urdf")))]
+pub mod urdf;
+#[cfg(any(feature = "json", feature = "toml", feature = "urdf"))]
+#[cfg_attr(
+    docsrs,
+    doc(cfg(any(feature = "json", feature = "toml", feature = "urdf")))
+)]
 pub use load::{LoadError, SaveError};
 pub use presets::{
     corner_hexapod, paper_prototype, quadruped, PAPER_TABLE2_RATE_LIMITS_DEG_S,
     PRESET_SERVO_RATE_DEG_S,
 };
-#[cfg(any(feature = "json", feature = "toml"))]
-#[cfg_attr(docsrs, doc(cfg(any(feature = "json", feature = "toml"))))]
+#[cfg(any(feature = "json", feature = "toml", feature = "urdf"))]
+#[cfg_attr(
+    docsrs,
+    doc(cfg(any(feature = "json", feature = "toml", feature = "urdf")))
+)]
 pub use shape::ShapeProblem;
 pub use spec::{
     Problem, ProblemPath, Problems, RobotReport, RobotSpec, CHECKS_PER_LEG, MAX_LENGTH, MIN_LENGTH,
@@ -194,11 +212,187 @@ impl<T> LegLimits<T> {
     }
 }
 
-/// The plain description of one leg, as a user writes it. Validate it with [`Leg::new`].
+/// How one joint's value relates to the model angle θ of [model: joints](crate::model#joints):
+/// **q = direction·θ + offset**.
+///
+/// A servo horn mounted a few degrees off, a URDF whose joint zero is not the crate's zero pose,
+/// or an axis that turns the other way are all described here, so that measured joints,
+/// commands, limits, plans and error messages are in the joint's own values while the
+/// kinematics stay in the model's angles. `offset` is in radians, within `[-2π, 2π]`;
+/// `direction` is exactly `1` or `-1`. [`JointZero::identity`] (offset 0, direction +1) makes
+/// the joint value the model angle, bit for bit.
+///
+/// # Example
+/// ```
+/// use hexapose::JointZero;
+/// // A femur servo that reads 0.3 rad when the femur is level and turns the other way.
+/// let z = JointZero { offset: 0.3, direction: -1.0 };
+/// assert_eq!(z.to_joint(0.1), 0.3 - 0.1);
+/// assert_eq!(z.to_model(z.to_joint(0.1)), 0.1);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
+pub struct JointZero<T> {
+    /// The joint's value (rad) where the model angle is zero; 0 when absent.
+    #[cfg_attr(feature = "serde", serde(default = "serde_zero"))]
+    pub offset: T,
+    /// `1` when the joint turns as the model angle does, `-1` when it turns the other way;
+    /// `1` when absent.
+    #[cfg_attr(feature = "serde", serde(default = "serde_one"))]
+    pub direction: T,
+}
+
+#[cfg(feature = "serde")]
+fn serde_zero<T: Real>() -> T {
+    T::zero()
+}
+
+#[cfg(feature = "serde")]
+fn serde_one<T: Real>() -> T {
+    T::one()
+}
+
+impl<T: Real> JointZero<T> {
+    /// Offset 0, direction +1: the joint value is the model angle.
+    pub fn identity() -> Self {
+        JointZero {
+            offset: T::zero(),
+            direction: T::one(),
+        }
+    }
+
+    /// `true` for offset 0 and direction +1.
+    pub fn is_identity(&self) -> bool {
+        self.offset == T::zero() && self.direction == T::one()
+    }
+
+    /// The joint value of model angle `theta`: `direction·theta + offset`, and `theta` itself,
+    /// bit for bit, for the identity.
+    #[inline(always)]
+    pub fn to_joint(&self, theta: T) -> T {
+        if self.offset == T::zero() {
+            self.direction * theta
+        } else {
+            self.direction * theta + self.offset
+        }
+    }
+
+    /// The model angle of joint value `q`: `direction·(q − offset)`, and `q` itself, bit for
+    /// bit, for the identity.
+    #[inline(always)]
+    pub fn to_model(&self, q: T) -> T {
+        if self.offset == T::zero() {
+            self.direction * q
+        } else {
+            self.direction * (q - self.offset)
+        }
+    }
+}
+
+/// The [`JointZero`]s of a leg's three joints.
+///
+/// With the `serde` feature each joint may be left out (it is then the identity), and so may
+/// each field of a joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
+pub struct LegZeros<T> {
+    /// θ1, the heel joint.
+    #[cfg_attr(feature = "serde", serde(default = "JointZero::identity"))]
+    pub coxa: JointZero<T>,
+    /// θ2, the hip joint.
+    #[cfg_attr(feature = "serde", serde(default = "JointZero::identity"))]
+    pub femur: JointZero<T>,
+    /// θ3, the knee joint.
+    #[cfg_attr(feature = "serde", serde(default = "JointZero::identity"))]
+    pub tibia: JointZero<T>,
+}
+
+impl<T: Real> LegZeros<T> {
+    /// Every joint's value is its model angle (offset 0, direction +1): what a description
+    /// without `zeros` means.
+    pub fn identity() -> Self {
+        LegZeros {
+            coxa: JointZero::identity(),
+            femur: JointZero::identity(),
+            tibia: JointZero::identity(),
+        }
+    }
+
+    /// `true` when all three joints are the identity.
+    pub fn is_identity(&self) -> bool {
+        self.coxa.is_identity() && self.femur.is_identity() && self.tibia.is_identity()
+    }
+
+    /// The zero of one joint.
+    pub fn get(&self, joint: Joint) -> &JointZero<T> {
+        match joint {
+            Joint::Coxa => &self.coxa,
+            Joint::Femur => &self.femur,
+            Joint::Tibia => &self.tibia,
+        }
+    }
+
+    /// Joint values from model angles.
+    #[inline(always)]
+    pub fn to_joints(&self, theta: &Vector3<T>) -> Vector3<T> {
+        Vector3::new(
+            self.coxa.to_joint(theta.x),
+            self.femur.to_joint(theta.y),
+            self.tibia.to_joint(theta.z),
+        )
+    }
+
+    /// Model angles from joint values.
+    #[inline(always)]
+    pub fn to_model(&self, q: &Vector3<T>) -> Vector3<T> {
+        Vector3::new(
+            self.coxa.to_model(q.x),
+            self.femur.to_model(q.y),
+            self.tibia.to_model(q.z),
+        )
+    }
+
+    /// Joint rates (or accelerations) from model rates: each multiplied by its direction
+    /// (the offset does not move).
+    #[inline(always)]
+    pub fn rates_to_joints(&self, theta_dot: &Vector3<T>) -> Vector3<T> {
+        Vector3::new(
+            self.coxa.direction * theta_dot.x,
+            self.femur.direction * theta_dot.y,
+            self.tibia.direction * theta_dot.z,
+        )
+    }
+}
+
+/// The plain description of one leg, as a user writes it. Validate it with [`Leg::new`].
+///
+/// With the `serde` feature, `zeros` may be left out (the identity); human-readable formats
+/// (JSON, TOML) leave it out when it is the identity, so a robot without zeros saves as it
+/// did before they existed, and formats that write structs as plain sequences always write it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Deserialize))]
 // Unknown fields are refused: a misspelt optional field must not be silently ignored.
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        deny_unknown_fields,
+        bound(deserialize = "T: Real + serde::Deserialize<'de>")
+    )
+)]
 pub struct LegSpec<T> {
     /// The heel (coxa) joint's position in the body frame B (m): `B_P_Gi` of Eq. 7.
     pub mount: [T; 3],
@@ -211,8 +405,32 @@ pub struct LegSpec<T> {
     pub side: Side,
     /// The link lengths.
     pub links: LinkLengths<T>,
-    /// The joint limits.
+    /// The joint limits, in joint values (see `zeros`).
     pub limits: LegLimits<T>,
+    /// How each joint's value relates to the model angle ([`JointZero`]). Absent in a file, it
+    /// is [`LegZeros::identity`]: joint values are model angles.
+    #[cfg_attr(feature = "serde", serde(default = "LegZeros::identity"))]
+    pub zeros: LegZeros<T>,
+}
+
+#[cfg(feature = "serde")]
+impl<T: Real + serde::Serialize> serde::Serialize for LegSpec<T> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let skip = s.is_human_readable() && self.zeros.is_identity();
+        let mut st = s.serialize_struct("LegSpec", if skip { 5 } else { 6 })?;
+        st.serialize_field("mount", &self.mount)?;
+        st.serialize_field("mount_yaw", &self.mount_yaw)?;
+        st.serialize_field("side", &self.side)?;
+        st.serialize_field("links", &self.links)?;
+        st.serialize_field("limits", &self.limits)?;
+        if skip {
+            st.skip_field("zeros")?;
+        } else {
+            st.serialize_field("zeros", &self.zeros)?;
+        }
+        st.end()
+    }
 }
 
 /// One validated leg. Build it with [`Leg::new`]; its kinematics live in
@@ -275,6 +493,7 @@ impl<T: Real> Leg<T> {
     ///         femur: JointLimits::from_degrees(hexapose::DegreeLimits { min_deg: -90.0, max_deg: 90.0, max_rate_deg_s: 300.0 }),
     ///         tibia: JointLimits::from_degrees(hexapose::DegreeLimits { min_deg: -150.0, max_deg: 0.0, max_rate_deg_s: 300.0 }),
     ///     },
+    ///     zeros: hexapose::LegZeros::identity(),
     /// };
     /// let leg = Leg::new(spec)?;
     /// assert_eq!(leg.spec().links.femur, 0.07);

@@ -322,6 +322,7 @@ fn tiny_f32_links_are_refused() {
             femur: wide,
             tibia: wide,
         },
+        zeros: hexapose::LegZeros::identity(),
     };
     let report = hexapose::RobotSpec::new([spec]).validate_all();
     let paths: Vec<String> = report.problems().map(|p| p.path().to_string()).collect();

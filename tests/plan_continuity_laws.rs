@@ -108,6 +108,7 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
                 }),
                 tibia,
             },
+            zeros: hexapose::LegZeros::identity(),
         }
     });
     let robot = Robot::new(specs).ok()?;

@@ -720,6 +720,7 @@ mod loaders {
                     femur: narrow(s.limits.femur),
                     tibia: narrow(s.limits.tibia),
                 },
+                zeros: hexapose::LegZeros::identity(),
             });
             if let Ok(robot32) = Robot::<f32, 6>::new(specs) {
                 assert_round_trips(&robot32, "random f32");

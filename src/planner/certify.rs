@@ -314,7 +314,7 @@ fn unproven<T: Real>(leg: &Leg<T>, q: &Vector3<T>, regular: bool) -> Error {
     if !regular {
         return Error::Singular {
             leg: None,
-            value: f64_of(q.z.sin()),
+            value: f64_of(leg.spec().zeros.tibia.to_model(q.z).sin()),
             reason: "within rounding of the edge of the workspace or the coxa axis",
         };
     }

@@ -7,16 +7,24 @@
 //!
 //! The units of a robot file are in the [robot module docs](crate::robot#robot-files).
 
+#[cfg(any(feature = "json", feature = "toml"))]
 use std::format;
 use std::io;
 use std::path::{Path, PathBuf};
-use std::string::{String, ToString};
+use std::string::String;
+#[cfg(any(feature = "json", feature = "toml"))]
+use std::string::ToString;
 
 use serde::de::DeserializeOwned;
+#[cfg(any(feature = "json", feature = "toml"))]
 use serde::Serialize;
 
-use super::shape::{shape_problems, Node, ShapeProblem};
-use super::{Robot, RobotReport, RobotSpec};
+use super::shape::ShapeProblem;
+#[cfg(any(feature = "json", feature = "toml"))]
+use super::shape::{shape_problems, Node};
+#[cfg(any(feature = "json", feature = "toml"))]
+use super::RobotSpec;
+use super::{Robot, RobotReport};
 use crate::scalar::Real;
 
 /// Why a robot description could not be loaded.
@@ -37,7 +45,7 @@ pub enum LoadError<T, const N: usize> {
         /// What the operating system said.
         source: io::Error,
     },
-    /// The file's extension is neither `.json` nor `.toml`, or the matching feature is off.
+    /// The file's extension is not `.json`, `.toml` or `.urdf`, or the matching feature is off.
     UnknownFormat {
         /// The file.
         path: PathBuf,
@@ -60,6 +68,10 @@ pub enum LoadError<T, const N: usize> {
     },
     /// The text parsed, but some values are invalid: all of them.
     Invalid(RobotReport<T, N>),
+    /// A `.urdf` file that could not be made into the robot (feature `urdf`).
+    #[cfg(feature = "urdf")]
+    #[cfg_attr(docsrs, doc(cfg(feature = "urdf")))]
+    Urdf(super::urdf::UrdfError),
 }
 
 impl<T: Real, const N: usize> core::fmt::Display for LoadError<T, N> {
@@ -94,6 +106,8 @@ impl<T: Real, const N: usize> core::fmt::Display for LoadError<T, N> {
                 Ok(())
             }
             LoadError::Invalid(report) => report.fmt(f),
+            #[cfg(feature = "urdf")]
+            LoadError::Urdf(e) => e.fmt(f),
         }
     }
 }
@@ -204,7 +218,9 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
         }
     }
 
-    /// A robot from a `.json` or `.toml` file, chosen by the extension.
+    /// A robot from a `.json` or `.toml` file, chosen by the extension, or with the `urdf`
+    /// feature a `.urdf` file read by `Robot::from_urdf_str` (ROS's axes; use
+    /// `Robot::from_urdf_str_with` for others).
     ///
     /// # Errors
     /// [`LoadError::Read`], [`LoadError::UnknownFormat`], and those of
@@ -224,6 +240,8 @@ impl<T: Real + DeserializeOwned, const N: usize> Robot<T, N> {
             Some("json") => Self::from_json_str(&read()?),
             #[cfg(feature = "toml")]
             Some("toml") => Self::from_toml_str(&read()?),
+            #[cfg(feature = "urdf")]
+            Some("urdf") => Self::from_urdf_str(&read()?).map_err(LoadError::Urdf),
             _ => Err(LoadError::UnknownFormat {
                 path: path.to_path_buf(),
             }),
@@ -293,6 +311,7 @@ impl std::error::Error for SaveError {
 const TOML_HEADER: &str =
     "# A hexapose robot description. Lengths in metres, angles in radians, rates in rad/s.\n";
 
+#[cfg(any(feature = "json", feature = "toml"))]
 impl<T: Real + Serialize, const N: usize> Robot<T, N> {
     /// The robot as a pretty-printed JSON description, which [`Robot::from_json_str`] loads
     /// back to an equal robot (exactly: every float is written with as many digits as it
@@ -396,6 +415,7 @@ fn extension(path: &Path) -> Option<String> {
         .map(str::to_ascii_lowercase)
 }
 
+#[cfg(any(feature = "json", feature = "toml"))]
 fn parse<T, const N: usize>(format: &'static str, e: impl ToString) -> LoadError<T, N> {
     LoadError::Parse {
         format,
@@ -405,6 +425,7 @@ fn parse<T, const N: usize>(format: &'static str, e: impl ToString) -> LoadError
 
 /// The error for a description serde refused: every shape problem found, or serde's own
 /// message when the shape check finds none.
+#[cfg(any(feature = "json", feature = "toml"))]
 fn shape_or_parse<T, const N: usize>(
     format: &'static str,
     root: &Node<'_>,
@@ -418,7 +439,7 @@ fn shape_or_parse<T, const N: usize>(
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, any(feature = "json", feature = "toml")))]
 mod tests {
     use super::*;
     use crate::robot::paper_prototype;

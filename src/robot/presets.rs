@@ -1,6 +1,6 @@
 //! Ready-made robots: the paper's prototype (Table 2, Eq. 7) and two other real layouts.
 
-use super::{Hexapod, JointLimits, LegLimits, LegSpec, LinkLengths, Robot, Side};
+use super::{Hexapod, JointLimits, LegLimits, LegSpec, LegZeros, LinkLengths, Robot, Side};
 use crate::scalar::{c, Real};
 
 /// Table 2's "joint angular velocity range" V_e = (5, 20, 15)°/s for (θ1, θ2, θ3).
@@ -44,6 +44,7 @@ fn leg<T: Real>(
             femur: lim(limits_deg[1]),
             tibia: lim(limits_deg[2]),
         },
+        zeros: LegZeros::identity(),
     }
 }
 

@@ -157,12 +157,33 @@ const LINKS: &[Field] = &[
     req("tibia", Shape::Number),
 ];
 
+const fn optional(name: &'static str, deg: Option<&'static str>, shape: Shape) -> Field {
+    Field {
+        name,
+        deg,
+        required: false,
+        shape,
+    }
+}
+
+const ZERO: &[Field] = &[
+    optional("offset", Some("offset_deg"), Shape::Number),
+    optional("direction", None, Shape::Number),
+];
+
+const THREE_ZEROS: &[Field] = &[
+    optional("coxa", None, Shape::Table(ZERO)),
+    optional("femur", None, Shape::Table(ZERO)),
+    optional("tibia", None, Shape::Table(ZERO)),
+];
+
 const LEG: &[Field] = &[
     req("mount", Shape::Numbers(3)),
     angle("mount_yaw", "mount_yaw_deg"),
     req("side", Shape::OneOf(&["left", "right"])),
     req("links", Shape::Table(LINKS)),
     req("limits", Shape::Table(THREE_JOINTS)),
+    optional("zeros", None, Shape::Table(THREE_ZEROS)),
 ];
 
 const ROOT: &[Field] = &[req("legs", Shape::Legs)];

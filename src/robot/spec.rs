@@ -34,8 +34,9 @@ pub(crate) mod file_form;
 
 /// How many checks [`RobotSpec::validate_all`] makes on each leg, so the largest number of
 /// problems one leg can have: 3 mount coordinates, the mount yaw, the side, 3 link lengths and,
-/// for each of the 3 joints, min, max, the range, the rate limit and the acceleration limit.
-pub const CHECKS_PER_LEG: usize = 23;
+/// for each of the 3 joints, min, max, the range, the rate limit and the acceleration limit; and
+/// for each of the 3 joints, the zero offset and the direction.
+pub const CHECKS_PER_LEG: usize = 29;
 
 /// The shortest link accepted (m): 1 mm, shorter than any real leg's link. The coxa may also be
 /// exactly 0 (the femur on the heel axis). A femur of 5e-324 m is refused.
@@ -118,6 +119,23 @@ const RATE_PATHS: [&str; 3] = [
     "limits.femur.max_rate",
     "limits.tibia.max_rate",
 ];
+const OFFSET_PATHS: [&str; 3] = [
+    "zeros.coxa.offset",
+    "zeros.femur.offset",
+    "zeros.tibia.offset",
+];
+const DIRECTION_PATHS: [&str; 3] = [
+    "zeros.coxa.direction",
+    "zeros.femur.direction",
+    "zeros.tibia.direction",
+];
+const OFFSET_FIELDS: [&str; 3] = ["coxa zero offset", "femur zero offset", "tibia zero offset"];
+const DIRECTION_FIELDS: [&str; 3] = ["coxa direction", "femur direction", "tibia direction"];
+const OFFSET_NOT_FINITE: &str = "zero offset must be finite (rad)";
+const OFFSET_BEYOND_A_TURN: &str = "zero offset is more than a full turn (2π rad) from zero: is \
+     it in degrees? angles are in radians; write `offset_deg` for degrees";
+const DIRECTION_NOT_A_SIGN: &str = "direction must be exactly 1 (the joint turns as the model \
+     angle does) or -1 (the other way)";
 const ACC_PATHS: [&str; 3] = [
     "limits.coxa.max_acceleration",
     "limits.femur.max_acceleration",
@@ -145,7 +163,7 @@ fn mounted_side<T: Real>(spec: &LegSpec<T>) -> Option<Side> {
 /// Check number `k` (0-based, below [`CHECKS_PER_LEG`]) of a leg description; `None` when it
 /// passes. This is the one definition of a valid leg: [`Leg::new`] reports the first finding,
 /// [`RobotSpec::validate_all`] all of them. The checks follow the order of the fields in a
-/// file: mount, mount yaw, side, links, limits.
+/// file: mount, mount yaw, side, links, limits, zeros.
 fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
     let found = |path, field, reason, value: T| {
         Some(Finding {
@@ -262,6 +280,33 @@ fn check<T: Real>(spec: &LegSpec<T>, k: usize) -> Option<Finding> {
                     _ => None,
                 },
                 _ => None,
+            }
+        }
+        23..=28 => {
+            let j = (k - 23) / 2;
+            let joint = Joint::from_index(j)?;
+            let zero = spec.zeros.get(joint);
+            if (k - 23).is_multiple_of(2) {
+                let o = zero.offset;
+                if !is_finite(o) {
+                    found(OFFSET_PATHS[j], OFFSET_FIELDS[j], OFFSET_NOT_FINITE, o)
+                } else if o.abs() > T::two_pi() {
+                    found(OFFSET_PATHS[j], OFFSET_FIELDS[j], OFFSET_BEYOND_A_TURN, o)
+                } else {
+                    None
+                }
+            } else {
+                let d = zero.direction;
+                if d == T::one() || d == -T::one() {
+                    None
+                } else {
+                    found(
+                        DIRECTION_PATHS[j],
+                        DIRECTION_FIELDS[j],
+                        DIRECTION_NOT_A_SIGN,
+                        d,
+                    )
+                }
             }
         }
         _ => None,
@@ -399,7 +444,7 @@ impl fmt::Display for Problem {
     serde(
         deny_unknown_fields,
         bound(
-            serialize = "T: serde::Serialize",
+            serialize = "T: Real + serde::Serialize",
             deserialize = "T: Real + serde::Deserialize<'de>"
         )
     )
@@ -567,6 +612,27 @@ mod tests {
     use std::vec::Vec;
 
     #[test]
+    fn zeros_are_validated_with_paths() {
+        let mut spec = RobotSpec::from(paper_prototype::<f64>());
+        spec.legs[1].zeros.coxa.offset = f64::NAN;
+        spec.legs[1].zeros.femur.offset = 7.0;
+        spec.legs[4].zeros.tibia.direction = 0.5;
+        spec.legs[5].zeros.coxa.direction = -1.0;
+        spec.legs[5].zeros.coxa.offset = -6.0;
+        let report = spec.validate_all();
+        let got: Vec<_> = report.problems().map(|p| p.to_string()).collect();
+        assert_eq!(got.len(), 3, "{got:?}");
+        assert!(got[0].starts_with("legs[1].zeros.coxa.offset: zero offset must be finite"));
+        assert!(
+            got[1].starts_with("legs[1].zeros.femur.offset: zero offset is more than a full turn")
+        );
+        assert!(got[2].starts_with("legs[4].zeros.tibia.direction: direction must be exactly 1"));
+        assert!(got[2].ends_with("(got 0.5)"), "{}", got[2]);
+        let err = Leg::new(spec.legs[4]).expect_err("direction 0.5");
+        assert!(err.to_string().contains("tibia direction"), "{err}");
+    }
+
+    #[test]
     fn presets_have_no_problems() {
         assert!(RobotSpec::from(paper_prototype::<f64>())
             .validate_all()
@@ -598,10 +664,16 @@ mod tests {
         leg.limits.tibia.min = -20.0;
         leg.limits.tibia.max_rate = -3.0;
         leg.limits.tibia.max_acceleration = Some(0.0);
+        leg.zeros.coxa.offset = f64::NAN;
+        leg.zeros.coxa.direction = 0.0;
+        leg.zeros.femur.offset = -7.0;
+        leg.zeros.femur.direction = f64::NAN;
+        leg.zeros.tibia.offset = f64::INFINITY;
+        leg.zeros.tibia.direction = -2.0;
         let report = spec.validate_all();
-        // Of the 23 checks, the side passes (it is not judged with a mount that is not
+        // Of the 29 checks, the side passes (it is not judged with a mount that is not
         // finite), the femur's ends and the tibia's max pass, and neither the coxa's range nor
-        // the tibia's is judged with an end that is invalid: 17 findings.
+        // the tibia's is judged with an end that is invalid: 23 findings.
         assert_eq!(report.len(), CHECKS_PER_LEG - 6);
         let lines: Vec<_> = report.problems().map(|p| p.to_string()).collect();
         assert_eq!(lines.len(), report.len());
@@ -612,7 +684,7 @@ mod tests {
               degrees? angles are in radians; write `min_deg` for degrees (got -20)"
                 .into()
         ));
-        assert!(report.to_string().starts_with("17 problems"));
+        assert!(report.to_string().starts_with("23 problems"));
     }
 
     #[test]

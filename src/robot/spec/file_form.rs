@@ -19,7 +19,7 @@ use core::marker::PhantomData;
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 use serde::{Deserialize, Deserializer};
 
-use crate::robot::{JointLimits, LegLimits, LegSpec, LinkLengths, Side};
+use crate::robot::{JointLimits, JointZero, LegLimits, LegSpec, LegZeros, LinkLengths, Side};
 use crate::scalar::{c, Real};
 
 /// The field names a joint's limits accept, radian then degree form of each quantity.
@@ -42,11 +42,15 @@ pub(crate) const LEG_KEYS: &[&str] = &[
     "side",
     "links",
     "limits",
+    "zeros",
 ];
+
+/// The field names a joint's zero accepts.
+pub(crate) const ZERO_KEYS: &[&str] = &["offset", "offset_deg", "direction"];
 
 /// The fields serialisation writes, in order: what the list form holds.
 const JOINT_FIELDS: &[&str] = &["min", "max", "max_rate", "max_acceleration"];
-const LEG_FIELDS: &[&str] = &["mount", "mount_yaw", "side", "links", "limits"];
+const LEG_FIELDS: &[&str] = &["mount", "mount_yaw", "side", "links", "limits", "zeros"];
 
 /// Deserialises the `legs` list of a [`RobotSpec`](super::RobotSpec): exactly `N` legs.
 pub(crate) fn legs<'de, D, T, const N: usize>(d: D) -> Result<[LegSpec<T>; N], D::Error>
@@ -160,12 +164,16 @@ impl<'de, T: Real + Deserialize<'de>> Visitor<'de> for LegVisitor<T> {
         let side = seq.next_element()?.ok_or_else(|| len(2))?;
         let links = seq.next_element()?.ok_or_else(|| len(3))?;
         let limits: LimitsIn<T> = seq.next_element()?.ok_or_else(|| len(4))?;
+        // The zeros may be left out at the end (the identity), as self-describing formats
+        // leave them out when they are.
+        let zeros: Option<ZerosIn<T>> = seq.next_element()?;
         Ok(LegIn(LegSpec {
             mount,
             mount_yaw,
             side,
             links,
             limits: limits.into(),
+            zeros: zeros.map_or_else(LegZeros::identity, |z| z.into_zeros()),
         }))
     }
 
@@ -177,6 +185,7 @@ impl<'de, T: Real + Deserialize<'de>> Visitor<'de> for LegVisitor<T> {
         let mut side: Option<Side> = None;
         let mut links: Option<LinkLengths<T>> = None;
         let mut limits: Option<LimitsIn<T>> = None;
+        let mut zeros: Option<ZerosIn<T>> = None;
         while let Some(k) = map.next_key_seed(Key(LEG_KEYS))? {
             first_time(&mut seen, k, LEG_KEYS)?;
             match k {
@@ -185,7 +194,8 @@ impl<'de, T: Real + Deserialize<'de>> Visitor<'de> for LegVisitor<T> {
                 2 => yaw_deg = Some(map.next_value()?),
                 3 => side = Some(map.next_value()?),
                 4 => links = Some(map.next_value()?),
-                _ => limits = Some(map.next_value()?),
+                5 => limits = Some(map.next_value()?),
+                _ => zeros = Some(map.next_value()?),
             }
         }
         let missing = <A::Error as de::Error>::missing_field;
@@ -195,6 +205,79 @@ impl<'de, T: Real + Deserialize<'de>> Visitor<'de> for LegVisitor<T> {
             side: side.ok_or_else(|| missing("side"))?,
             links: links.ok_or_else(|| missing("links"))?,
             limits: limits.ok_or_else(|| missing("limits"))?.into(),
+            zeros: zeros.map_or_else(LegZeros::identity, |z| z.into_zeros()),
+        }))
+    }
+}
+
+/// A leg's zeros in the file's form: each joint may be left out (the identity).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields, bound(deserialize = "T: Real + Deserialize<'de>"))]
+struct ZerosIn<T> {
+    #[serde(default)]
+    coxa: Option<ZeroIn<T>>,
+    #[serde(default)]
+    femur: Option<ZeroIn<T>>,
+    #[serde(default)]
+    tibia: Option<ZeroIn<T>>,
+}
+
+impl<T: Real> ZerosIn<T> {
+    fn into_zeros(self) -> LegZeros<T> {
+        let one = |z: Option<ZeroIn<T>>| z.map_or_else(JointZero::identity, |z| z.0);
+        LegZeros {
+            coxa: one(self.coxa),
+            femur: one(self.femur),
+            tibia: one(self.tibia),
+        }
+    }
+}
+
+/// One joint's zero in the file's form: `offset` (radians) or `offset_deg`, and `direction`,
+/// each optional (0 and 1).
+struct ZeroIn<T>(JointZero<T>);
+
+impl<'de, T: Real + Deserialize<'de>> Deserialize<'de> for ZeroIn<T> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        d.deserialize_struct(
+            "JointZero",
+            &["offset", "direction"],
+            ZeroVisitor(PhantomData),
+        )
+    }
+}
+
+struct ZeroVisitor<T>(PhantomData<T>);
+
+impl<'de, T: Real + Deserialize<'de>> Visitor<'de> for ZeroVisitor<T> {
+    type Value = ZeroIn<T>;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("a joint's zero offset and direction")
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<ZeroIn<T>, A::Error> {
+        let len = |i| de::Error::invalid_length(i, &"a list of 2 values (offset, direction)");
+        let offset = seq.next_element()?.ok_or_else(|| len(0))?;
+        let direction = seq.next_element()?.ok_or_else(|| len(1))?;
+        Ok(ZeroIn(JointZero { offset, direction }))
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<ZeroIn<T>, A::Error> {
+        let mut seen = 0;
+        let (mut offset, mut offset_deg, mut direction) = (None, None, None);
+        while let Some(k) = map.next_key_seed(Key(ZERO_KEYS))? {
+            first_time(&mut seen, k, ZERO_KEYS)?;
+            match k {
+                0 => offset = Some(map.next_value()?),
+                1 => offset_deg = Some(map.next_value()?),
+                _ => direction = Some(map.next_value()?),
+            }
+        }
+        let offset = pick::<T, A::Error>(offset, offset_deg, "offset", "offset_deg")?;
+        Ok(ZeroIn(JointZero {
+            offset: offset.unwrap_or_else(T::zero),
+            direction: direction.unwrap_or_else(T::one),
         }))
     }
 }
@@ -293,6 +376,7 @@ mod tests {
             );
         }
         assert_eq!(LEG_KEYS.len(), LEG_FIELDS.len() + 1);
+        assert_eq!(ZERO_KEYS, ["offset", "offset_deg", "direction"]);
         assert!(LEG_FIELDS.iter().all(|f| LEG_KEYS.contains(f)));
     }
 

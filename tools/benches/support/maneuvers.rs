@@ -126,6 +126,7 @@ pub(crate) fn ring<const N: usize>() -> (Robot<f64, N>, PlanRequest<f64, N>) {
                     max_rate_deg_s: 300.0,
                 }),
             },
+            zeros: hexapose::LegZeros::identity(),
         }
     });
     let robot = Robot::new(specs).expect("a valid ring");
