@@ -245,7 +245,8 @@ impl<T: Real, const N: usize> Robot<T, N> {
     ///     ..UrdfOptions::ros()
     /// };
     /// let kraby = Hexapod::<f64>::from_urdf_str_with(&text, &options)?;
-    /// assert_eq!(kraby.legs[0].joints[0], "servomotor_6");
+    /// // Leg 1, front-left, is the URDF's fourth leg.
+    /// assert_eq!(kraby.legs[0].joints[0], "servomotor_9");
     /// println!("{kraby}");
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
