@@ -333,7 +333,8 @@ impl<T: Real> PlannerConfig<T, 6> {
     )
 )]
 pub struct PlanRequest<T: Real, const N: usize> {
-    /// The measured joint angles of every leg (rad).
+    /// The measured joint values of every leg (rad): the joints' own readings, which are the
+    /// model angles for a leg without [`LegZeros`](crate::LegZeros).
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub joints: [Vector3<T>; N],
     /// Which legs touch the ground.
