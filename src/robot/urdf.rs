@@ -375,8 +375,8 @@ struct Walk<'a> {
 }
 
 impl<'a> Walk<'a> {
-    /// Walks below `link` (at `frame`), having passed the actuated joints `path`; `foot` is
-    /// the foot found so far below the third joint.
+    /// Walks below `link` (at `frame` in the body frame), having passed the revolute joints
+    /// `path`, recording each complete chain and each problem met.
     fn down(&mut self, link: &'a str, frame: Isometry3<f64>, path: &mut Vec<Actuated<'a>>) {
         let is_foot = path.len() == 3 && self.options.foot_links.contains(&link);
         if is_foot {
