@@ -3,8 +3,8 @@
 #![no_main]
 
 use hexapose::{
-    corner_hexapod, paper_prototype, quadruped, JointLimits, Leg, LegLimits, LegSpec, LinkLengths,
-    Side,
+    corner_hexapod, paper_prototype, quadruped, JointLimits, JointZero, Leg, LegLimits, LegSpec,
+    LegZeros, LinkLengths, Side,
 };
 use hexapose_fuzz::{
     finite, finite3, finite33, note, oracle, printable, within_limits, Float, Input,
@@ -57,6 +57,22 @@ fn leg<T: Float>(u: &mut Input<'_>) -> Option<Leg<T>> {
                     coxa: limits(u),
                     femur: limits(u),
                     tibia: limits(u),
+                },
+                // Joint zeros too: any offset, either direction (and the identity often).
+                zeros: {
+                    let mut zero = || JointZero {
+                        offset: if u.byte() % 2 == 0 {
+                            T::of(0.0)
+                        } else {
+                            u.value(-7.0, 7.0)
+                        },
+                        direction: T::of(if u.byte() % 2 == 0 { 1.0 } else { -1.0 }),
+                    };
+                    LegZeros {
+                        coxa: zero(),
+                        femur: zero(),
+                        tibia: zero(),
+                    }
                 },
             };
             match Leg::new(spec) {

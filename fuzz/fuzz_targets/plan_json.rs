@@ -30,7 +30,11 @@ fn check<T: Float + Serialize + DeserializeOwned>(text: &str) {
         Ok(plan) => plan,
         Err(e) => return printable(&e),
     };
-    note!("loaded: roles {:?}, period {:?}", plan.roles(), plan.period());
+    note!(
+        "loaded: roles {:?}, period {:?}",
+        plan.roles(),
+        plan.period()
+    );
     let period = plan.period();
     finite("period", period);
     assert!(period > T::zero(), "RANGE: period {period:?}");

@@ -6,8 +6,9 @@
 #![no_main]
 
 use hexapose::{
-    corner_hexapod, paper_prototype, AnyProfile, Attitude, Ground, MassProperties, PeriodChoice, PlanRequest,
-    Plane, PlannerConfig, PosturePlanner, PaperSCurve, Profile, Robot, SwingShape, Trapezoidal,
+    corner_hexapod, paper_prototype, AnyProfile, Attitude, Ground, MassProperties, PaperSCurve,
+    PeriodChoice, PlanRequest, Plane, PlannerConfig, PosturePlanner, Profile, Robot, SwingShape,
+    Trapezoidal,
 };
 use hexapose_fuzz::{finite, finite3, note, oracle, printable, within_limits, Float, Input};
 use libfuzzer_sys::fuzz_target;
@@ -102,28 +103,39 @@ fn config<T: Float>(u: &mut Input<'_>, robot: Robot<T, 6>) -> PlannerConfig<T, 6
 fn request<T: Float>(u: &mut Input<'_>, robot: &Robot<T, 6>) -> PlanRequest<T, 6> {
     let mut req = if u.byte() % 2 == 0 {
         let r = PlanRequest::<f64, 6>::paper_section5();
-        PlanRequest {
-            joints: r.joints.map(|q| q.map(T::of)),
-            grounded: r.grounded,
-            from: Attitude::new(T::of(r.from.yaw), T::of(r.from.pitch), T::of(r.from.roll)),
-            to: Attitude::new(T::of(r.to.yaw), T::of(r.to.pitch), T::of(r.to.roll)),
-        }
+        PlanRequest::attitude(
+            r.joints.map(|q| q.map(T::of)),
+            r.grounded,
+            Attitude::new(T::of(r.from.yaw), T::of(r.from.pitch), T::of(r.from.roll)),
+            Attitude::new(T::of(r.to.yaw), T::of(r.to.pitch), T::of(r.to.roll)),
+        )
     } else {
         let mut joints = [Vector3::zeros(); 6];
         for (q, leg) in joints.iter_mut().zip(robot.legs()) {
             *q = u.joints(leg);
         }
         let g = u.byte();
-        PlanRequest {
+        let from = attitude(u, 10.0);
+        let to = attitude(u, 25.0);
+        PlanRequest::attitude(
             joints,
-            grounded: core::array::from_fn(|i| g & (1 << i) == 0),
-            from: attitude(u, 10.0),
-            to: attitude(u, 25.0),
-        }
+            core::array::from_fn(|i| g & (1 << i) == 0),
+            from,
+            to,
+        )
     };
     // Perturb one thing more.
-    match u.byte() % 4 {
+    match u.byte() % 5 {
         0 => req.to = attitude(u, 30.0),
+        4 => {
+            // A body translation of up to 5 cm on each axis.
+            let d = Vector3::new(
+                u.value(-0.05, 0.05),
+                u.value(-0.05, 0.05),
+                u.value(-0.05, 0.05),
+            );
+            req = req.translated(d);
+        }
         1 => {
             let i = (u.byte() % 6) as usize;
             req.joints[i] = u.joints(&robot.legs()[i]);

@@ -4,8 +4,11 @@
 //! and the validating deserialisation of `AnyProfile`.
 #![no_main]
 
-use hexapose::{AnyProfile, Attitude, AttitudeTrajectory, Error, JerkLimited, JerkLimits, Linear, PaperSCurve, Profile, Quintic, Septic, Trapezoidal};
 use hexapose::profile::{shortest_period, PeakAtReference};
+use hexapose::{
+    AnyProfile, Attitude, AttitudeTrajectory, Error, JerkLimited, JerkLimits, Linear, PaperSCurve,
+    Profile, Quintic, Septic, Trapezoidal,
+};
 use hexapose_fuzz::{finite, note, oracle, printable, Float, Input};
 use libfuzzer_sys::fuzz_target;
 

@@ -4,8 +4,8 @@
 //! prints.
 #![no_main]
 
-use hexapose::{Robot, RobotSpec};
 use hexapose::robot::LoadError;
+use hexapose::{Robot, RobotSpec};
 use hexapose_fuzz::{finite, printable, Float};
 use libfuzzer_sys::fuzz_target;
 use serde::de::DeserializeOwned;

@@ -35,8 +35,8 @@ fn check<T: Float + Serialize + DeserializeOwned, const N: usize>(text: &str) {
             let v = serde_json::from_value::<Robot<T, N>>(v)
                 .expect("from_value refused what from_str loads");
             assert_eq!(v, robot, "from_value loads another robot");
-            let loaded = Robot::<T, N>::from_json_str(text)
-                .expect("from_json_str refused what serde loads");
+            let loaded =
+                Robot::<T, N>::from_json_str(text).expect("from_json_str refused what serde loads");
             assert_eq!(loaded, robot, "from_json_str loads another robot");
             let json = serde_json::to_string(&robot).expect("a robot serialises");
             let back: Robot<T, N> = serde_json::from_str(&json).expect("its JSON loads back");
