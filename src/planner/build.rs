@@ -15,6 +15,7 @@ use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
 use crate::planner::plan::{PosturePlan, ValidationReport, LIMIT_SLACK};
 use crate::planner::roles::judge;
+use crate::planner::targets::fitted;
 use crate::planner::timing::bottleneck;
 use crate::planner::validate::validate;
 use crate::planner::{
@@ -95,17 +96,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             }
             plane
         }
-        Ground::Fitted => {
-            let mut pts = [Vector3::zeros(); N];
-            let mut n = 0;
-            for (i, &s) in support.iter().enumerate() {
-                if s {
-                    pts[n] = stance.feet[i];
-                    n += 1;
-                }
-            }
-            Plane::through_points(&pts[..n])?
-        }
+        Ground::Fitted => fitted(&stance.feet, &support)?,
     };
     let polygon = SupportPolygon::new(&plane, &stance.feet, &support)?;
 

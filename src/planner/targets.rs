@@ -183,16 +183,15 @@ impl<T: Real, const N: usize> PlanRequest<T, N> {
         // Every grounded leg (the one to lift included: it stays down until the shift ends)
         // reaches its foot inside its limits, with room, at the shifted pose.
         let room: T = c(SHIFT_LIMIT_CLEARANCE);
+        // The attitude and each leg's branch stay as measured: computed once, not per try.
+        let rt = rotation.transpose();
+        let branches: [_; N] = core::array::from_fn(|i| robot.legs()[i].branch(&stance.held[i]));
         let fits = |lambda: T| {
             let c = start.position + shift * lambda;
-            let rt = rotation.transpose();
             robot.legs().iter().enumerate().all(|(i, l)| {
                 !self.grounded[i]
-                    || l.solve_on(
-                        &(rt * (stance.feet[i] - c) - l.mount()),
-                        &l.branch(&stance.held[i]),
-                    )
-                    .is_ok_and(|s| l.limit_clearance(&s.joints) >= room)
+                    || l.solve_on(&(rt * (stance.feet[i] - c) - l.mount()), &branches[i])
+                        .is_ok_and(|s| l.limit_clearance(&s.joints) >= room)
             })
         };
         let steps = 64usize;
@@ -249,7 +248,8 @@ impl<T: Real, const N: usize> PlanRequest<T, N> {
     }
 }
 
-fn fitted<T: Real, const N: usize>(
+/// The plane fitted through the feet with `grounded[i]` (in leg order).
+pub(super) fn fitted<T: Real, const N: usize>(
     feet: &[Vector3<T>; N],
     grounded: &[bool; N],
 ) -> Result<Plane<T>, Error> {
