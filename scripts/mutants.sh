@@ -63,13 +63,16 @@ if $ci; then
 fi
 
 # The functions that carry the method (regexes over the mutant names).
-METHOD_FILES=(src/planner/roles.rs src/control.rs src/stability.rs src/kinematics.rs
-    src/planner/timing.rs src/profile/period.rs src/planner/extrema.rs src/planner/plan.rs
-    src/attitude.rs src/planner/validate.rs src/mapping.rs)
-METHOD_RE='planner/roles\.rs|::check_reading|::update_correction|::air_leg|pressure_centre'
-METHOD_RE+='|support_margin|Leg<T>::solve|Leg<T>::check_limits|planner/timing\.rs'
-METHOD_RE+='|profile/period\.rs|planner/extrema\.rs|PosturePlan<T, N, P>::eval'
+METHOD_FILES=(src/planner/roles.rs src/planner/certify.rs src/control.rs src/stability.rs
+    src/kinematics.rs src/planner/timing.rs src/profile/period.rs src/planner/extrema.rs
+    src/planner/plan.rs src/attitude.rs src/planner/validate.rs src/mapping.rs
+    src/planner/targets.rs)
+METHOD_RE='planner/roles\.rs|planner/certify\.rs|::check_reading|::update_correction|pressure_centre'
+METHOD_RE+='|support_margin|Leg<T>::solve|Leg<T>::check_limits|Leg<T>::heel_direction'
+METHOD_RE+='|Leg<T>::branch|unwrap_towards|Leg<T>::rates_at|Leg<T>::accelerations_at'
+METHOD_RE+='|planner/timing\.rs|profile/period\.rs|planner/extrema\.rs|PosturePlan<T, N, P>::eval'
 METHOD_RE+='|angular_acceleration|planner/validate\.rs|check_finite|MassProperties<T>::validate'
+METHOD_RE+='|planner/targets\.rs'
 
 status=0
 if [[ ${1:-} != --sample ]]; then
@@ -84,11 +87,10 @@ fi
 # The seeded sample of the method's modules.
 seed=${MUTANTS_SEED:-20261213}
 size=${SAMPLE_SIZE:-300}
+sample_files=(src/kinematics.rs src/attitude.rs src/mapping.rs src/stability.rs src/control.rs
+    src/control/*.rs src/planner/*.rs src/profile/*.rs)
 sample_args=()
-for f in src/kinematics.rs src/attitude.rs src/mapping.rs src/stability.rs src/control.rs \
-    src/control/*.rs src/planner/*.rs src/profile/*.rs; do
-    sample_args+=(--file "$f")
-done
+for f in "${sample_files[@]}"; do sample_args+=(--file "$f"); done
 mkdir -p mutants.out-sample
 cargo mutants --list --no-shuffle --package hexapose "${sample_args[@]}" \
     > mutants.out-sample/pool.txt
@@ -96,10 +98,38 @@ grep -v ': delete field ' mutants.out-sample/pool.txt \
     | awk -v seed="$seed" 'BEGIN { s = seed % 4294967296 }
         { s = (1664525 * s + 1013904223) % 4294967296; printf "%010.0f\t%s\n", s, $0 }' \
     | LC_ALL=C sort | awk -v n="$size" -F '\t' 'NR <= n { print $2 }' > mutants.out-sample/drawn.txt
-re="^($(sed 's/[][\.*+?(){}|^$]/\\&/g' mutants.out-sample/drawn.txt | paste -sd'|'))\$"
 echo "mutants (sample): seed $seed, $(wc -l < mutants.out-sample/drawn.txt) of $(wc -l < mutants.out-sample/pool.txt) drawn"
+# The drawn mutants run in three groups, each with the fast targets above plus the tests that
+# state its modules' behaviour (those are too slow to link for every mutant of every module):
+# the profiles; the controller; the kinematics, mapping, stability and planner.
+group_files() {
+    case $1 in
+        profile) printf '%s\n' src/profile/*.rs ;;
+        control) printf '%s\n' src/control.rs src/control/*.rs ;;
+        planner) printf '%s\n' src/kinematics.rs src/attitude.rs src/mapping.rs src/stability.rs \
+            src/planner/*.rs ;;
+    esac
+}
+group_tests() {
+    case $1 in
+        profile) echo profiles compare_methods ;;
+        control) echo control_abort control_adversarial control_clock control_faults sim_ideal ;;
+        planner) echo foothold_search kinematics_laws fuzz_regressions levelling planner_laws \
+            paper_section5_mapping input_refusals joint_zeros ;;
+    esac
+}
 start=$(date +%s)
-cargo mutants "${common[@]}" "${sample_args[@]}" --re "$re" -o mutants.out-sample \
-    || echo "mutants (sample): some mutants missed, see mutants.out-sample/mutants.out/missed.txt"
+for group in profile control planner; do
+    files=$(group_files "$group")
+    names=$(grep -F -f <(printf '%s:\n' $files) mutants.out-sample/drawn.txt || true)
+    [[ -n $names ]] || continue
+    re="^($(sed 's/[][\.*+?(){}|^$]/\\&/g' <<<"$names" | paste -sd'|'))\$"
+    args=()
+    for f in $files; do args+=(--file "$f"); done
+    for t in $(group_tests "$group"); do args+=("--cargo-test-arg=--test=$t"); done
+    echo "mutants (sample, $group): $(wc -l <<<"$names") drawn"
+    cargo mutants "${common[@]}" "${args[@]}" --re "$re" -o "mutants.out-sample/$group" \
+        || echo "mutants (sample, $group): some missed, see mutants.out-sample/$group/mutants.out/missed.txt"
+done
 echo "mutants (sample, seed $seed): $(( $(date +%s) - start )) s"
 exit "$status"

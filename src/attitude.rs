@@ -398,6 +398,33 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
+    /// Every attitude with |pitch| < 90° comes back from its rotation (also through `From`),
+    /// large rolls and pitches within a thousandth of a degree of the lock included; at the lock
+    /// the rotation itself comes back, with the whole turn about z in the yaw.
+    #[test]
+    fn every_attitude_comes_back_from_its_rotation() {
+        for yaw in [-170.0, -30.0, 0.0, 45.0, 179.0] {
+            for pitch in [-89.999, -60.0, -5.0, 0.0, 20.0, 75.0, 89.999] {
+                for roll in [-179.0, -150.0, -60.0, 0.0, 10.0, 90.0, 160.0] {
+                    let e = Attitude::<f64>::from_degrees([yaw, pitch, roll]);
+                    let back = Attitude::from_rotation(&e.rotation());
+                    // Near the lock yaw and roll are ill-conditioned: compare the rotations too.
+                    let tol = if pitch.abs() > 89.0 { 1e-6 } else { 1e-12 };
+                    assert_relative_eq!(back.to_vector(), e.to_vector(), epsilon = tol);
+                    assert_eq!(Attitude::from(e.rotation()), back);
+                    assert_relative_eq!(back.rotation(), e.rotation(), epsilon = 1e-12);
+                }
+            }
+        }
+        for pitch in [-90.0, 90.0] {
+            let e = Attitude::<f64>::from_degrees([30.0, pitch, 20.0]);
+            let back = Attitude::from_rotation(&e.rotation());
+            assert_eq!(back.roll, 0.0);
+            assert_relative_eq!(back.pitch, e.pitch, epsilon = 1e-12);
+            assert_relative_eq!(back.rotation(), e.rotation(), epsilon = 1e-12);
+        }
+    }
+
     #[test]
     fn printed_eq5_matrix_is_zyx_not_the_stated_composition() {
         // docs/model.md#attitude: the printed matrix has -sβ at (3,1), the Z-Y-X form; ours has sβ at (3,2).

@@ -532,6 +532,22 @@ mod tests {
     use super::*;
     use crate::paper_prototype;
 
+    /// A stance counts the legs it holds on the ground, not the legs of the robot.
+    #[test]
+    fn a_stance_counts_its_grounded_legs() {
+        let robot = paper_prototype::<f64>();
+        let q = [Vector3::new(0.1, 0.2, -1.2); 6];
+        let pose = BodyPose::from_attitude(Attitude::zero());
+        for (grounded, n) in [
+            ([true; 6], 6),
+            ([true, false, true, true, false, true], 4),
+            ([false, false, true, false, true, true], 3),
+        ] {
+            let stance = Stance::measure(&robot, &q, grounded, &pose).expect("a stance");
+            assert_eq!(stance.grounded_count(), n, "{grounded:?}");
+        }
+    }
+
     /// A non-finite body pose or body rates is refused as such, whichever part of it is not
     /// finite: the position or the attitude, the velocity or the Euler rates.
     #[test]

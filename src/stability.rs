@@ -1095,6 +1095,59 @@ mod tests {
         assert_eq!(hull[1], Vector2::new(1.0, 0.0));
     }
 
+    /// The hull starts at the lowest point (the leftmost of those tied lowest), wherever it is
+    /// in the list, and runs anticlockwise through the corners only.
+    #[test]
+    fn hull_starts_at_the_lowest_leftmost_corner() {
+        let pts = [
+            Vector2::new(2.0, 2.0),
+            Vector2::new(1.0, 0.0),
+            Vector2::new(2.0, 0.0),
+            Vector2::new(0.0, 2.0),
+            Vector2::new(1.0, 1.0),
+            Vector2::new(0.0, 0.0),
+            Vector2::new(0.0, 1.0),
+        ];
+        let (hull, h) = convex_hull::<f64, 7>(&pts);
+        assert_eq!(h, 4);
+        assert_eq!(
+            hull[..4],
+            [
+                Vector2::new(0.0, 0.0),
+                Vector2::new(2.0, 0.0),
+                Vector2::new(2.0, 2.0),
+                Vector2::new(0.0, 2.0),
+            ]
+        );
+    }
+
+    /// A uniform box's moments are those of the solid: a cube of side a has m·a²/6 about every
+    /// axis, a thin rod of length L none about its own axis and m·L²/12 about the others.
+    #[test]
+    fn uniform_box_has_the_moments_of_the_solid() {
+        let cube = MassProperties::uniform_box(3.0, [0.2, 0.2, 0.2]);
+        for k in 0..3 {
+            assert_relative_eq!(cube.inertia[(k, k)], 3.0 * 0.04 / 6.0, epsilon = 1e-15);
+        }
+        for (axis, size) in [[0.5, 0.0, 0.0], [0.0, 0.5, 0.0], [0.0, 0.0, 0.5]]
+            .into_iter()
+            .enumerate()
+        {
+            let rod = MassProperties::uniform_box(2.0, size);
+            assert_eq!(rod.mass, 2.0);
+            assert_eq!(rod.com_offset, Vector3::zeros());
+            for k in 0..3 {
+                let want = if k == axis { 0.0 } else { 2.0 * 0.25 / 12.0 };
+                assert_relative_eq!(rod.inertia[(k, k)], want, epsilon = 1e-15);
+                for l in 0..3 {
+                    if l != k {
+                        assert_eq!(rod.inertia[(k, l)], 0.0);
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn margin_is_negative_outside() {
         let feet = [

@@ -81,12 +81,15 @@ fn run_f32(mut clock: impl FnMut(u64) -> Instant) -> Vec<[LegMotion<f32>; 6]> {
         writes: Vec::new(),
     };
     let steps = 1050;
+    assert_eq!(ctl.start_time(), None, "no plan time before the first step");
     for k in 0..steps {
         let now = if k == 0 { start } else { clock(k) };
         hw.now = now;
         let rep = ctl
             .step(now, &mut hw)
             .unwrap_or_else(|e| panic!("step {k} refused: {e}"));
+        // The first step's instant is the plan's start, whatever the later steps.
+        assert_eq!(ctl.start_time(), Some(start), "step {k}");
         // The plan time is the exact 2 ms grid, and the target the plan's attitude there.
         let grid = k as f64 * 0.002;
         assert_eq!(f64::from(rep.plan_time), grid as f32 as f64, "step {k}");

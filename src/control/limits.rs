@@ -241,4 +241,36 @@ mod tests {
         }
         assert!((q - 1.0).abs() < 1e-6, "{q}");
     }
+
+    /// With no time passed an acceleration-limited joint holds its last command; that is a
+    /// clamp only when the command asked for something else (another angle or another rate).
+    #[test]
+    fn no_time_holds_the_last_command() {
+        let l = limits(Some(5.0));
+        let held = limit_joint(&l, (0.3, 0.5), (0.3, 0.5), 0.0);
+        assert_eq!(
+            held,
+            Limited {
+                angle: 0.3,
+                rate: 0.5,
+                clamped: false
+            }
+        );
+        for want in [(0.4, 0.5), (0.3, 0.6)] {
+            let r = limit_joint(&l, (0.3, 0.5), want, 0.0);
+            assert_eq!((r.angle, r.rate, r.clamped), (0.3, 0.5, true), "{want:?}");
+        }
+    }
+
+    /// A joint found just past its angle limit (a state the limits did not produce) and still
+    /// moving outwards is put back on the limit, and its rate is the step it took back: inwards.
+    #[test]
+    fn a_joint_past_its_limit_steps_back_onto_it() {
+        let (a, dt) = (1.0, 0.01);
+        let l = limits(Some(a));
+        let r = limit_joint(&l, (1.001, 1.0), (1.5, 1.0), dt);
+        assert_eq!(r.angle, 1.0);
+        approx::assert_relative_eq!(r.rate, -0.1, epsilon = 1e-9);
+        assert!(r.clamped);
+    }
 }
