@@ -44,6 +44,9 @@ if ! cargo mutants --version >/dev/null 2>&1; then
     cargo install cargo-mutants --locked
 fi
 
+# A caught mutant fails a property test; shrinking its counterexample only costs time here.
+export PROPTEST_MAX_SHRINK_ITERS=${PROPTEST_MAX_SHRINK_ITERS:-0}
+
 # --jobs 1: one build at a time (two cores); --timeout bounds a mutant that loops.
 common=(--jobs 1 --timeout 120 --copy-target true --no-shuffle --package hexapose)
 

@@ -124,7 +124,22 @@ fn a_limit_broken_between_the_fewest_samples_is_found_by_the_proof() {
         "found at s = {}",
         j[0].at_s
     );
-    assert!(certify_support(&robot, &stance, &path, 0).is_err());
+    // The proof alone names the same leg (numbered from 1) and joint.
+    match certify_support(&robot, &stance, &path, 0) {
+        Err(hexapose::Error::JointLimit {
+            leg: Some(1),
+            joint: hexapose::Joint::Femur,
+            ..
+        }) => {}
+        other => panic!("{other:?}"),
+    }
+    assert!(matches!(
+        certify_support(&robot, &stance, &path, 6),
+        Err(hexapose::Error::InvalidParameter {
+            name: "leg index",
+            ..
+        })
+    ));
     for i in 1..6 {
         assert!(
             certify_support(&robot, &stance, &path, i).is_ok(),
@@ -298,5 +313,81 @@ fn the_paper_case_is_proven_in_f32() {
                 assert!(r.rate_bounds[i][j] <= r.rate_limits[i][j] * (1.0 + 1e-5));
             }
         }
+    }
+}
+
+/// A support leg whose coxa angle stays constant (the body slides 2 cm straight towards the
+/// foot, so the foot moves radially in the heel frame) while its coxa stands `clearance` rad
+/// below the coxa limit; leg 2 of the paper's robot, its other limits wide.
+fn coxa_at_a_constant_clearance(
+    clearance: f64,
+) -> (Robot<f64, 6>, Stance<f64, 6>, AttitudePath<f64>) {
+    let joints = PlanRequest::<f64, 6>::paper_section5().joints;
+    let mut specs = paper_prototype::<f64>().specs();
+    let q = joints[1];
+    specs[1].limits.coxa.max = q.x + clearance;
+    specs[1].limits.coxa.min = q.x - 0.5;
+    let robot = Robot::new(specs).expect("valid limits");
+    let p = robot.legs()[1].forward(&q);
+    let towards = Vector3::new(p.x, p.y, 0.0).normalize() * 0.02;
+    let start = BodyPose::default();
+    let stance = Stance::measure(&robot, &joints, [true; 6], &start).expect("finite");
+    let target = BodyPose {
+        position: towards,
+        ..start
+    };
+    (
+        robot,
+        stance,
+        AttitudePath::between(start, target).expect("finite"),
+    )
+}
+
+/// The proof halves where a joint runs close to its limit, and no further than it must: with
+/// the coxa 1 mrad from its limit all along, its intervals are equal (nothing varies but the
+/// distance from the coxa axis, by 2 cm), as many as the Lipschitz bound needs and no more,
+/// and the smallest clearance is the coxa's, within that bound of the true 1 mrad.
+#[test]
+fn a_joint_close_to_its_limit_is_proven_on_as_many_intervals_as_its_bound_needs() {
+    let clearance = 1e-3;
+    let (robot, stance, path) = coxa_at_a_constant_clearance(clearance);
+    let cert = certify_support(&robot, &stance, &path, 1).expect("proven");
+    assert_eq!(cert.joint, hexapose::Joint::Coxa);
+    assert!(cert.min_clearance > 0.0 && cert.min_clearance < clearance);
+    // The coxa's angle moves at most V/ρ per unit of s (V = 2 cm, ρ the foot's distance from
+    // the coxa axis), so an interval of half-width h is proven once h·V/(ρ − h·V) < clearance.
+    let leg = &robot.legs()[1];
+    let p = leg.forward(&stance.held[1]);
+    let rho_min = (p.x * p.x + p.y * p.y).sqrt() - 0.02;
+    let h_max = clearance * rho_min / (0.02 * (1.0 + clearance));
+    let mut needed = 32;
+    while 0.5 / needed as f64 >= h_max {
+        needed *= 2;
+    }
+    assert!(
+        cert.intervals >= needed / 2 && cert.intervals <= needed,
+        "{} intervals, the bound needs {needed}",
+        cert.intervals
+    );
+    assert!(
+        clearance - cert.min_clearance <= 2.0 * h_max * 0.02 / rho_min,
+        "{} below the true {clearance}",
+        cert.min_clearance
+    );
+}
+
+/// A joint within a hair of its limit all along (1e-7 rad) would need about a million
+/// intervals: the proof stops at its budget and refuses the leg on that joint, quickly, rather
+/// than halving on (or passing it unproven).
+#[test]
+fn a_joint_within_a_hair_of_its_limit_is_refused_at_the_proofs_budget() {
+    let (robot, stance, path) = coxa_at_a_constant_clearance(1e-7);
+    match certify_support(&robot, &stance, &path, 1) {
+        Err(hexapose::Error::JointLimit {
+            leg: Some(2),
+            joint: hexapose::Joint::Coxa,
+            ..
+        }) => {}
+        other => panic!("{other:?}"),
     }
 }

@@ -609,3 +609,186 @@ pub(crate) fn prove_rates<T: Real>(
     }
     Ok(proven)
 }
+
+#[cfg(test)]
+mod tests {
+    //! The foot-speed bounds the proofs rest on, held against the largest speed found by
+    //! differencing the foot's path: never below it (sound) for any motion, and equal to it
+    //! (tight) for each motion on its own, where the bound is attained.
+    use super::*;
+    use crate::mapping::BodyPose;
+    use crate::profile::Quintic;
+
+    /// The largest `|dp/dx|` over `[0, 1]`, by central differences at 4001 points.
+    fn sampled_speed(p: impl Fn(f64) -> Vector3<f64>) -> f64 {
+        let (n, h) = (4000, 1e-6);
+        (0..=n)
+            .map(|k| {
+                let x = k as f64 / n as f64;
+                let (a, b) = ((x - h).max(0.0), (x + h).min(1.0));
+                (p(b) - p(a)).norm() / (b - a)
+            })
+            .fold(0.0, f64::max)
+    }
+
+    fn pose(position: [f64; 3], deg: [f64; 3]) -> BodyPose<f64> {
+        BodyPose {
+            position: Vector3::from(position),
+            attitude: Attitude::from_degrees(deg),
+        }
+    }
+
+    /// A fixed foot seen from a body that only translates moves at |Δc|; seen from a body that
+    /// only yaws about a vertical axis through the foot's height, at |Δα|·|F − c|. The bound is
+    /// each of those exactly.
+    #[test]
+    fn a_fixed_foot_speed_bound_is_attained_by_each_motion_alone() {
+        let mount = Vector3::new(0.06, 0.04, 0.0);
+        let foot = Vector3::new(0.2, 0.1, -0.08);
+        let shift = AttitudePath::between(
+            pose([0.01, 0.0, 0.0], [10.0, 5.0, -3.0]),
+            pose([0.04, -0.02, 0.06], [10.0, 5.0, -3.0]),
+        )
+        .unwrap();
+        let f: FixedFoot<'_, f64> = FixedFoot {
+            mount,
+            foot,
+            path: &shift,
+        };
+        let want = Vector3::<f64>::new(0.03, -0.02, 0.06).norm();
+        assert!((FootPath::<f64>::speed_bound(&f) - want).abs() < 1e-15);
+        assert!((sampled_speed(|s| FootPath::<f64>::foot(&f, s)) - want).abs() < 1e-9);
+        // Yaw only, the body origin level with the foot: the whole of F − c turns.
+        let yaw = AttitudePath::between(
+            pose([0.05, 0.0, -0.08], [0.0, 0.0, 0.0]),
+            pose([0.05, 0.0, -0.08], [40.0, 0.0, 0.0]),
+        )
+        .unwrap();
+        let f: FixedFoot<'_, f64> = FixedFoot {
+            mount,
+            foot,
+            path: &yaw,
+        };
+        let want = 40f64.to_radians() * Vector3::<f64>::new(0.15, 0.1, 0.0).norm();
+        assert!((FootPath::<f64>::speed_bound(&f) - want).abs() < 1e-15);
+        assert!((sampled_speed(|s| FootPath::<f64>::foot(&f, s)) - want).abs() < 1e-7 * want);
+    }
+
+    /// |F − c| is largest at whichever end of the path the body origin is farther from the foot.
+    #[test]
+    fn the_fixed_foot_reach_is_its_larger_end() {
+        let foot = Vector3::new(0.2, 0.0, 0.0);
+        let path = |from: [f64; 3], to: [f64; 3]| {
+            AttitudePath::between(pose(from, [0.0; 3]), pose(to, [0.0; 3])).unwrap()
+        };
+        let away = path([0.1, 0.0, 0.0], [-0.1, 0.0, 0.0]);
+        assert!((fixed_foot_reach(&foot, &away) - 0.3).abs() < 1e-15);
+        let towards = path([-0.1, 0.0, 0.0], [0.1, 0.0, 0.0]);
+        assert!((fixed_foot_reach(&foot, &towards) - 0.3).abs() < 1e-15);
+    }
+
+    /// A follower's swing on a body that does not move: a level swing moves at most d·max|b'|,
+    /// a vertical lift at most h·max|λ'|. A foot that stays put on a body that only translates
+    /// or only yaws moves at |Δc|·max|s'| or |Δα|·max|s'|·|P − c|. The bound is each of those,
+    /// to its rounded-up constants.
+    #[test]
+    fn a_swing_speed_bound_is_attained_by_each_motion_alone() {
+        let unit = |from: BodyPose<f64>, to: BodyPose<f64>| {
+            let profile = Scaled::new(Quintic::new(1.0).unwrap(), 1.0).unwrap();
+            AttitudeTrajectory::along(AttitudePath::between(from, to).unwrap(), profile).unwrap()
+        };
+        let still = unit(
+            pose([0.05, 0.0, 0.1], [0.0; 3]),
+            pose([0.05, 0.0, 0.1], [0.0; 3]),
+        );
+        let swing = |from: [f64; 3], to: [f64; 3], height: f64| Swing {
+            from: Vector3::from(from),
+            to: Vector3::from(to),
+            up: Vector3::z(),
+            height,
+            shape: SwingShape::Quintic,
+        };
+        let check = |sw: &Swing<f64>, body: &AttitudeTrajectory<f64, Scaled<f64, Quintic<f64>>>| {
+            let f = SwingFoot {
+                mount: Vector3::new(0.06, 0.0, 0.0),
+                swing: sw,
+                unit: body,
+            };
+            let (bound, sampled) = (
+                FootPath::<f64>::speed_bound(&f),
+                sampled_speed(|t| FootPath::<f64>::foot(&f, t)),
+            );
+            assert!(bound >= sampled, "{bound} below {sampled}");
+            assert!(bound <= sampled * (1.0 + 2e-4), "{bound} against {sampled}");
+        };
+        check(&swing([0.2, 0.0, 0.0], [0.2, 0.08, 0.0], 0.0), &still);
+        check(&swing([0.2, 0.0, 0.0], [0.2, 0.0, 0.0], 0.05), &still);
+        let shift = unit(
+            pose([0.05, 0.0, 0.1], [0.0; 3]),
+            pose([0.0, 0.03, 0.14], [0.0; 3]),
+        );
+        check(&swing([0.2, 0.0, 0.0], [0.2, 0.0, 0.0], 0.0), &shift);
+        let yaw = unit(
+            pose([0.05, 0.0, 0.0], [0.0; 3]),
+            pose([0.05, 0.0, 0.0], [30.0, 0.0, 0.0]),
+        );
+        check(&swing([0.2, 0.1, 0.0], [0.2, 0.1, 0.0], 0.0), &yaw);
+    }
+
+    /// Any mix of swing, lift, shift and turn (the swing starting anywhere, even at the body
+    /// origin, and turns up to a radian on every axis): the bound is never below the speed.
+    #[test]
+    fn a_swing_speed_bound_holds_for_every_motion() {
+        let mut seed = 0x2545_f491_u64;
+        let mut draw = |lo: f64, hi: f64| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for _ in 0..200 {
+            let v = |d: &mut dyn FnMut(f64, f64) -> f64, r: f64| [d(-r, r), d(-r, r), d(-r, r)];
+            let (c0, c1) = (v(&mut draw, 0.1), v(&mut draw, 0.1));
+            let (e0, e1) = (v(&mut draw, 60.0), v(&mut draw, 60.0));
+            let from = v(&mut draw, 0.3);
+            let to = v(&mut draw, 0.3);
+            let height = draw(0.0, 0.1);
+            let shape = if draw(0.0, 1.0) < 0.5 {
+                SwingShape::Quintic
+            } else {
+                SwingShape::Septic
+            };
+            let profile = Scaled::new(Quintic::new(1.0).unwrap(), 1.0).unwrap();
+            let path = AttitudePath::between(pose(c0, e0), pose(c1, e1)).unwrap();
+            let body = AttitudeTrajectory::along(path, profile).unwrap();
+            let sw = Swing {
+                from: Vector3::from(from),
+                to: Vector3::from(to),
+                up: Vector3::z(),
+                height,
+                shape,
+            };
+            let f = SwingFoot {
+                mount: Vector3::new(0.06, 0.0, 0.0),
+                swing: &sw,
+                unit: &body,
+            };
+            let (bound, sampled) = (
+                FootPath::<f64>::speed_bound(&f),
+                sampled_speed(|t| FootPath::<f64>::foot(&f, t)),
+            );
+            assert!(bound >= sampled, "{bound} below {sampled}: {sw:?} {path:?}");
+            let fixed = FixedFoot {
+                mount: Vector3::new(0.06, 0.0, 0.0),
+                foot: Vector3::from(from),
+                path: &path,
+            };
+            let (bound, sampled) = (
+                FootPath::<f64>::speed_bound(&fixed),
+                sampled_speed(|s| FootPath::<f64>::foot(&fixed, s)),
+            );
+            assert!(
+                bound >= sampled,
+                "{bound} below {sampled}: {from:?} {path:?}"
+            );
+        }
+    }
+}
