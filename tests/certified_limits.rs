@@ -391,3 +391,37 @@ fn a_joint_within_a_hair_of_its_limit_is_refused_at_the_proofs_budget() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A leg standing behind its coxa axis (the femur folded back past the vertical, so the reach
+/// r = l1 + l2·cos θ2 + l3·cos(θ2 + θ3) is negative) is proven like any other: its femur-to-foot
+/// distance is |r − l1|, not |ρ − l1|, which here would put the foot inside the span the
+/// femur and tibia cannot fold to.
+#[test]
+fn a_leg_standing_behind_its_coxa_axis_is_proven() {
+    let deg = |min_deg, max_deg| {
+        JointLimits::from_degrees(hexapose::DegreeLimits {
+            min_deg,
+            max_deg,
+            max_rate_deg_s: 300.0,
+        })
+    };
+    let mut joints = PlanRequest::<f64, 6>::paper_section5().joints;
+    let mut specs = paper_prototype::<f64>().specs();
+    specs[1].limits.coxa = deg(-200.0, 200.0);
+    specs[1].limits.femur = deg(-150.0, 90.0);
+    specs[1].limits.tibia = deg(-170.0, 0.0);
+    let robot = Robot::new(specs).expect("valid limits");
+    joints[1] = Vector3::new(0.0, (-120f64).to_radians(), (-120f64).to_radians());
+    let leg = &robot.legs()[1];
+    assert_eq!(
+        leg.branch(&joints[1]).family(),
+        hexapose::kinematics::Family::Behind
+    );
+    let from = Attitude::zero();
+    let stance = Stance::measure(&robot, &joints, [true; 6], &BodyPose::from_attitude(from))
+        .expect("finite");
+    let path = AttitudePath::new(from, Attitude::from_degrees([6.0, 3.0, -2.0])).expect("finite");
+    let cert = certify_support(&robot, &stance, &path, 1).expect("proven");
+    let lowest = sampled_clearance(&robot, &stance, &path, 1, 4000).expect("solves");
+    assert!(cert.min_clearance > 0.0 && cert.min_clearance <= lowest);
+}
