@@ -28,7 +28,7 @@ fn sampled_clearance(
     for k in 0..=n {
         let s = k as f64 / n as f64;
         let r = path.at(s).matrix().transpose();
-        let p = r * stance.feet[i] - leg.mount();
+        let p = r * (stance.feet[i] - path.position_at(s)) - leg.mount();
         let q = leg.solve_on(&p, &branch).ok()?.joints;
         lowest = lowest.min(leg.limit_clearance(&q));
     }
@@ -421,6 +421,39 @@ fn a_leg_standing_behind_its_coxa_axis_is_proven() {
     let stance = Stance::measure(&robot, &joints, [true; 6], &BodyPose::from_attitude(from))
         .expect("finite");
     let path = AttitudePath::new(from, Attitude::from_degrees([6.0, 3.0, -2.0])).expect("finite");
+    let cert = certify_support(&robot, &stance, &path, 1).expect("proven");
+    let lowest = sampled_clearance(&robot, &stance, &path, 1, 4000).expect("solves");
+    assert!(cert.min_clearance > 0.0 && cert.min_clearance <= lowest);
+}
+
+/// A leg all but straight (the knee bent 5°, its foot 0.2 mm inside the reach of the femur and
+/// tibia) and inside its limits is proven while the body slides 5 mm towards it and turns 2°,
+/// on intervals fine enough to keep the foot's ball inside the reach: the distance the proof
+/// measures is the femur joint's to the foot, √((r − l1)² + z²), which a foot this close to the
+/// edge leaves no room to get wrong.
+#[test]
+fn an_all_but_straight_leg_is_proven() {
+    let deg = |min_deg, max_deg| {
+        JointLimits::from_degrees(hexapose::DegreeLimits {
+            min_deg,
+            max_deg,
+            max_rate_deg_s: 300.0,
+        })
+    };
+    let mut joints = PlanRequest::<f64, 6>::paper_section5().joints;
+    let mut specs = paper_prototype::<f64>().specs();
+    specs[1].limits.femur = deg(-90.0, 90.0);
+    specs[1].limits.tibia = deg(-170.0, 0.0);
+    let robot = Robot::new(specs).expect("valid limits");
+    joints[1] = Vector3::new(0.0, (-60f64).to_radians(), (-5f64).to_radians());
+    let p = robot.legs()[1].forward(&joints[1]);
+    let start = BodyPose::default();
+    let stance = Stance::measure(&robot, &joints, [true; 6], &start).expect("finite");
+    let target = BodyPose {
+        position: Vector3::new(p.x, p.y, 0.0).normalize() * 0.005,
+        attitude: Attitude::from_degrees([2.0, 0.0, 0.0]),
+    };
+    let path = AttitudePath::between(start, target).expect("finite");
     let cert = certify_support(&robot, &stance, &path, 1).expect("proven");
     let lowest = sampled_clearance(&robot, &stance, &path, 1, 4000).expect("solves");
     assert!(cert.min_clearance > 0.0 && cert.min_clearance <= lowest);

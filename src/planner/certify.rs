@@ -791,4 +791,116 @@ mod tests {
             );
         }
     }
+
+    /// A foot path that stands still at `p0` except for a tent around `x0`: it moves out along
+    /// the unit vector `u` at speed `v` for `w`, and back. Its speed bound is `v`, attained.
+    struct Tent {
+        p0: Vector3<f64>,
+        u: Vector3<f64>,
+        x0: f64,
+        w: f64,
+        v: f64,
+    }
+
+    impl FootPath<f64> for Tent {
+        fn foot(&self, x: f64) -> Vector3<f64> {
+            self.p0 + self.u * (self.v * (self.w - (x - self.x0).abs()).max(0.0))
+        }
+        fn speed_bound(&self) -> f64 {
+            self.v
+        }
+    }
+
+    /// Leg 2 of the paper's robot (heel frame along its coxa at θ1 = 0) with wide limits, the
+    /// coxa's upper one at `coxa_max`.
+    fn wide_leg(coxa_max: f64) -> Leg<f64> {
+        let mut spec = *crate::paper_prototype::<f64>().legs()[1].spec();
+        spec.limits.coxa.min = -2.0;
+        spec.limits.coxa.max = coxa_max;
+        spec.limits.femur.min = -3.0;
+        spec.limits.femur.max = 3.0;
+        spec.limits.tibia.min = -3.3;
+        spec.limits.tibia.max = 0.0;
+        Leg::new(spec).unwrap()
+    }
+
+    /// The tent of height `rise` (m) around x = 1/32, one of the starting intervals' ends: every
+    /// starting midpoint sees the foot at rest, so only the bounds can tell the proof that the
+    /// foot leaves.
+    fn tent(p0: Vector3<f64>, u: Vector3<f64>, rise: f64) -> Tent {
+        let w = 1.0 / 64.0;
+        Tent {
+            p0,
+            u: u.normalize(),
+            x0: 1.0 / 32.0,
+            w,
+            v: rise / w,
+        }
+    }
+
+    /// Soundness against paths built to slip between the intervals: the foot steps out along a
+    /// tent that starts and ends between two starting midpoints, at the speed the bound allows,
+    /// and crosses a joint limit, the edge of the reach (straight or folded) or the coxa axis
+    /// only near its peak. The proof, whose bounds are what it has to see the tent by, refuses
+    /// every one; with the foot at rest it proves the same leg.
+    #[test]
+    fn a_foot_that_slips_out_between_the_intervals_is_caught() {
+        let certify = |leg: &Leg<f64>, q0: Vector3<f64>, path: &Tent| {
+            certify_leg(leg, 2, &leg.branch(&q0), path, START_INTERVALS)
+        };
+        let at_rest = |p0| tent(p0, Vector3::x(), 0.0);
+        // The coxa: the foot steps sideways, turning the coxa by about 0.039 rad at the peak,
+        // against a limit 90% of the way there.
+        let q0 = Vector3::new(0.0, 0.2, -1.4);
+        let probe = wide_leg(1.0);
+        let p0 = probe.forward(&q0);
+        let side = tent(p0, Vector3::new(-p0.y, p0.x, 0.0), 0.008);
+        let peak = probe
+            .solve_on(&side.foot(side.x0), &probe.branch(&q0))
+            .unwrap()
+            .joints
+            .x;
+        let leg = wide_leg(0.9 * peak);
+        assert!(certify(&leg, q0, &at_rest(p0)).is_ok());
+        match certify(&leg, q0, &side) {
+            Err((
+                _,
+                Error::JointLimit {
+                    joint: Joint::Coxa,
+                    leg: Some(2),
+                    ..
+                },
+            )) => {}
+            other => panic!("{other:?}"),
+        }
+        // The reach: a leg all but straight (knee at −8°) steps out along its femur-to-foot
+        // line to twice its gap to the reach; one all but folded (knee at −166°) steps in.
+        let leg = wide_leg(1.0);
+        let l = *leg.links();
+        let femur_joint = Vector3::new(l.coxa, 0.0, 0.0);
+        for (femur, knee, outwards) in [(-0.5, -0.14, 1.0), (1.0, -2.9, -1.0)] {
+            let q0 = Vector3::new(0.0, femur, knee);
+            let p0 = leg.forward(&q0);
+            let d0 = (p0 - femur_joint).norm();
+            let gap = if outwards > 0.0 {
+                l.femur + l.tibia - d0
+            } else {
+                d0 - (l.femur - l.tibia).abs()
+            };
+            let out = tent(p0, (p0 - femur_joint) * outwards, 2.0 * gap);
+            assert!(certify(&leg, q0, &at_rest(p0)).is_ok(), "knee {knee}");
+            match certify(&leg, q0, &out) {
+                Err((_, Error::OutOfReach { .. } | Error::Singular { .. })) => {}
+                other => panic!("knee {knee}: {other:?}"),
+            }
+        }
+        // The coxa axis: a foot 3 cm off it steps 3.5 cm in, past it.
+        let q0 = Vector3::new(0.0, -0.3, -2.11);
+        let p0 = leg.forward(&q0);
+        let rho = (p0.x * p0.x + p0.y * p0.y).sqrt();
+        assert!((0.01..0.05).contains(&rho), "{rho}");
+        let inwards = tent(p0, Vector3::new(-p0.x, -p0.y, 0.0), rho + 0.005);
+        assert!(certify(&leg, q0, &at_rest(p0)).is_ok());
+        assert!(certify(&leg, q0, &inwards).is_err());
+    }
 }
