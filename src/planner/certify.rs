@@ -845,8 +845,9 @@ mod tests {
     /// every one; with the foot at rest it proves the same leg.
     #[test]
     fn a_foot_that_slips_out_between_the_intervals_is_caught() {
+        // Only the error's kind matters here (the leg's own error is large, so not returned).
         let certify = |leg: &Leg<f64>, q0: Vector3<f64>, path: &Tent| {
-            certify_leg(leg, 2, &leg.branch(&q0), path, START_INTERVALS)
+            certify_leg(leg, 2, &leg.branch(&q0), path, START_INTERVALS).map_err(|(_, e)| e)
         };
         let at_rest = |p0| tent(p0, Vector3::x(), 0.0);
         // The coxa: the foot steps sideways, turning the coxa by about 0.039 rad at the peak,
@@ -863,14 +864,11 @@ mod tests {
         let leg = wide_leg(0.9 * peak);
         assert!(certify(&leg, q0, &at_rest(p0)).is_ok());
         match certify(&leg, q0, &side) {
-            Err((
-                _,
-                Error::JointLimit {
-                    joint: Joint::Coxa,
-                    leg: Some(2),
-                    ..
-                },
-            )) => {}
+            Err(Error::JointLimit {
+                joint: Joint::Coxa,
+                leg: Some(2),
+                ..
+            }) => {}
             other => panic!("{other:?}"),
         }
         // The reach: a leg all but straight (knee at −8°) steps out along its femur-to-foot
@@ -890,7 +888,7 @@ mod tests {
             let out = tent(p0, (p0 - femur_joint) * outwards, 2.0 * gap);
             assert!(certify(&leg, q0, &at_rest(p0)).is_ok(), "knee {knee}");
             match certify(&leg, q0, &out) {
-                Err((_, Error::OutOfReach { .. } | Error::Singular { .. })) => {}
+                Err(Error::OutOfReach { .. } | Error::Singular { .. }) => {}
                 other => panic!("knee {knee}: {other:?}"),
             }
         }
