@@ -851,7 +851,7 @@ mod tests {
         };
         let at_rest = |p0| tent(p0, Vector3::x(), 0.0);
         // The coxa: the foot steps sideways, turning the coxa by about 0.039 rad at the peak,
-        // against a limit 90% of the way there.
+        // against a limit 99% of the way there.
         let q0 = Vector3::new(0.0, 0.2, -1.4);
         let probe = wide_leg(1.0);
         let p0 = probe.forward(&q0);
@@ -861,7 +861,7 @@ mod tests {
             .unwrap()
             .joints
             .x;
-        let leg = wide_leg(0.9 * peak);
+        let leg = wide_leg(0.99 * peak);
         assert!(certify(&leg, q0, &at_rest(p0)).is_ok());
         match certify(&leg, q0, &side) {
             Err(Error::JointLimit {
