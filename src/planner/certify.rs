@@ -871,6 +871,51 @@ mod tests {
             }) => {}
             other => panic!("{other:?}"),
         }
+        // The knee and the femur: the foot steps along its femur-to-foot line (only the knee
+        // turns, at the rate the knee's bound allows), or across it in the leg's plane with the
+        // tibia at right angles to that line (where the femur's bound is attained), against
+        // a limit 99% of the way to the peak.
+        let leg = wide_leg(1.0);
+        let l = *leg.links();
+        let femur_joint = Vector3::new(l.coxa, 0.0, 0.0);
+        let right =
+            ((l.tibia * l.tibia - l.femur * l.femur) - l.femur * l.femur - l.tibia * l.tibia)
+                / (2.0 * l.femur * l.tibia);
+        for (q0, across, joint) in [
+            (Vector3::new(0.0, -0.5, -1.0), false, Joint::Tibia),
+            (Vector3::new(0.0, -0.3, -right.acos()), true, Joint::Femur),
+        ] {
+            let p0 = leg.forward(&q0);
+            let along = p0 - femur_joint;
+            let u = if across {
+                Vector3::new(along.z, 0.0, -along.x)
+            } else {
+                along
+            };
+            let step = tent(p0, u, 0.006);
+            let j = joint.index();
+            let peak = leg
+                .solve_on(&step.foot(step.x0), &leg.branch(&q0))
+                .unwrap()
+                .joints[j];
+            let mut spec = *leg.spec();
+            let limit = q0[j] + 0.99 * (peak - q0[j]);
+            let lim = match joint {
+                Joint::Femur => &mut spec.limits.femur,
+                _ => &mut spec.limits.tibia,
+            };
+            if peak > q0[j] {
+                lim.max = limit;
+            } else {
+                lim.min = limit;
+            }
+            let narrow = Leg::new(spec).unwrap();
+            assert!(certify(&narrow, q0, &at_rest(p0)).is_ok(), "{joint}");
+            match certify(&narrow, q0, &step) {
+                Err(Error::JointLimit { joint: j, .. }) if j == joint => {}
+                other => panic!("{joint}: {other:?}"),
+            }
+        }
         // The reach: a leg all but straight (knee at −8°) steps out along its femur-to-foot
         // line to twice its gap to the reach; one all but folded (knee at −166°) steps in.
         let leg = wide_leg(1.0);
