@@ -946,4 +946,31 @@ mod tests {
         assert!(certify(&leg, q0, &at_rest(p0)).is_ok());
         assert!(certify(&leg, q0, &inwards).is_err());
     }
+
+    /// A foot that comes within 1e-8 rad of a coxa limit at one point (the tent's peak) and
+    /// never crosses it is proven, by halving only around that point (on fewer than a hundred
+    /// intervals in all here), with its smallest clearance found there.
+    #[test]
+    fn a_path_a_hair_from_a_limit_at_one_point_is_proven_by_halving_there() {
+        let q0 = Vector3::new(0.0, 0.2, -1.4);
+        let probe = wide_leg(1.0);
+        let p0 = probe.forward(&q0);
+        let side = tent(p0, Vector3::new(-p0.y, p0.x, 0.0), 0.008);
+        let branch = probe.branch(&q0);
+        let peak = probe
+            .solve_on(&side.foot(side.x0), &branch)
+            .unwrap()
+            .joints
+            .x;
+        let leg = wide_leg(peak + 1e-8);
+        let cert = certify_leg(&leg, 2, &branch, &side, START_INTERVALS).map_err(|(_, e)| e);
+        let cert = cert.unwrap();
+        assert_eq!(cert.joint, Joint::Coxa);
+        assert!(
+            cert.min_clearance > 0.0 && cert.min_clearance <= 1e-8,
+            "{cert:?}"
+        );
+        assert!((cert.at - side.x0).abs() < 1e-5, "{cert:?}");
+        assert!(cert.intervals < 200, "{cert:?}");
+    }
 }
