@@ -376,12 +376,12 @@ fn a_joint_close_to_its_limit_is_proven_on_as_many_intervals_as_its_bound_needs(
     );
 }
 
-/// A joint within a hair of its limit all along (1e-7 rad) would need about a million
-/// intervals: the proof stops at its budget and refuses the leg on that joint, quickly, rather
-/// than halving on (or passing it unproven).
+/// A joint within a hair of its limit all along (4e-7 rad) would need about a quarter of a
+/// million intervals, eight times the proof's budget of 32 768 beyond its starting ones: it
+/// stops there and refuses the leg on that joint, quickly, rather than halving on.
 #[test]
 fn a_joint_within_a_hair_of_its_limit_is_refused_at_the_proofs_budget() {
-    let (robot, stance, path) = coxa_at_a_constant_clearance(1e-7);
+    let (robot, stance, path) = coxa_at_a_constant_clearance(4e-7);
     match certify_support(&robot, &stance, &path, 1) {
         Err(hexapose::Error::JointLimit {
             leg: Some(2),

@@ -735,6 +735,44 @@ mod tests {
         check(&swing([0.2, 0.1, 0.0], [0.2, 0.1, 0.0], 0.0), &yaw);
     }
 
+    /// A turning body carries a lifted foot, and a foot it moves away from, around with it:
+    /// the bound counts the lift and the shift in the foot's distance from the body origin.
+    /// With the foot starting at the origin, those distances are all there is to turn.
+    #[test]
+    fn a_turn_carries_the_lift_and_the_shift() {
+        let unit = |from: BodyPose<f64>, to: BodyPose<f64>| {
+            let profile = Scaled::new(Quintic::new(1.0).unwrap(), 1.0).unwrap();
+            AttitudeTrajectory::along(AttitudePath::between(from, to).unwrap(), profile).unwrap()
+        };
+        let origin = [0.05, 0.0, 0.0];
+        let lift = Swing {
+            from: Vector3::from(origin),
+            to: Vector3::from(origin),
+            up: Vector3::z(),
+            height: 0.04,
+            shape: SwingShape::Quintic,
+        };
+        let still = Swing {
+            height: 0.0,
+            ..lift
+        };
+        let roll = unit(pose(origin, [0.0; 3]), pose(origin, [0.0, 0.0, 115.0]));
+        let shift_and_yaw = unit(
+            pose(origin, [0.0; 3]),
+            pose([0.1, 0.05, 0.0], [60.0, 0.0, 0.0]),
+        );
+        for (sw, body) in [(&lift, &roll), (&still, &shift_and_yaw)] {
+            let f = SwingFoot {
+                mount: Vector3::new(0.06, 0.0, 0.0),
+                swing: sw,
+                unit: body,
+            };
+            let bound = FootPath::<f64>::speed_bound(&f);
+            let sampled = sampled_speed(|t| FootPath::<f64>::foot(&f, t));
+            assert!(bound >= sampled, "{bound} below {sampled}");
+        }
+    }
+
     /// Any mix of swing, lift, shift and turn (the swing starting anywhere, even at the body
     /// origin, and turns up to a radian on every axis): the bound is never below the speed.
     #[test]
