@@ -1000,15 +1000,20 @@ mod tests {
             .unwrap()
             .joints
             .x;
-        let leg = wide_leg(peak + 1e-8);
-        let cert = certify_leg(&leg, 2, &branch, &side, START_INTERVALS).map_err(|(_, e)| e);
-        let cert = cert.unwrap();
-        assert_eq!(cert.joint, Joint::Coxa);
-        assert!(
-            cert.min_clearance > 0.0 && cert.min_clearance <= 1e-8,
-            "{cert:?}"
-        );
-        assert!((cert.at - side.x0).abs() < 1e-5, "{cert:?}");
-        assert!(cert.intervals < 200, "{cert:?}");
+        // At 3e-10 rad the halving goes some eighteen levels deep, into the left half each
+        // time (the peak is the left end of the interval after it): the proof has to keep that
+        // many halves pending.
+        for hair in [1e-8, 3e-10] {
+            let leg = wide_leg(peak + hair);
+            let cert = certify_leg(&leg, 2, &branch, &side, START_INTERVALS).map_err(|(_, e)| e);
+            let cert = cert.unwrap();
+            assert_eq!(cert.joint, Joint::Coxa);
+            assert!(
+                cert.min_clearance > 0.0 && cert.min_clearance <= hair,
+                "{cert:?}"
+            );
+            assert!((cert.at - side.x0).abs() < 1e-5, "{cert:?}");
+            assert!(cert.intervals < 300, "{cert:?}");
+        }
     }
 }
