@@ -120,3 +120,19 @@ macro_rules! period_serde {
     };
 }
 pub(crate) use period_serde;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A peak times a scale is representable when the product is finite, or when the peak is
+    /// infinite on purpose; a product that overflows is not, although the sum would not.
+    #[test]
+    fn representable_is_about_the_product() {
+        assert!(representable(1.0e200, 1.0e100, 1));
+        assert!(!representable(1.0e200, 1.0e200, 1));
+        assert!(!representable(2.0, 1.0e150, 3));
+        assert!(representable(1.0e-300, 1.0e300, 2));
+        assert!(representable(f64::INFINITY, 2.0, 1));
+    }
+}

@@ -530,6 +530,21 @@ mod tests {
         JerkLimits::new(v, a, j).unwrap()
     }
 
+    /// In axis units every derivative is the unit profile's times the displacement, sign
+    /// included.
+    #[test]
+    fn sample_real_scales_every_derivative_by_the_displacement() {
+        let p = JerkLimited::new(-2.5, lim(3.0, 4.0, 20.0)).unwrap();
+        for k in 0..=20 {
+            let t = p.duration() * k as f64 / 20.0;
+            let (s, r) = (p.sample(t), p.sample_real(t));
+            assert_eq!(r.position, s.position * -2.5);
+            assert_eq!(r.velocity, s.velocity * -2.5);
+            assert_eq!(r.acceleration, s.acceleration * -2.5);
+            assert_eq!(r.jerk, s.jerk * -2.5);
+        }
+    }
+
     #[test]
     fn four_closed_form_cases() {
         // v and a reached.

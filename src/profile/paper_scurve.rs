@@ -302,6 +302,19 @@ mod tests {
     use crate::profile::common::rest;
     use approx::assert_relative_eq;
 
+    /// The knots are where the jerk changes: six with a cruise between T − 2·T_a and 2·T_a,
+    /// five when the jerk phases fill the period (2·A·T_a³ = 1, T = 4·T_a).
+    #[test]
+    fn the_knots_are_the_jerk_phase_ends() {
+        let p = PaperSCurve::new(8.0, 0.3).unwrap();
+        let t = p.duration();
+        assert!(t > 1.2);
+        assert_eq!(p.knots().as_slice(), &[0.0, 0.3, 0.6, t - 0.6, t - 0.3, t]);
+        let full = PaperSCurve::new(4.0, 0.5).unwrap();
+        assert_eq!(full.duration(), 2.0);
+        assert_eq!(full.knots().as_slice(), &[0.0, 0.5, 1.0, 1.5, 2.0]);
+    }
+
     #[test]
     fn paper_period_is_1_98889() {
         let s = PaperSCurve::new(8.0f64, 0.3).unwrap();

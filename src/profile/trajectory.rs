@@ -487,6 +487,54 @@ mod tests {
     use crate::profile::{Linear, Quintic};
     use approx::assert_relative_eq;
 
+    /// A change whose jerk alone overflows f64 (1e307 rad: its rate and acceleration along the
+    /// quintic are finite, its jerk 60e307 is not) is refused, as are those whose rate or
+    /// acceleration overflow.
+    #[test]
+    fn a_change_whose_jerk_alone_overflows_is_refused() {
+        let q = Quintic::new(1.0).unwrap();
+        for m in [1e307, 5e307, 1e308] {
+            let r = AttitudeTrajectory::new(Attitude::zero(), Attitude::new(m, 0.0, 0.0), q);
+            assert!(
+                matches!(
+                    r,
+                    Err(Error::InvalidParameter {
+                        name: "attitude change",
+                        ..
+                    })
+                ),
+                "{m}"
+            );
+        }
+        assert!(
+            AttitudeTrajectory::new(Attitude::zero(), Attitude::new(1e305, 0.0, 0.0), q).is_ok()
+        );
+    }
+
+    /// A path's file form leaves out the body positions when both are zero (an attitude-only
+    /// path reads and writes as before positions existed), and keeps them otherwise.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn a_path_file_leaves_out_zero_positions() {
+        let e = Attitude::new(0.1, 0.2, 0.3);
+        let still =
+            serde_json::to_string(&AttitudePath::new(Attitude::zero(), e).unwrap()).unwrap();
+        assert!(!still.contains("position"), "{still}");
+        let moved = AttitudePath::between(
+            BodyPose::from_attitude(Attitude::zero()),
+            BodyPose {
+                position: Vector3::new(0.0, 0.0, 0.01),
+                attitude: e,
+            },
+        )
+        .unwrap();
+        let moved = serde_json::to_string(&moved).unwrap();
+        assert!(
+            moved.contains("target_position") && !moved.contains("start_position"),
+            "{moved}"
+        );
+    }
+
     #[test]
     fn the_path_ends_exactly_and_its_rates_follow_s() {
         let e_f = Attitude::new(0.1f64, -0.2, 0.3);
