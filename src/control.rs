@@ -902,6 +902,38 @@ mod tests {
         assert!((wrap_angle(2.0 * PI + 0.1) - 0.1).abs() < 1e-12);
         assert!((wrap_angle(-PI - 0.1) - (PI - 0.1)).abs() < 1e-12);
         assert_eq!(wrap_angle(PI), PI);
+        // The range is half-open: −π is the same angle as π, and comes back as π.
+        assert_eq!(wrap_angle(-PI), PI);
+    }
+
+    /// The unit guards are bounds, not exclusions: a correction or integral of exactly π/4 rad
+    /// and an IMU age of exactly 1 s are accepted; a hair above is refused.
+    #[test]
+    fn the_unit_guards_include_their_bounds() {
+        use core::f64::consts::FRAC_PI_4;
+        let at = ControllerConfig::<f64> {
+            max_correction: FRAC_PI_4,
+            max_integral: FRAC_PI_4,
+            max_imu_age: 1.0,
+            ..Default::default()
+        };
+        assert!(at.validate().is_ok());
+        for above in [
+            ControllerConfig {
+                max_correction: FRAC_PI_4 * (1.0 + 1e-15),
+                ..at
+            },
+            ControllerConfig {
+                max_integral: FRAC_PI_4 * (1.0 + 1e-15),
+                ..at
+            },
+            ControllerConfig {
+                max_imu_age: 1.0 + 1e-15,
+                ..at
+            },
+        ] {
+            assert!(above.validate().is_err(), "{above:?}");
+        }
     }
 
     #[test]
