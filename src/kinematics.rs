@@ -856,6 +856,27 @@ mod tests {
     use crate::paper_prototype;
     use approx::assert_relative_eq;
 
+    /// A foot only the second family (behind the coxa axis) reaches inside the limits is solved
+    /// in joint values, as the first family's is: with zero offsets on the coxa and femur, the
+    /// model angles would be 0.1 and −0.05 rad off.
+    #[test]
+    fn the_behind_family_returns_joint_values() {
+        let mut spec = *crate::paper_prototype::<f64>().legs()[1].spec();
+        spec.zeros.coxa.offset = 0.1;
+        spec.zeros.femur.offset = -0.05;
+        spec.limits.coxa.min = 0.0;
+        spec.limits.coxa.max = 1.0;
+        spec.limits.femur.min = -2.5;
+        spec.limits.femur.max = 1.0;
+        spec.limits.tibia.min = -3.0;
+        spec.limits.tibia.max = 0.0;
+        let leg = Leg::new(spec).unwrap();
+        let q = Vector3::new(0.4, -2.15, -1.2);
+        assert_eq!(leg.branch(&q).family(), Family::Behind);
+        let back = leg.solve(&leg.forward(&q)).unwrap().joints;
+        assert!((back - q).amax() < 1e-12, "{back:?} for {q:?}");
+    }
+
     fn deg(v: [f64; 3]) -> Vector3<f64> {
         Vector3::new(v[0], v[1], v[2]).map(f64::to_radians)
     }

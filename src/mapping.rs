@@ -532,6 +532,37 @@ mod tests {
     use super::*;
     use crate::paper_prototype;
 
+    /// A non-finite foot, and a foot out of reach, are refused naming the leg (from 1) they
+    /// were asked for, by both the support and the swing mapping.
+    #[test]
+    fn a_bad_foot_names_its_leg() {
+        let robot = paper_prototype::<f64>();
+        let pose = BodyPose::from_attitude(Attitude::zero());
+        let rates = BodyRates::from_attitude_rates(Attitude::zero());
+        let nan = Vector3::new(f64::NAN, 0.0, 0.0);
+        let far = Vector3::new(5.0, 0.0, 0.0);
+        let zero = Vector3::zeros();
+        for i in [0, 3, 5] {
+            let leg = |e: Error| match e {
+                Error::NonFinite { leg, .. } | Error::OutOfReach { leg, .. } => leg,
+                other => panic!("{other:?}"),
+            };
+            let err = |r: Result<LegMotion<f64>, Error>| leg(r.unwrap_err());
+            assert_eq!(
+                err(robot.leg_motion_at(i, &nan, &pose, &rates)),
+                Some(i + 1)
+            );
+            assert_eq!(
+                err(robot.swing_motion_at(i, &nan, &zero, &pose, &rates)),
+                Some(i + 1)
+            );
+            assert_eq!(
+                err(robot.swing_motion_at(i, &far, &zero, &pose, &rates)),
+                Some(i + 1)
+            );
+        }
+    }
+
     /// A stance counts the legs it holds on the ground, not the legs of the robot.
     #[test]
     fn a_stance_counts_its_grounded_legs() {

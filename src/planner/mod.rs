@@ -658,3 +658,23 @@ impl<T: Real> HexapodPlanner<T> {
         PosturePlanner::new(PlannerConfig::paper())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The gravity guard is a bound: 50 m/s² is accepted, a hair above is refused.
+    #[test]
+    fn gravity_up_to_its_bound_is_accepted() {
+        let at = PlannerConfig::<f64, 6> {
+            gravity: 50.0,
+            ..PlannerConfig::paper()
+        };
+        assert!(at.validate().is_ok());
+        let above = PlannerConfig::<f64, 6> {
+            gravity: 50.0 * (1.0 + 1e-15),
+            ..PlannerConfig::paper()
+        };
+        assert!(above.validate().is_err());
+    }
+}
