@@ -856,6 +856,25 @@ mod tests {
     use crate::paper_prototype;
     use approx::assert_relative_eq;
 
+    /// A foot within rounding of the coxa axis (1e-10 m from it, under the √ε·(l1 + l2 + l3)
+    /// threshold) has no joint rates: its coxa rate is unbounded there. It is refused as
+    /// singular, not answered with a rate of 1e8 rad/s.
+    #[test]
+    fn rates_on_the_coxa_axis_are_refused() {
+        let mut spec = *paper_prototype::<f64>().legs()[1].spec();
+        spec.limits.femur.min = -3.0;
+        spec.limits.femur.max = 3.0;
+        spec.limits.tibia.min = -3.0;
+        let leg = Leg::new(spec).unwrap();
+        let sol = leg.solve(&Vector3::new(1e-10, 0.0, -0.15)).unwrap();
+        match leg.rates_at(&sol, &Vector3::new(0.0, 0.01, 0.0)) {
+            Err(Error::Singular { reason, .. }) => assert_eq!(reason, "foot on the coxa axis"),
+            other => panic!("{other:?}"),
+        }
+        let off = leg.solve(&Vector3::new(0.01, 0.0, -0.15)).unwrap();
+        assert!(leg.rates_at(&off, &Vector3::new(0.0, 0.01, 0.0)).is_ok());
+    }
+
     /// A foot only the second family (behind the coxa axis) reaches inside the limits is solved
     /// in joint values, as the first family's is: with zero offsets on the coxa and femur, the
     /// model angles would be 0.1 and −0.05 rad off.
