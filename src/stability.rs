@@ -1095,6 +1095,17 @@ mod tests {
         assert_eq!(hull[1], Vector2::new(1.0, 0.0));
     }
 
+    /// Feet that all stand on one point span no plane, wherever that point is: the spread is
+    /// measured from their centroid, not from the origin.
+    #[test]
+    fn coincident_feet_far_from_the_origin_span_no_plane() {
+        let p = Vector3::new(1.0, -2.0, 0.5);
+        assert!(matches!(
+            Plane::through_points(&[p, p, p]),
+            Err(Error::Degenerate { .. })
+        ));
+    }
+
     /// The hull starts at the lowest point (the leftmost of those tied lowest), wherever it is
     /// in the list, and runs anticlockwise through the corners only.
     #[test]
