@@ -902,8 +902,12 @@ mod tests {
         assert!((wrap_angle(2.0 * PI + 0.1) - 0.1).abs() < 1e-12);
         assert!((wrap_angle(-PI - 0.1) - (PI - 0.1)).abs() < 1e-12);
         assert_eq!(wrap_angle(PI), PI);
-        // The range is half-open: −π is the same angle as π, and comes back as π.
+        // The range is half-open: −π is the same angle as π, and comes back as π, also when
+        // it is reached by wrapping whole turns off (3π, 5π, −3π).
         assert_eq!(wrap_angle(-PI), PI);
+        for x in [3.0 * PI, 5.0 * PI, -3.0 * PI] {
+            assert_eq!(wrap_angle(x), PI, "{x}");
+        }
     }
 
     /// The unit guards are bounds, not exclusions: a correction or integral of exactly π/4 rad
