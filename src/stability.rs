@@ -1095,15 +1095,26 @@ mod tests {
         assert_eq!(hull[1], Vector2::new(1.0, 0.0));
     }
 
-    /// Feet that all stand on one point span no plane, wherever that point is: the spread is
-    /// measured from their centroid, not from the origin.
+    /// Feet that all stand on one point span no plane, wherever that point is, and a small
+    /// triangle of feet far from the origin does: the spread is measured from their centroid,
+    /// not from the origin.
     #[test]
-    fn coincident_feet_far_from_the_origin_span_no_plane() {
-        let p = Vector3::new(1.0, -2.0, 0.5);
+    fn the_feet_spread_is_measured_from_their_centroid() {
+        let p = Vector3::<f64>::new(1.0, -2.0, 0.5);
         assert!(matches!(
             Plane::through_points(&[p, p, p]),
-            Err(Error::Degenerate { .. })
+            Err(Error::Degenerate {
+                what: "support feet coincide"
+            })
         ));
+        let far = Vector3::<f64>::new(100.0, 0.0, 0.0);
+        let small = [
+            far,
+            far + Vector3::new(0.001, 0.0, 0.0),
+            far + Vector3::new(0.0, 0.001, 0.0),
+        ];
+        let plane = Plane::through_points(&small).expect("a 1 mm triangle is a plane");
+        assert!((plane.normal.z.abs() - 1.0).abs() < 1e-9, "{plane:?}");
     }
 
     /// The hull starts at the lowest point (the leftmost of those tied lowest), wherever it is
