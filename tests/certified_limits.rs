@@ -392,24 +392,38 @@ fn a_joint_within_a_hair_of_its_limit_is_refused_at_the_proofs_budget() {
     }
 }
 
+/// Joint limits in degrees at 300 °/s.
+fn deg_limits(min_deg: f64, max_deg: f64) -> JointLimits<f64> {
+    JointLimits::from_degrees(hexapose::DegreeLimits {
+        min_deg,
+        max_deg,
+        max_rate_deg_s: 300.0,
+    })
+}
+
+/// Leg `i` is proven, and its proven clearance is positive and no more than sampling finds.
+fn assert_proven_below_the_sampled_clearance(
+    robot: &Robot<f64, 6>,
+    stance: &Stance<f64, 6>,
+    path: &AttitudePath<f64>,
+    i: usize,
+) {
+    let cert = certify_support(robot, stance, path, i).expect("proven");
+    let lowest = sampled_clearance(robot, stance, path, i, 4000).expect("solves");
+    assert!(cert.min_clearance > 0.0 && cert.min_clearance <= lowest);
+}
+
 /// A leg standing behind its coxa axis (the femur folded back past the vertical, so the reach
 /// r = l1 + l2·cos θ2 + l3·cos(θ2 + θ3) is negative) is proven like any other: its femur-to-foot
 /// distance is |r − l1|, not |ρ − l1|, which here would put the foot inside the span the
 /// femur and tibia cannot fold to.
 #[test]
 fn a_leg_standing_behind_its_coxa_axis_is_proven() {
-    let deg = |min_deg, max_deg| {
-        JointLimits::from_degrees(hexapose::DegreeLimits {
-            min_deg,
-            max_deg,
-            max_rate_deg_s: 300.0,
-        })
-    };
     let mut joints = PlanRequest::<f64, 6>::paper_section5().joints;
     let mut specs = paper_prototype::<f64>().specs();
-    specs[1].limits.coxa = deg(-200.0, 200.0);
-    specs[1].limits.femur = deg(-150.0, 90.0);
-    specs[1].limits.tibia = deg(-170.0, 0.0);
+    specs[1].limits.coxa = deg_limits(-200.0, 200.0);
+    specs[1].limits.femur = deg_limits(-150.0, 90.0);
+    specs[1].limits.tibia = deg_limits(-170.0, 0.0);
     let robot = Robot::new(specs).expect("valid limits");
     joints[1] = Vector3::new(0.0, (-120f64).to_radians(), (-120f64).to_radians());
     let leg = &robot.legs()[1];
@@ -421,9 +435,7 @@ fn a_leg_standing_behind_its_coxa_axis_is_proven() {
     let stance = Stance::measure(&robot, &joints, [true; 6], &BodyPose::from_attitude(from))
         .expect("finite");
     let path = AttitudePath::new(from, Attitude::from_degrees([6.0, 3.0, -2.0])).expect("finite");
-    let cert = certify_support(&robot, &stance, &path, 1).expect("proven");
-    let lowest = sampled_clearance(&robot, &stance, &path, 1, 4000).expect("solves");
-    assert!(cert.min_clearance > 0.0 && cert.min_clearance <= lowest);
+    assert_proven_below_the_sampled_clearance(&robot, &stance, &path, 1);
 }
 
 /// A leg all but straight (the knee bent 5°, its foot 0.2 mm inside the reach of the femur and
@@ -433,17 +445,10 @@ fn a_leg_standing_behind_its_coxa_axis_is_proven() {
 /// edge leaves no room to get wrong.
 #[test]
 fn an_all_but_straight_leg_is_proven() {
-    let deg = |min_deg, max_deg| {
-        JointLimits::from_degrees(hexapose::DegreeLimits {
-            min_deg,
-            max_deg,
-            max_rate_deg_s: 300.0,
-        })
-    };
     let mut joints = PlanRequest::<f64, 6>::paper_section5().joints;
     let mut specs = paper_prototype::<f64>().specs();
-    specs[1].limits.femur = deg(-90.0, 90.0);
-    specs[1].limits.tibia = deg(-170.0, 0.0);
+    specs[1].limits.femur = deg_limits(-90.0, 90.0);
+    specs[1].limits.tibia = deg_limits(-170.0, 0.0);
     let robot = Robot::new(specs).expect("valid limits");
     joints[1] = Vector3::new(0.0, (-60f64).to_radians(), (-5f64).to_radians());
     let p = robot.legs()[1].forward(&joints[1]);
@@ -454,7 +459,5 @@ fn an_all_but_straight_leg_is_proven() {
         attitude: Attitude::from_degrees([2.0, 0.0, 0.0]),
     };
     let path = AttitudePath::between(start, target).expect("finite");
-    let cert = certify_support(&robot, &stance, &path, 1).expect("proven");
-    let lowest = sampled_clearance(&robot, &stance, &path, 1, 4000).expect("solves");
-    assert!(cert.min_clearance > 0.0 && cert.min_clearance <= lowest);
+    assert_proven_below_the_sampled_clearance(&robot, &stance, &path, 1);
 }

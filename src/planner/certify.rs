@@ -638,6 +638,15 @@ mod tests {
         }
     }
 
+    /// The body moving from `from` to `to` along the quintic profile at period 1.
+    fn unit_body(
+        from: BodyPose<f64>,
+        to: BodyPose<f64>,
+    ) -> AttitudeTrajectory<f64, Scaled<f64, Quintic<f64>>> {
+        let profile = Scaled::new(Quintic::new(1.0).unwrap(), 1.0).unwrap();
+        AttitudeTrajectory::along(AttitudePath::between(from, to).unwrap(), profile).unwrap()
+    }
+
     /// A fixed foot seen from a body that only translates moves at |Δc|; seen from a body that
     /// only yaws about a vertical axis through the foot's height, at |Δα|·|F − c|. The bound is
     /// each of those exactly.
@@ -693,11 +702,7 @@ mod tests {
     /// to its rounded-up constants.
     #[test]
     fn a_swing_speed_bound_is_attained_by_each_motion_alone() {
-        let unit = |from: BodyPose<f64>, to: BodyPose<f64>| {
-            let profile = Scaled::new(Quintic::new(1.0).unwrap(), 1.0).unwrap();
-            AttitudeTrajectory::along(AttitudePath::between(from, to).unwrap(), profile).unwrap()
-        };
-        let still = unit(
+        let still = unit_body(
             pose([0.05, 0.0, 0.1], [0.0; 3]),
             pose([0.05, 0.0, 0.1], [0.0; 3]),
         );
@@ -723,12 +728,12 @@ mod tests {
         };
         check(&swing([0.2, 0.0, 0.0], [0.2, 0.08, 0.0], 0.0), &still);
         check(&swing([0.2, 0.0, 0.0], [0.2, 0.0, 0.0], 0.05), &still);
-        let shift = unit(
+        let shift = unit_body(
             pose([0.05, 0.0, 0.1], [0.0; 3]),
             pose([0.0, 0.03, 0.14], [0.0; 3]),
         );
         check(&swing([0.2, 0.0, 0.0], [0.2, 0.0, 0.0], 0.0), &shift);
-        let yaw = unit(
+        let yaw = unit_body(
             pose([0.05, 0.0, 0.0], [0.0; 3]),
             pose([0.05, 0.0, 0.0], [30.0, 0.0, 0.0]),
         );
@@ -740,10 +745,6 @@ mod tests {
     /// With the foot starting at the origin, those distances are all there is to turn.
     #[test]
     fn a_turn_carries_the_lift_and_the_shift() {
-        let unit = |from: BodyPose<f64>, to: BodyPose<f64>| {
-            let profile = Scaled::new(Quintic::new(1.0).unwrap(), 1.0).unwrap();
-            AttitudeTrajectory::along(AttitudePath::between(from, to).unwrap(), profile).unwrap()
-        };
         let origin = [0.05, 0.0, 0.0];
         let lift = Swing {
             from: Vector3::from(origin),
@@ -756,8 +757,8 @@ mod tests {
             height: 0.0,
             ..lift
         };
-        let roll = unit(pose(origin, [0.0; 3]), pose(origin, [0.0, 0.0, 115.0]));
-        let shift_and_yaw = unit(
+        let roll = unit_body(pose(origin, [0.0; 3]), pose(origin, [0.0, 0.0, 115.0]));
+        let shift_and_yaw = unit_body(
             pose(origin, [0.0; 3]),
             pose([0.1, 0.05, 0.0], [60.0, 0.0, 0.0]),
         );
