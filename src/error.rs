@@ -242,6 +242,16 @@ pub enum Error {
         /// The legs whose feet span the support polygon.
         support: LegSet,
     },
+    /// The body would accelerate away from the ground faster than gravity holds it there: the
+    /// support feet's normal force falls to zero (they would lift off, and no margin means
+    /// anything), or cannot be proven to stay above zero, near `time`.
+    LiftOff {
+        /// When it happens (s).
+        time: f64,
+        /// The force the support feet press on the ground with there (N; positive while they
+        /// press), along the plane's normal.
+        normal_force: f64,
+    },
     /// A foot in the air would come down to the ground (or within the configured clearance of
     /// it) somewhere on the path: the leg holds its joints, and the body's turn carries the foot.
     GroundContact {
@@ -492,6 +502,15 @@ impl fmt::Display for Error {
                     f.write_str(": lengthen the period, or plan a smaller change")
                 }
             }
+            Error::LiftOff { time, normal_force } => write!(
+                f,
+                "at t = {} the body accelerates away from the ground almost as fast as gravity \
+                 or faster: the feet press on it with {} N there, and that force is not proven \
+                 to stay above zero, so they could lift off: lengthen the period, or plan a \
+                 smaller change",
+                Seconds(time),
+                Short(normal_force)
+            ),
             Error::GroundContact {
                 leg,
                 height,

@@ -479,6 +479,34 @@ pub fn pressure_centre<T: Real>(
     motion: &BodyMotion<T>,
     g: T,
 ) -> Result<Vector3<T>, Error> {
+    pressure_parts(plane, mass, motion, g).map(|parts| parts.point)
+}
+
+/// The terms of the pressure-centre formula at one instant: `p = com − N/D` with
+/// `N = f·h + n × ḣ` and `D = n·f`. The margin proof bounds how far each can move.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PressureParts<T: Real> {
+    /// The centre of mass in W (m).
+    pub(crate) com: Vector3<T>,
+    /// The gravito-inertial force `f = m·(g − a)` (N).
+    pub(crate) force: Vector3<T>,
+    /// The CoM's height `h` above the plane (m).
+    pub(crate) height: T,
+    /// `N = f·h + n × ḣ` (N·m).
+    pub(crate) numerator: Vector3<T>,
+    /// `D = n·f` (N).
+    pub(crate) normal_force: T,
+    /// The pressure centre `p` (m).
+    pub(crate) point: Vector3<T>,
+}
+
+/// [`pressure_centre`] with its terms, for the margin proof; the same checks and errors.
+pub(crate) fn pressure_parts<T: Real>(
+    plane: &Plane<T>,
+    mass: &MassProperties<T>,
+    motion: &BodyMotion<T>,
+    g: T,
+) -> Result<PressureParts<T>, Error> {
     plane.check()?;
     let finite = motion.rotation.iter().all(|x| x.is_finite())
         && all_finite(&motion.position)
@@ -509,7 +537,8 @@ pub fn pressure_centre<T: Real>(
         });
     }
     let h = plane.height_of(&com);
-    let p = com - (f * h + plane.normal.cross(&h_dot)) / nf;
+    let numerator = f * h + plane.normal.cross(&h_dot);
+    let p = com - numerator / nf;
     // Finite inputs can still overflow (a huge spin): never a NaN inside an Ok.
     if !all_finite(&p) {
         return Err(Error::NonFinite {
@@ -517,7 +546,14 @@ pub fn pressure_centre<T: Real>(
             leg: None,
         });
     }
-    Ok(p)
+    Ok(PressureParts {
+        com,
+        force: f,
+        height: h,
+        numerator,
+        normal_force: nf,
+        point: p,
+    })
 }
 
 /// The signed distance (m) from `point` (on or near `plane`) to the boundary of the convex hull

@@ -47,7 +47,6 @@ fn plan_digest<T: hexapose::Real + Bits, P: hexapose::Profile<T> + Clone>(
     }
     let rep = plan.report();
     h.eat(rep.min_clearance.bits());
-    h.eat(rep.min_margin.bits());
     for leg in &rep.peak_rates {
         for v in leg {
             h.eat(v.bits());
@@ -80,10 +79,13 @@ fn plan_digest<T: hexapose::Real + Bits, P: hexapose::Profile<T> + Clone>(
 }
 
 /// The digests of the Section 5 plan computed by this crate at the commit before joint zeros
-/// were added (9e5cd0d), with this same `plan_digest`.
-const BEFORE_ZEROS_F64_NATURAL: u64 = 0xc6fa_b15e_7617_0b3c;
-const BEFORE_ZEROS_F64_SHORTEST: u64 = 0xbe7a_c2ad_29aa_b99f;
-const BEFORE_ZEROS_F32_NATURAL: u64 = 0xd8f2_ff13_3942_1258;
+/// were added (9e5cd0d), with this same `plan_digest`. The report's smallest margin is not
+/// hashed: since the margin is proven between instants it is refined from the proof's grid and
+/// changed in its last digits; the digests were taken again then, once every other hashed value
+/// was checked unchanged against that commit's code.
+const BEFORE_ZEROS_F64_NATURAL: u64 = 0x97b2_caa7_279c_b1ce;
+const BEFORE_ZEROS_F64_SHORTEST: u64 = 0xe1cd_eaa0_c7d3_0f8c;
+const BEFORE_ZEROS_F32_NATURAL: u64 = 0xc78c_c48f_c848_8c3f;
 
 /// The paper's robot, each leg with every joint's zero written out as offset 0, direction 1.
 fn explicit_identity<T: hexapose::Real + serde::de::DeserializeOwned + serde::Serialize>(
@@ -108,6 +110,11 @@ fn identity_zeros_plan_bit_for_bit_as_before() {
         .plan(&req)
         .expect("Section 5 plan");
     assert_eq!(plan_digest(&natural), BEFORE_ZEROS_F64_NATURAL);
+    // And the same plan as the robot without zeros, its report included.
+    let plain = PosturePlanner::new(PlannerConfig::new(paper_prototype::<f64>()))
+        .plan(&req)
+        .expect("Section 5 plan");
+    assert_eq!(natural.report(), plain.report());
     let shortest = PosturePlanner::new(PlannerConfig {
         period: PeriodChoice::Shortest,
         ..PlannerConfig::new(robot)

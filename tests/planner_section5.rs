@@ -197,11 +197,24 @@ fn the_report_says_where_and_when() {
         "dense {min_clearance}, reported {}",
         r.min_clearance
     );
-    use hexapose::profile::Profile;
-    let knots = plan.profile().knots().as_slice().len();
-    let samples = PlannerConfig::<f64, 6>::paper().validation_samples;
+    // The proven bound is below everything sampling finds, above the threshold, and within a
+    // millimetre of the smallest margin.
+    let config = PlannerConfig::<f64, 6>::paper();
     assert!(
-        r.checked_instants > samples && r.checked_instants <= samples + 1 + knots,
+        r.min_margin_bound <= min_margin && r.min_margin_bound >= config.stability_threshold,
+        "bound {}, dense {min_margin}",
+        r.min_margin_bound
+    );
+    assert!(
+        min_margin - r.min_margin_bound < 1e-3,
+        "{}",
+        r.min_margin_bound
+    );
+    // Every starting interval's midpoint and the two ends, and a few dozen more to refine the
+    // smallest margin: the proof needed hardly any halving.
+    let samples = config.validation_samples;
+    assert!(
+        r.checked_instants >= samples + 2 && r.checked_instants <= 2 * samples + 64,
         "{} instants",
         r.checked_instants
     );

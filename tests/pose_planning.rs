@@ -289,7 +289,8 @@ fn the_margin_moves_with_the_body() {
 }
 
 /// The shortest period counts the translation's joint rates: a pure translation plans a
-/// positive shortest period, and twice the translation needs a longer one.
+/// positive shortest period, and twice the translation needs a longer one (the rate limits'
+/// shortest period; the plan's own may be longer, see the next test).
 #[test]
 fn the_shortest_period_counts_the_translation() {
     let shortest = |dz: f64| {
@@ -302,13 +303,10 @@ fn the_shortest_period_counts_the_translation() {
         .unwrap()
     };
     let (one, two) = (shortest(1.0), shortest(2.0));
-    assert!(one.period() > 0.0);
-    assert!(
-        two.period() > one.period() * 1.5,
-        "{} {}",
-        one.period(),
-        two.period()
-    );
+    let (t1, t2) = (one.report().shortest_period, two.report().shortest_period);
+    assert!(t1 > 0.0);
+    assert!(t2 > t1 * 1.5, "{t1} {t2}");
+    assert!(one.period() >= t1 && two.period() >= t2);
     // The proven rate bounds hold the sampled peaks.
     for p in [&one, &two] {
         for i in 0..6 {
@@ -408,4 +406,45 @@ fn f32_plans_carry_the_translation() {
             assert!(d.abs().max() < 2e-3, "leg {} at t = {t}: {d:?}", i + 1);
         }
     }
+}
+
+/// Found when the margin became proven: the rate limits let a 1 cm lift take 38 ms, but then
+/// the body decelerates at several g near the top, so the feet would be pulled off the ground.
+/// Sampling the margin passed it (a vertical force's pressure centre stays under the CoM
+/// whatever its sign). Now a period that fast is refused, and the shortest period is lengthened
+/// until the feet press on the ground throughout.
+#[test]
+fn a_lift_faster_than_gravity_is_refused_and_the_shortest_period_lengthened() {
+    let config = |period| PlannerConfig {
+        profile: AnyProfile::paper(),
+        period,
+        ..PlannerConfig::new(paper_prototype())
+    };
+    let lift = standing(Attitude::zero(), cm(0.0, 0.0, 1.0));
+    let fast = PosturePlanner::new(config(PeriodChoice::Fixed(0.04))).plan(&lift);
+    match fast {
+        Err(Error::LiftOff { time, normal_force }) => {
+            assert!(time > 0.02 && time < 0.04, "{time}");
+            assert!(normal_force <= 0.0, "{normal_force}");
+        }
+        other => panic!("a 40 ms lift planned: {other:?}"),
+    }
+    let plan = PosturePlanner::new(config(PeriodChoice::Shortest))
+        .plan(&lift)
+        .expect("the shortest lift");
+    let rates_allow = plan.report().shortest_period;
+    assert!(
+        plan.period() > 2.0 * rates_allow,
+        "{} {rates_allow}",
+        plan.period()
+    );
+    // No turn, so the CoM accelerates with the body origin: never downwards at g or more.
+    let n = 2000;
+    let lowest = (0..=n)
+        .map(|k| plan.sample(plan.period() * k as f64 / n as f64).unwrap())
+        .map(|s| s.linear_acceleration.z)
+        .fold(f64::INFINITY, f64::min);
+    assert!(lowest > -9.81 && lowest < -5.0, "{lowest}");
+    let r = plan.report();
+    assert!(r.min_margin_bound >= 0.01 && r.min_margin_bound <= r.min_margin);
 }

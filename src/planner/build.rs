@@ -13,6 +13,7 @@ use crate::planner::certify::{
 };
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
+use crate::planner::halving::{prove_by_halving, Verdict};
 use crate::planner::plan::{PosturePlan, ValidationReport, LIMIT_SLACK};
 use crate::planner::roles::judge;
 use crate::planner::targets::fitted;
@@ -126,6 +127,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             static_margin: T::zero(),
             min_margin: T::zero(),
             min_margin_time: T::zero(),
+            min_margin_bound: T::zero(),
             min_clearance: T::zero(),
             min_clearance_leg: 0,
             min_clearance_joint: Joint::Coxa,
@@ -303,34 +305,29 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         plan.report.shortest_period = t_proof;
     }
 
-    // Validation, lengthening the shortest period while only the inertial term breaks the margin.
+    // Validation, lengthening the shortest period while only the inertial term breaks the
+    // margin, or lifts the feet off the ground.
     let mut attempts = 0;
     loop {
         plan.trajectory = at_period(&plan, period)?;
         match validate(&mut plan, config.validation_samples) {
             Ok(()) => break,
-            Err(Error::Unstable {
-                time,
-                margin,
-                threshold,
-                support,
-            }) => {
-                let s = plan.trajectory.sample(c(time)).path.position;
-                let pose = plan.trajectory.path().pose_at(s);
-                let static_ok = plan
-                    .static_margin(&pose)
-                    .is_ok_and(|m| m >= plan.config.stability_threshold);
-                if matches!(config.period, PeriodChoice::Shortest) && static_ok && attempts < 16 {
+            Err(e @ (Error::Unstable { .. } | Error::LiftOff { .. })) => {
+                let inertial = match e {
+                    Error::Unstable { time, .. } => {
+                        let s = plan.trajectory.sample(c(time)).path.position;
+                        let pose = plan.trajectory.path().pose_at(s);
+                        plan.static_margin(&pose)
+                            .is_ok_and(|m| m >= plan.config.stability_threshold)
+                    }
+                    _ => true,
+                };
+                if matches!(config.period, PeriodChoice::Shortest) && inertial && attempts < 16 {
                     period *= c(1.25);
                     attempts += 1;
                     continue;
                 }
-                return Err(Error::Unstable {
-                    time,
-                    margin,
-                    threshold,
-                    support,
-                });
+                return Err(e);
             }
             Err(e) => return Err(e),
         }
@@ -601,41 +598,27 @@ fn prove_air_height<T: Real>(
         .max(path.target_position().norm());
     let round = c::<T>(64.0) * eps * (foot.norm() + plane.point.norm() + far);
     let height = |s: T| plane.height_of(&(path.at(s).matrix() * foot + path.position_at(s)));
-    let start = start.clamp(1, 4096);
-    let n: T = c(start as f64);
     let mut lowest = T::max_value().unwrap_or(T::one());
-    let mut stack = [(T::zero(), T::zero()); 48];
-    let mut visits = 0usize;
-    for k in 0..start {
-        let mut depth = 1;
-        stack[0] = (c::<T>(k as f64) / n, c::<T>((k + 1) as f64) / n);
-        while depth > 0 {
-            depth -= 1;
-            visits += 1;
-            let (a, b) = stack[depth];
-            let m = (a + b) / c::<T>(2.0);
-            let h_m = height(m);
-            let refuse = || Error::GroundContact {
-                leg,
-                height: f64_of(h_m),
-                clearance: f64_of(clearance),
-                at_s: f64_of(m),
-            };
-            if h_m <= clearance || !h_m.is_finite() {
-                return Err(refuse());
-            }
-            let low = h_m - (b - a) / c::<T>(2.0) * slope - round;
-            if low > clearance {
-                lowest = lowest.min(low);
-                continue;
-            }
-            if b - a < c::<T>(1e-9) || depth + 2 > stack.len() || visits > start + VISIT_BUDGET {
-                return Err(refuse());
-            }
-            stack[depth] = (m, b);
-            stack[depth + 1] = (a, m);
-            depth += 2;
+    let two: T = c(2.0);
+    prove_by_halving(start.clamp(1, 4096), VISIT_BUDGET, |a: T, b: T| {
+        let m = (a + b) / two;
+        let h_m = height(m);
+        let refuse = Error::GroundContact {
+            leg,
+            height: f64_of(h_m),
+            clearance: f64_of(clearance),
+            at_s: f64_of(m),
+        };
+        if h_m <= clearance || !h_m.is_finite() {
+            return Err(refuse);
         }
-    }
+        let low = h_m - (b - a) / two * slope - round;
+        if low > clearance {
+            lowest = lowest.min(low);
+            Ok(Verdict::Proven)
+        } else {
+            Ok(Verdict::Unproven(refuse))
+        }
+    })?;
     Ok(lowest)
 }

@@ -10,7 +10,8 @@
 //!    every joint within its rate (and acceleration) limits, from the exact time-scaling rule.
 //! 4. **Proof and validation** ([`certify`], [`PosturePlan`]): joint angles, reach and rates
 //!    proven between instants; the centre-of-pressure margin ([model: stability margin](crate::model#stability-margin))
-//!    with its inertial term checked at dense instants, its troughs refined.
+//!    with its inertial term proven above the threshold between instants too
+//!    ([model: certified margin](crate::model#certified-margin)), the feet pressing on the ground.
 
 use nalgebra::Vector3;
 
@@ -24,10 +25,12 @@ use crate::stability::{MassProperties, Plane};
 
 mod build;
 pub mod certify;
+mod certify_margin;
 mod extrema;
 #[cfg(feature = "serde")]
 mod file;
 pub mod foothold;
+mod halving;
 mod plan;
 pub mod roles;
 pub mod targets;
@@ -182,8 +185,10 @@ pub struct PlannerConfig<T: Real, const N: usize> {
     /// search). Default 64; allowed [`PATH_SAMPLES`], so that no setting makes planning take
     /// long.
     pub path_samples: usize,
-    /// Instants at which the finished plan's stability margin is checked (plus every profile
-    /// knot), its troughs refined between them. Default 512; allowed [`VALIDATION_SAMPLES`].
+    /// Equal intervals of the finished plan that the margin proof starts from (each halved
+    /// where the margin's bound does not yet clear the threshold), and whose midpoints' troughs
+    /// are refined for [`ValidationReport::min_margin`]. Default 32; allowed
+    /// [`VALIDATION_SAMPLES`].
     pub validation_samples: usize,
 }
 
@@ -211,7 +216,7 @@ impl<T: Real, const N: usize> PlannerConfig<T, N> {
             swing_shape: SwingShape::Quintic,
             air_clearance: T::zero(),
             path_samples: 64,
-            validation_samples: 512,
+            validation_samples: 32,
         }
     }
 
@@ -631,7 +636,10 @@ impl<T: Real, const N: usize> PosturePlanner<T, N> {
     /// - [`Error::NoFoothold`] when a follower has no reachable in-limit foothold or swing;
     /// - [`Error::JointLimit`] (rate or acceleration) when a natural or fixed period is too
     ///   short, naming the leg, the joint, the time and the value;
-    /// - [`Error::Unstable`] when the margin falls below the threshold at some instant;
+    /// - [`Error::Unstable`] when the margin falls below the threshold at some instant, or
+    ///   cannot be proven above it;
+    /// - [`Error::LiftOff`] when the body would accelerate away from the ground as fast as
+    ///   gravity (a natural or fixed period too short for the maneuver);
     /// - [`Error::JointLimit`] (angle) when a leg in the air holds an out-of-limit pose.
     pub fn plan_with_profile<P: Profile<T> + Clone>(
         &self,

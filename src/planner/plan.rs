@@ -9,6 +9,7 @@ use crate::error::{f64_of, Error, Joint};
 use crate::kinematics::Branch;
 use crate::mapping::{leg_motion, swing_motion, BodyPose, LegMotion, PoseFrame, Stance};
 use crate::planner::certify::LegCertificate;
+use crate::planner::certify_margin::MidState;
 use crate::planner::foothold::Swing;
 use crate::planner::{LegRole, PlanRequest, PlannerConfig};
 use crate::profile::{AttitudeSample, AttitudeTrajectory, Profile, Scaled};
@@ -79,10 +80,15 @@ pub struct FootState<T: Real> {
 pub struct ValidationReport<T: Real, const N: usize> {
     /// The static margin at the start, at rest (m): [model: stability margin](crate::model#stability-margin)'s definition of S_cop.
     pub static_margin: T,
-    /// The smallest margin over the plan, inertial term included (m).
+    /// The smallest margin over the plan, inertial term included (m), as found: the smallest
+    /// at the instants checked, its troughs refined between them.
     pub min_margin: T,
     /// When it occurs (s).
     pub min_margin_time: T,
+    /// A proven lower bound of the margin, inertial term included, over the whole plan (m):
+    /// at least [`PlannerConfig::stability_threshold`], and at most
+    /// [`min_margin`](Self::min_margin) ([model: certified margin](crate::model#certified-margin)).
+    pub min_margin_bound: T,
     /// The smallest joint-limit clearance of any support or follower joint (rad), found by the
     /// analysis (sampled, its troughs refined); [`ValidationReport::certificates`] holds the
     /// proven lower bounds.
@@ -117,7 +123,8 @@ pub struct ValidationReport<T: Real, const N: usize> {
     pub peak_accelerations: [[T; 3]; N],
     /// The shortest period the rate and acceleration limits allow (s).
     pub shortest_period: T,
-    /// At how many instants the stability margin was checked.
+    /// At how many instants the stability margin was evaluated: the midpoints of the margin
+    /// proof's intervals, the two ends, and the refinement of its troughs.
     pub checked_instants: usize,
     /// For the legs in the air, a proven lower bound of the smallest height of any of their
     /// feet above the ground plane along the whole path (m), and the leg (1-based); `None`
@@ -505,24 +512,23 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         trajectory: &AttitudeTrajectory<T, Scaled<T, P>>,
         t: T,
     ) -> Result<T, Error> {
-        let period = trajectory.duration();
-        let sample = trajectory.sample(t.clamp(T::zero(), period));
-        let (rotation, omega, omega_dot) =
-            sample.attitude.motion(&sample.rate, &sample.acceleration);
-        let motion = BodyMotion {
-            rotation,
-            position: sample.position,
-            omega,
-            omega_dot,
-            acceleration: sample.linear_acceleration,
-        };
-        let p = pressure_centre(
+        self.margin_state(trajectory, t).map(|(m, _)| m)
+    }
+
+    /// [`margin_at`](Self::margin_at) with the body's state there, for the margin proof.
+    pub(super) fn margin_state(
+        &self,
+        trajectory: &AttitudeTrajectory<T, Scaled<T, P>>,
+        t: T,
+    ) -> Result<(T, MidState<T>), Error> {
+        let state = MidState::at(
+            trajectory,
             self.polygon.plane(),
             &self.config.mass,
-            &motion,
             self.config.gravity,
+            t,
         )?;
-        Ok(self.polygon.margin(&p))
+        Ok((self.polygon.margin(&state.parts.point), state))
     }
 
     /// Leg `i`'s joints and rates at time `t` along `trajectory`, without the rest of the robot
