@@ -408,14 +408,23 @@ fn analyse_peaks<T: Real, const N: usize, P: Profile<T>>(
                 rate_peaks[i][j] = -neg;
                 plan.rate_peak_taus[i][j] = tau;
             }
-            // The acceleration peaks too (the period rule uses them where a joint has an
-            // acceleration limit).
+            // The acceleration peaks too: every local one where the joint has an acceleration
+            // limit (the period rule uses it), only the highest sampled one where it has none
+            // (for the report).
             let g = |tau: T| {
                 let at = plan.instant(unit, tau);
                 plan.leg_with_acceleration(&at, i)
                     .map_or(T::zero(), |(_, a)| -a[j].abs())
             };
-            if let Some((_, neg)) = acc_troughs[i][j].refine(g, c(REFINE_TOLERANCE), REFINE_STEPS) {
+            let limited = plan.config.robot.legs()[i]
+                .limits()
+                .get(Joint::ALL[j])
+                .max_acceleration
+                .is_some();
+            let count = if limited { TROUGHS } else { 1 };
+            if let Some((_, neg)) =
+                acc_troughs[i][j].refine_first(count, g, c(REFINE_TOLERANCE), REFINE_STEPS)
+            {
                 acc_peaks[i][j] = acc_peaks[i][j].max(-neg);
             }
         }

@@ -223,6 +223,18 @@ impl<T: Real, const K: usize> Troughs<T, K> {
     /// themselves and the last sample as a candidate. Returns `(x, f(x))`, or `None` when
     /// nothing was pushed.
     pub(crate) fn refine(&self, f: impl Fn(T) -> T, rel: T, max_steps: usize) -> Option<(T, T)> {
+        self.refine_first(usize::MAX, f, rel, max_steps)
+    }
+
+    /// [`refine`](Self::refine) in only the `count` brackets with the lowest samples (the
+    /// others keep their sampled value).
+    pub(crate) fn refine_first(
+        &self,
+        count: usize,
+        f: impl Fn(T) -> T,
+        rel: T,
+        max_steps: usize,
+    ) -> Option<(T, T)> {
         let mut all = *self;
         if let (Some(before), Some(last)) = (self.before, self.last) {
             if last.1 < before.1 {
@@ -234,7 +246,7 @@ impl<T: Real, const K: usize> Troughs<T, K> {
             }
         }
         let mut best = self.lowest?;
-        for bracket in &all.brackets[..all.len] {
+        for bracket in &all.brackets[..all.len.min(count)] {
             let (x, v) = brent_min(&f, *bracket, rel, max_steps);
             if v < best.1 {
                 best = (x, v);
@@ -275,6 +287,31 @@ mod tests {
             mid: (mid, f(mid)),
             hi: (hi, f(hi)),
         }
+    }
+
+    #[test]
+    fn refining_the_first_brackets_leaves_the_others_at_their_samples() {
+        // Two troughs: the deeper one's sample at x = 0.5 is the higher of the two sampled
+        // minima, so refining only the first bracket misses it, and refining both finds it.
+        let f = |x: f64| {
+            let a = (x - 0.2) * (x - 0.2) * 40.0 - 1.0;
+            let b = (x - 0.56) * (x - 0.56) * 400.0 - 1.5;
+            a.min(b)
+        };
+        let mut t = Troughs::<f64, 4>::new();
+        for k in 0..=10 {
+            let x = f64::from(k) / 10.0;
+            t.push(x, f(x));
+        }
+        let (_, lowest_sample) = t.lowest().unwrap();
+        let (_, first) = t.refine_first(1, f, 1e-6, 100).unwrap();
+        let (x, all) = t.refine(f, 1e-6, 100).unwrap();
+        assert!(first <= lowest_sample && first > -1.2, "{first}");
+        assert!(
+            (x - 0.56).abs() < 1e-4 && (all + 1.5).abs() < 1e-9,
+            "{x} {all}"
+        );
+        assert_eq!(t.refine_first(0, f, 1e-6, 100), Some(t.lowest().unwrap()));
     }
 
     #[test]

@@ -113,7 +113,9 @@ pub struct ValidationReport<T: Real, const N: usize> {
     /// Each joint's rate limit (rad/s), for comparison.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub rate_limits: [[T; 3]; N],
-    /// The peak |θ̈| of each joint (rad/s²), from the normalised-time analysis. It is `+∞` for
+    /// The peak |θ̈| of each joint (rad/s²), found by the normalised-time analysis: sampled,
+    /// and refined between the samples at every local peak where the joint has an acceleration
+    /// limit (the period rule uses it), at the highest sampled one elsewhere. It is `+∞` for
     /// every moving joint when the profile's velocity steps (the linear baseline), which is the
     /// true value; such a plan is refused only where a joint has an acceleration limit.
     ///
