@@ -145,7 +145,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
     }
     report.min_margin = found.0;
     report.min_margin_time = found.1 * period;
-    report.min_margin_bound = lowest_bound.min(found.0);
+    report.min_margin_bound = lowest_bound;
     report.checked_instants = evaluated + refined.get();
     plan.report = report;
     Ok(())
