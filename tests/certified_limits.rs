@@ -461,3 +461,53 @@ fn an_all_but_straight_leg_is_proven() {
     let path = AttitudePath::between(start, target).expect("finite");
     assert_proven_below_the_sampled_clearance(&robot, &stance, &path, 1);
 }
+
+/// At the shortest period the rate proof closes in on the joints that set it: the period is
+/// within twice `RATE_PROOF_TOLERANCE` of the time-scaling rule `max peak/limit` of the
+/// sampled peaks, and every joint's proven bound stays under its own limit, also when the
+/// joints' rate limits differ widely (a joint with a low limit must not be held to the goal of
+/// one with a high limit).
+#[test]
+fn the_shortest_period_is_set_by_the_bottleneck_joints_own_limit() {
+    use hexapose::{PeriodChoice, PlanRequest, PlannerConfig, PosturePlanner, Robot};
+    let rtol = hexapose::planner::RATE_PROOF_TOLERANCE;
+    let mut specs = paper_prototype::<f64>().specs();
+    for (i, spec) in specs.iter_mut().enumerate() {
+        // Limits from 0.2 to 6 rad/s, different on every joint.
+        spec.limits.coxa.max_rate = 0.2 + 0.5 * i as f64;
+        spec.limits.femur.max_rate = 6.0 - 0.7 * i as f64;
+        spec.limits.tibia.max_rate = 1.0 + 0.3 * i as f64;
+    }
+    let robots = [
+        paper_prototype::<f64>(),
+        Robot::new(specs).expect("valid limits"),
+    ];
+    for robot in robots {
+        let plan = PosturePlanner::new(PlannerConfig {
+            period: PeriodChoice::Shortest,
+            ..PlannerConfig::new(robot)
+        })
+        .plan(&PlanRequest::<f64, 6>::paper_section5())
+        .expect("the shortest Section 5 plan");
+        let r = plan.report();
+        let mut rule = 0.0f64;
+        for i in 0..6 {
+            for j in 0..3 {
+                // The peak in normalised time over the limit: the period that limit allows.
+                rule = rule.max(r.peak_rates[i][j] * plan.period() / r.rate_limits[i][j]);
+                assert!(
+                    r.rate_bounds[i][j] <= r.rate_limits[i][j] * (1.0 + 1e-6),
+                    "leg {} joint {j}: bound {} over the limit {}",
+                    i + 1,
+                    r.rate_bounds[i][j],
+                    r.rate_limits[i][j]
+                );
+            }
+        }
+        assert!(
+            plan.period() >= rule && plan.period() <= rule * (1.0 + 2.0 * rtol),
+            "period {} against the rule's {rule}",
+            plan.period()
+        );
+    }
+}
