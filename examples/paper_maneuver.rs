@@ -243,10 +243,12 @@ fn table(plan: &Plan, rate: f64) -> Result<String, String> {
     }
     let _ = writeln!(
         o,
-        "stability margin: static {:.2} cm, minimum {:.2} cm at t = {:.3} s",
+        "stability margin: static {:.2} cm, minimum {:.2} cm at t = {:.3} s, proven ≥ {:.2} cm \
+         everywhere",
         r.static_margin * 100.0,
         r.min_margin * 100.0,
-        r.min_margin_time
+        r.min_margin_time,
+        r.min_margin_bound * 100.0
     );
     let _ = writeln!(
         o,

@@ -96,13 +96,13 @@ fn run() -> Result<String, String> {
     let c = end.position * 100.0;
     out += &format!(
         "after:  body at [{:.2}, {:.2}, {:.2}] cm, margin without leg {leg}: {:.2} cm \
-         (shift planned in {:.3} s, margin ≥ {:.2} cm on the way on all six legs)\n",
+         (shift planned in {:.3} s, margin proven ≥ {:.2} cm on the way on all six legs)\n",
         c.x,
         c.y,
         c.z,
         margin_at(&pose)? * 100.0,
         plan.period(),
-        plan.report().min_margin * 100.0
+        plan.report().min_margin_bound * 100.0
     );
     Ok(out)
 }
