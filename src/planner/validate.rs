@@ -98,8 +98,10 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
         let tau = (a + b) / two;
         let (margin, mid) = state_at(tau)?;
         note(tau, margin)?;
-        // The starting intervals' midpoints come in order: the grid whose troughs are refined.
-        if b - a >= start_width {
+        // The starting intervals' midpoints come in order: the grid whose troughs are refined
+        // (a starting width computed as (k + 1)/n − k/n may be an ulp short of 1/n; a half is
+        // half as wide).
+        if b - a > start_width * c::<T>(0.75) {
             troughs.push(tau, margin);
         }
         let parts = &mid.parts;
