@@ -7,14 +7,14 @@ use nalgebra::Vector3;
 use crate::error::{f64_of, Blocked, BlockedLegs, Cause, Error, Joint, LimitKind};
 use crate::mapping::Stance;
 use crate::planner::certify::{
-    certify_leg, fixed_foot_reach, prove_rates, swing_acceleration_bounds, swing_jerk_bounds,
-    swing_speed_bounds, turn_rate_bound, LegCertificate, Motion, RateFailure, RateGoal, SwingFoot,
-    VISIT_BUDGET,
+    certify_leg, prove_rates, turn_rate_bound, FootMotion, LegCertificate, Motion, RateFailure,
+    RateGoal, SwingFoot, VISIT_BUDGET,
 };
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
 use crate::planner::halving::{prove_by_halving, Verdict};
 use crate::planner::plan::{PosturePlan, ValidationReport, LIMIT_SLACK};
+use crate::planner::profile_bounds::ProfilePeaks;
 use crate::planner::roles::judge;
 use crate::planner::targets::fitted;
 use crate::planner::timing::bottleneck;
@@ -534,50 +534,19 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
 ) -> Result<[T; 3], (T, RateFailure<T>)> {
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
-    let s2 = profile.peak_acceleration();
-    let path = unit.path();
-    let delta = path.delta();
-    let origin = path.start_position();
-    let shift = path.translation().norm();
-    let (far, speed, accel, swing) = match (plan.roles[i], &plan.swings[i]) {
-        (LegRole::Follower, Some(sw)) => {
-            let d = (sw.to - sw.from).norm();
-            let lift = sw.height.abs();
-            let (b1, l1) = swing_speed_bounds::<T>(sw.shape);
-            let (b2, l2) = swing_acceleration_bounds::<T>(sw.shape);
-            let (b3, l3) = swing_jerk_bounds::<T>(sw.shape);
-            (
-                (sw.from - origin).norm() + d + lift + shift,
-                d * b1 + lift * l1,
-                d * b2 + lift * l2,
-                Some((*sw, d * b3 + lift * l3)),
-            )
-        }
-        _ => (
-            fixed_foot_reach(&plan.stance.feet[i], path),
-            T::zero(),
-            T::zero(),
-            None,
-        ),
+    let foot = match (plan.roles[i], &plan.swings[i]) {
+        (LegRole::Follower, Some(sw)) => FootMotion::Swing(sw),
+        _ => FootMotion::Fixed(&plan.stance.feet[i]),
     };
-    let motion = Motion {
-        turn: turn_rate_bound(&delta),
-        s1: profile.peak_velocity(),
-        // A profile whose velocity steps (the linear baseline) moves at a constant rate between
-        // its steps at the two ends.
-        s2: if s2.is_finite() { s2 } else { T::zero() },
-        far,
-        speed,
-        accel,
-        origin,
-        shift,
-        swing,
-    };
+    let motion = Motion::new(unit.path(), ProfilePeaks::of(profile), foot);
     prove_rates(
         leg,
         &plan.branches[i],
         &motion,
-        |tau| profile.sample(tau).velocity,
+        |tau| {
+            let x = profile.sample(tau);
+            (x.velocity, x.acceleration)
+        },
         |tau| plan.heel_point(unit, tau, i),
         goal,
     )

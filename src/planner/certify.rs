@@ -32,6 +32,7 @@ use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::kinematics::{Branch, Family};
 use crate::mapping::Stance;
 use crate::planner::foothold::Swing;
+use crate::planner::profile_bounds::ProfilePeaks;
 use crate::planner::SwingShape;
 use crate::profile::{AttitudePath, AttitudeTrajectory, Profile, Scaled};
 use crate::robot::{Leg, Robot};
@@ -390,10 +391,10 @@ pub(crate) enum RateFailure<T> {
 pub(crate) struct Motion<T: Real> {
     /// `|ΔE|₁`: the body's turn rate per unit of path parameter is at most this.
     pub(crate) turn: T,
-    /// The profile's largest `|s'(τ)|` and `|s''(τ)|` at period 1 (`s2 = 0` for a profile
-    /// whose velocity steps: it moves at constant `s'` between its steps).
-    pub(crate) s1: T,
-    pub(crate) s2: T,
+    /// `|Δα||Δβ| + |Δα||Δγ| + |Δβ||Δγ|`: what the Euler rates' products add to `|ω̇|`.
+    pub(crate) pair: T,
+    /// The profile's peaks at period 1.
+    pub(crate) profile: ProfilePeaks<T>,
     /// `|P − c|` in W at most: the foot's distance from the body origin (the fixed foot's, or
     /// the swing's farthest point, the body's translation included).
     pub(crate) far: T,
@@ -407,6 +408,113 @@ pub(crate) struct Motion<T: Real> {
     /// A follower's swing and the largest `|d³P/dτ³|` of it, to bound the foot's speed and
     /// acceleration on each interval from their values at its midpoint.
     pub(crate) swing: Option<(Swing<T>, T)>,
+}
+
+/// Where a leg's foot is in W while the body moves: held fixed, or swung in τ.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum FootMotion<'a, T: Real> {
+    /// A support leg's foot, or a follower's that does not swing.
+    Fixed(&'a Vector3<T>),
+    /// A follower's swing.
+    Swing(&'a Swing<T>),
+}
+
+/// Bounds on the foot's motion in the heel frame over an interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct FootBounds<T> {
+    /// `|dp/dτ|` at most.
+    pub(crate) speed: T,
+    /// `|d²p/dτ²|` at most.
+    pub(crate) accel: T,
+}
+
+impl<T: Real> Motion<T> {
+    /// The bounds of a foot moving as `foot` while the body moves along `path` with a profile
+    /// of period 1 whose peaks are `profile`.
+    pub(crate) fn new(
+        path: &AttitudePath<T>,
+        profile: ProfilePeaks<T>,
+        foot: FootMotion<'_, T>,
+    ) -> Self {
+        let delta = path.delta();
+        let origin = path.start_position();
+        let shift = path.translation().norm();
+        let (far, speed, accel, swing) = match foot {
+            FootMotion::Swing(sw) => {
+                let d = (sw.to - sw.from).norm();
+                let lift = sw.height.abs();
+                let (b1, l1) = swing_speed_bounds::<T>(sw.shape);
+                let (b2, l2) = swing_acceleration_bounds::<T>(sw.shape);
+                let (b3, l3) = swing_jerk_bounds::<T>(sw.shape);
+                (
+                    (sw.from - origin).norm() + d + lift + shift,
+                    d * b1 + lift * l1,
+                    d * b2 + lift * l2,
+                    Some((*sw, d * b3 + lift * l3)),
+                )
+            }
+            FootMotion::Fixed(f) => (fixed_foot_reach(f, path), T::zero(), T::zero(), None),
+        };
+        let (y, p, r) = (delta.yaw.abs(), delta.pitch.abs(), delta.roll.abs());
+        Motion {
+            turn: turn_rate_bound(&delta),
+            pair: y * p + y * r + p * r,
+            profile,
+            far,
+            speed,
+            accel,
+            origin,
+            shift,
+            swing,
+        }
+    }
+
+    /// Bounds on `|ω|` and `|ω̇|` per unit τ where `|s'| ≤ sd` and `|s''| ≤ sdd`, rounded up:
+    /// with R = Rz(α)·Rx(β)·Ry(γ), ω is `α̇·ẑ + β̇·u + γ̇·v` for unit axes u, v that the
+    /// earlier angles turn (`u̇ = α̇·ẑ × u`, `v̇ = (α̇·ẑ + β̇·u) × v`), so `|ω| ≤ |ΔE|₁·|s'|` and
+    /// `|ω̇| ≤ |ΔE|₁·|s''| + (|Δα||Δβ| + |Δα||Δγ| + |Δβ||Δγ|)·s'²`.
+    pub(crate) fn turn_bounds(&self, sd: T, sdd: T) -> (T, T) {
+        let grow = T::one() + c::<T>(64.0) * T::default_epsilon();
+        (
+            self.turn * sd * grow,
+            (self.turn * sdd + self.pair * sd * sd) * grow,
+        )
+    }
+
+    /// The foot's speed and acceleration in the heel frame within `h` of τ = `m`, where the
+    /// profile's `s'` and `s''` are `sd_m` and `sdd_m`, rounded up.
+    ///
+    /// The foot is `p = Rᵀ(P − c) − mount`, so with `r = P − c`, `p' = Rᵀ(r' − ω × r)` and
+    /// `p'' = Rᵀ(r'' − ω̇ × r − 2·ω × r' + ω × (ω × r))`: `|p'| ≤ |r'| + |ω||r|` and
+    /// `|p''| ≤ |r''| + (|ω̇| + |ω|²)|r| + 2|ω||r'|`, with |ω| and |ω̇| from
+    /// [`turn_bounds`](Self::turn_bounds) and the profile on the interval from its peaks.
+    pub(crate) fn on_interval(&self, sd_m: T, sdd_m: T, m: T, h: T) -> FootBounds<T> {
+        let grow = T::one() + c::<T>(64.0) * T::default_epsilon();
+        let two: T = c(2.0);
+        let at = self.profile.on_interval(sd_m, sdd_m, h);
+        let (sd, sdd) = (at.sd * grow, at.sdd * grow);
+        let (omega, omega_dot) = self.turn_bounds(sd, sdd);
+        // The foot's own motion on this interval: from its midpoint values and the next
+        // derivative's bound, never above the whole swing's bounds.
+        let (far, speed, accel) = match &self.swing {
+            Some((sw, jerk)) => {
+                let (pm, vm, am) = sw.at(m);
+                (
+                    ((pm - self.origin).norm() + h * self.speed + self.shift).min(self.far),
+                    (vm.norm() + h * self.accel).min(self.speed),
+                    (am.norm() + h * *jerk).min(self.accel),
+                )
+            }
+            None => (self.far, self.speed, self.accel),
+        };
+        // The foot relative to the body origin: r = P − c, r' = P' − Δc·s', r'' = P'' − Δc·s''.
+        let speed = speed + self.shift * sd;
+        let accel = accel + self.shift * sdd;
+        FootBounds {
+            speed: (speed + omega * far) * grow,
+            accel: (accel + (omega_dot + omega * omega) * far + two * omega * speed) * grow,
+        }
+    }
 }
 
 /// The largest `|b'''|` and `|λ'''|` of the swing shapes over τ ∈ [0, 1], rounded up.
@@ -439,20 +547,19 @@ pub const RATE_INTERVAL_BUDGET: usize = 1 << 14;
 
 /// Proves upper bounds on every joint's `|dq_j/dτ|` over τ ∈ [0, 1] for one leg on `branch`.
 ///
-/// On an interval of half-width `h` around `m`, the foot (heel frame) moves at most
-/// `V = |P'| + |ω|·|P|` and accelerates at most
-/// `A = |P''| + (|ω̇| + |ω|²)·|P| + 2·|ω|·|P'| + |ω|²·|P|`, with `|ω| ≤ |ΔE|₁·ṡ` and
-/// `|ω̇| ≤ |ΔE|₁²·ṡ² + |ΔE|₁·|s̈|` (ṡ bounded on the interval by `|s'(m)| + h·max|s''|`). In the
+/// On an interval of half-width `h` around `m`, the foot (heel frame) moves at most `V` and
+/// accelerates at most `A` ([`Motion::on_interval`]: from the profile's `s'` and `s''` at `m`
+/// and its peaks, the turn, the shift and the swing). In the
 /// foot's ball of radius `h·V` the certificate's bounds `K_j` on the joint rates hold, and the
 /// closed form of the joint accelerations (`Leg::accelerations_at`) bounds them by `M_j`; so
 /// `|dq_j/dτ| ≤ |dq_j/dτ(m)| + h·M_j` on the interval. Intervals are halved until every joint's
 /// bound meets the goal. `point(τ)` gives the foot in the heel frame and `dq/dτ` there; `s_dot`
-/// gives `s'(τ)`.
+/// gives `s'(τ)` and `s''(τ)`.
 pub(crate) fn prove_rates<T: Real>(
     leg: &Leg<T>,
     branch: &Branch<T>,
     motion: &Motion<T>,
-    s_dot: impl Fn(T) -> T,
+    s_dot: impl Fn(T) -> (T, T),
     point: impl Fn(T) -> Result<(Vector3<T>, Vector3<T>), Error>,
     goal: RateGoal<T>,
 ) -> Result<[T; 3], (T, RateFailure<T>)> {
@@ -478,7 +585,6 @@ pub(crate) fn prove_rates<T: Real>(
     };
     let mut proven = [T::zero(); 3];
     let mut used = 0usize;
-    let w = motion.turn;
     let n: T = c(START_INTERVALS as f64);
     let mut stack = [(T::zero(), T::zero()); MAX_DEPTH + 1];
     for k in 0..START_INTERVALS {
@@ -504,28 +610,11 @@ pub(crate) fn prove_rates<T: Real>(
                     None => {}
                 }
             }
-            let sd = (s_dot(m).abs() + h * motion.s2).min(motion.s1) * grow;
-            let omega = w * sd;
-            let omega_dot = (w * w * sd * sd + w * motion.s2) * grow;
-            // The foot's own motion on this interval: from its midpoint values and the next
-            // derivative's bound, never above the whole swing's bounds.
-            let (far, speed, accel) = match &motion.swing {
-                Some((sw, jerk)) => {
-                    let (pm, vm, am) = sw.at(m);
-                    (
-                        ((pm - motion.origin).norm() + h * motion.speed + motion.shift)
-                            .min(motion.far),
-                        (vm.norm() + h * motion.accel).min(motion.speed),
-                        (am.norm() + h * *jerk).min(motion.accel),
-                    )
-                }
-                None => (motion.far, motion.speed, motion.accel),
-            };
-            // The foot relative to the body origin: r = P − c, r' = P' − Δc·s', r'' = P'' − Δc·s''.
-            let speed = speed + motion.shift * sd;
-            let accel = accel + motion.shift * motion.s2;
-            let v_bound = (speed + omega * far) * grow;
-            let a_bound = (accel + (omega_dot + omega * omega) * far + two * omega * speed) * grow;
+            let (sd_m, sdd_m) = s_dot(m);
+            let FootBounds {
+                speed: v_bound,
+                accel: a_bound,
+            } = motion.on_interval(sd_m, sdd_m, m, h);
             let delta = h * v_bound + c::<T>(64.0) * eps * (p.norm() + l1 + reach_hi);
             let rho = (p.x * p.x + p.y * p.y).sqrt();
             let r = match branch.family() {
@@ -617,7 +706,7 @@ mod tests {
     //! (tight) for each motion on its own, where the bound is attained.
     use super::*;
     use crate::mapping::BodyPose;
-    use crate::profile::Quintic;
+    use crate::profile::{AnyProfile, Quintic};
 
     /// The largest `|dp/dx|` over `[0, 1]`, by central differences at 4001 points.
     fn sampled_speed(p: impl Fn(f64) -> Vector3<f64>) -> f64 {
@@ -828,6 +917,227 @@ mod tests {
                 bound >= sampled,
                 "{bound} below {sampled}: {from:?} {path:?}"
             );
+        }
+    }
+
+    /// The profiles the rate proof meets, at period 1: smooth, with stepping acceleration,
+    /// with stepping velocity.
+    fn unit_profile(kind: u8) -> Scaled<f64, AnyProfile<f64>> {
+        let p = match kind % 6 {
+            0 => AnyProfile::paper(),
+            1 => AnyProfile::jerk_limited(0.9, 2.5, 20.0).unwrap(),
+            2 => AnyProfile::trapezoidal(1.0).unwrap(),
+            3 => AnyProfile::linear(1.0).unwrap(),
+            4 => AnyProfile::quintic(1.0).unwrap(),
+            _ => AnyProfile::septic(1.0).unwrap(),
+        };
+        Scaled::new(p, 1.0).unwrap()
+    }
+
+    /// The heel-frame foot `p(τ) = Rᵀ(P − c) − mount` of a foot moving as `foot` while the
+    /// body moves along `path` at `profile`; its largest speed and acceleration on
+    /// `[m − h, m + h]` by central differences at 201 points (kept a step inside `[0, 1]`,
+    /// where a stepping velocity is constant); and `Motion::on_interval`'s bounds there.
+    fn differenced(
+        path: &AttitudePath<f64>,
+        profile: &Scaled<f64, AnyProfile<f64>>,
+        foot: FootMotion<'_, f64>,
+        m: f64,
+        h: f64,
+    ) -> (FootBounds<f64>, FootBounds<f64>) {
+        let mount = Vector3::new(0.06, 0.02, -0.01);
+        let p = |tau: f64| {
+            let s = profile.sample(tau).position;
+            let world = match foot {
+                FootMotion::Fixed(f) => *f,
+                FootMotion::Swing(sw) => sw.at(tau).0,
+            };
+            path.at(s).matrix().transpose() * (world - path.position_at(s)) - mount
+        };
+        let d = 1e-4;
+        let mut found = FootBounds {
+            speed: 0.0f64,
+            accel: 0.0f64,
+        };
+        for k in 0..=200 {
+            let t = (m - h + 2.0 * h * f64::from(k) / 200.0).clamp(d, 1.0 - d);
+            let (a, b, x) = (p(t - d), p(t + d), p(t));
+            found.speed = found.speed.max((b - a).norm() / (2.0 * d));
+            found.accel = found.accel.max((b - x * 2.0 + a).norm() / (d * d));
+        }
+        let motion = Motion::new(path, ProfilePeaks::of(profile), foot);
+        let mid = profile.sample(m);
+        (
+            found,
+            motion.on_interval(mid.velocity, mid.acceleration, m, h),
+        )
+    }
+
+    /// The turn's bounds against the body's angular velocity and acceleration: never below
+    /// them at random attitudes, turns and profile rates, and equal to them where they are
+    /// attained: one axis turning (`|ω| = |Δ|·s'`, `|ω̇| = |Δ|·|s''|`), and the yaw with the
+    /// next angle at constant rates (`|ω̇| = |Δα||Δβ|·s'²`, the rates' product alone).
+    #[test]
+    fn the_turn_bounds_hold_and_are_attained() {
+        let mut seed = 0x51_7cc1_b727_220a_u64;
+        let mut draw = |lo: f64, hi: f64| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        let motion_of = |delta: Attitude<f64>| {
+            let path = AttitudePath::between(
+                pose([0.0; 3], [0.0; 3]),
+                BodyPose {
+                    position: Vector3::zeros(),
+                    attitude: delta,
+                },
+            )
+            .unwrap();
+            Motion::new(
+                &path,
+                ProfilePeaks::of(&unit_profile(4)),
+                FootMotion::Fixed(&Vector3::x()),
+            )
+        };
+        for _ in 0..2000 {
+            let delta = Attitude::new(draw(-2.0, 2.0), draw(-2.0, 2.0), draw(-2.0, 2.0));
+            let e = Attitude::new(draw(-3.0, 3.0), draw(-1.5, 1.5), draw(-3.0, 3.0));
+            let (sd, sdd) = (draw(-2.0, 2.0), draw(-6.0, 6.0));
+            let rates = Attitude::from_vector(&(delta.to_vector() * sd));
+            let accelerations = Attitude::from_vector(&(delta.to_vector() * sdd));
+            let (w, wd) = motion_of(delta).turn_bounds(sd.abs(), sdd.abs());
+            let omega = e.angular_velocity(&rates).norm();
+            let omega_dot = e.angular_acceleration(&rates, &accelerations).norm();
+            assert!(omega <= w, "{omega} above {w}");
+            assert!(omega_dot <= wd, "{omega_dot} above {wd}");
+        }
+        let e = Attitude::new(0.4, -0.3, 0.2);
+        for delta in [
+            Attitude::new(0.7, 0.0, 0.0),
+            Attitude::new(0.0, -0.7, 0.0),
+            Attitude::new(0.0, 0.0, 0.7),
+        ] {
+            let rates = Attitude::from_vector(&(delta.to_vector() * 1.5));
+            let accelerations = Attitude::from_vector(&(delta.to_vector() * -4.0));
+            let (w, wd) = motion_of(delta).turn_bounds(1.5, 4.0);
+            let tight = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b;
+            assert!(tight(e.angular_velocity(&rates).norm(), w), "{delta:?}");
+            assert!(
+                tight(e.angular_acceleration(&rates, &accelerations).norm(), wd),
+                "{delta:?}"
+            );
+        }
+        let delta = Attitude::new(0.7, -0.5, 0.0);
+        let rates = Attitude::from_vector(&(delta.to_vector() * 1.5));
+        let (_, wd) = motion_of(delta).turn_bounds(1.5, 0.0);
+        let omega_dot = e.angular_acceleration(&rates, &Attitude::new(0.0, 0.0, 0.0));
+        assert!(
+            (omega_dot.norm() - wd).abs() <= 1e-12 * wd,
+            "{omega_dot} {wd}"
+        );
+    }
+
+    /// The foot's bounds on an interval, for random swings, lifts, fixed feet, shifts and
+    /// turns with every profile on random intervals: never below the differenced foot.
+    #[test]
+    fn the_interval_foot_bounds_hold_for_every_motion() {
+        let mut seed = 0x2f6b_3c9d_u64;
+        let mut draw = |lo: f64, hi: f64| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        for case in 0..600 {
+            let v = |d: &mut dyn FnMut(f64, f64) -> f64, r: f64| [d(-r, r), d(-r, r), d(-r, r)];
+            let (c0, c1) = (v(&mut draw, 0.1), v(&mut draw, 0.1));
+            let (e0, e1) = (v(&mut draw, 60.0), v(&mut draw, 60.0));
+            let path = AttitudePath::between(pose(c0, e0), pose(c1, e1)).unwrap();
+            let profile = unit_profile(case as u8);
+            let sw = Swing {
+                from: Vector3::from(v(&mut draw, 0.3)),
+                to: Vector3::from(v(&mut draw, 0.3)),
+                up: Vector3::z(),
+                height: draw(0.0, 0.1),
+                shape: if case % 4 < 2 {
+                    SwingShape::Quintic
+                } else {
+                    SwingShape::Septic
+                },
+            };
+            let h = 0.25 * draw(0.0, 1.0).powi(3);
+            let m = draw(h, 1.0 - h);
+            for foot in [FootMotion::Swing(&sw), FootMotion::Fixed(&sw.from)] {
+                let (found, bound) = differenced(&path, &profile, foot, m, h);
+                let tol = 1e-5 * (1.0 + bound.accel);
+                assert!(
+                    found.speed <= bound.speed * (1.0 + 1e-7),
+                    "case {case}: speed {} above {bound:?}",
+                    found.speed
+                );
+                assert!(
+                    found.accel <= bound.accel + tol,
+                    "case {case}: acceleration {} above {bound:?}",
+                    found.accel
+                );
+            }
+        }
+    }
+
+    /// Each motion alone on a tiny interval, where the bound is attained: the body shifting
+    /// (speed where ṡ peaks, acceleration where s̈ does), turning about one axis (the speed,
+    /// the centripetal acceleration where s̈ is zero, the tangential one where ṡ is), and a
+    /// swing on a still body (its speed and acceleration at the interval's midpoint).
+    #[test]
+    fn the_interval_foot_bounds_are_attained_by_each_motion_alone() {
+        let h = 1e-5;
+        let quintic = unit_profile(4);
+        let trapezoid = unit_profile(2);
+        let peak_s2 = 0.5 - 3f64.sqrt() / 6.0;
+        let foot = Vector3::new(0.25, 0.1, -0.05);
+        let shift = AttitudePath::between(
+            pose([0.0, 0.0, 0.0], [20.0, -5.0, 3.0]),
+            pose([0.05, -0.03, 0.02], [20.0, -5.0, 3.0]),
+        )
+        .unwrap();
+        // The body origin level with the foot, yawing about it.
+        let yaw = AttitudePath::between(
+            pose([0.05, 0.0, -0.05], [0.0; 3]),
+            pose([0.05, 0.0, -0.05], [40.0, 0.0, 0.0]),
+        )
+        .unwrap();
+        let still =
+            AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3])).unwrap();
+        let sw = Swing {
+            from: Vector3::new(0.2, -0.05, -0.1),
+            to: Vector3::new(0.25, 0.05, -0.1),
+            up: Vector3::z(),
+            height: 0.04,
+            shape: SwingShape::Quintic,
+        };
+        let near = |found: f64, bound: f64, what: &str| {
+            assert!(
+                found <= bound * (1.0 + 1e-7),
+                "{what}: {found} above {bound}"
+            );
+            assert!(
+                bound <= found * (1.0 + 2e-3),
+                "{what}: {bound} against {found}"
+            );
+        };
+        let fixed = FootMotion::Fixed(&foot);
+        let (f, b) = differenced(&shift, &quintic, fixed, 0.5, h);
+        near(f.speed, b.speed, "shift, speed");
+        let (f, b) = differenced(&shift, &quintic, fixed, peak_s2, h);
+        near(f.accel, b.accel, "shift, acceleration");
+        let (f, b) = differenced(&yaw, &quintic, fixed, 0.37, h);
+        near(f.speed, b.speed, "yaw, speed");
+        let (f, b) = differenced(&yaw, &quintic, fixed, 0.5, h);
+        near(f.accel, b.accel, "yaw, centripetal");
+        let (f, b) = differenced(&yaw, &trapezoid, fixed, 2.0 * h, h);
+        near(f.accel, b.accel, "yaw, tangential");
+        for m in [0.2, 0.5, 0.7] {
+            let (f, b) = differenced(&still, &quintic, FootMotion::Swing(&sw), m, h);
+            near(f.speed, b.speed, "swing, speed");
+            near(f.accel, b.accel, "swing, acceleration");
         }
     }
 

@@ -30,6 +30,7 @@ use nalgebra::Vector3;
 
 use crate::error::Error;
 use crate::planner::certify::turn_rate_bound;
+use crate::planner::profile_bounds::{OnInterval, ProfilePeaks};
 use crate::profile::{AttitudeTrajectory, Profile};
 use crate::scalar::{c, Real};
 use crate::stability::{pressure_parts, BodyMotion, MassProperties, Plane, PressureParts};
@@ -37,12 +38,9 @@ use crate::stability::{pressure_parts, BodyMotion, MassProperties, Plane, Pressu
 /// The bounds on a plan's body motion at its period that the pressure centre's drift rests on.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct MotionBounds<T> {
-    /// The profile's largest `|ṡ|` (1/s).
-    s1: T,
-    /// Its largest `|s̈|` (1/s²); infinite when the velocity steps.
-    s2: T,
-    /// Its largest `|s⃛|` (1/s³); infinite when the acceleration steps.
-    s3: T,
+    /// The profile's largest `|ṡ|` (1/s), `|s̈|` (1/s², infinite when the velocity steps) and
+    /// `|s⃛|` (1/s³, infinite when the acceleration steps).
+    profile: ProfilePeaks<T>,
     /// `|ΔE|₁` (rad per unit of s).
     turn: T,
     /// `|Δc|` (m per unit of s).
@@ -110,9 +108,7 @@ impl<T: Real> MotionBounds<T> {
         let profile = trajectory.profile();
         let path = trajectory.path();
         MotionBounds {
-            s1: profile.peak_velocity(),
-            s2: profile.peak_acceleration(),
-            s3: profile.peak_jerk(),
+            profile: ProfilePeaks::of(profile),
             turn: turn_rate_bound(&path.delta()),
             shift: path.translation().norm(),
             offset: mass.com_offset.norm(),
@@ -125,22 +121,11 @@ impl<T: Real> MotionBounds<T> {
     /// the midpoint (m), rounded up; infinite when the normal force could reach zero there.
     pub(crate) fn pressure_drift(&self, mid: &MidState<T>, h: T) -> T {
         let inf = T::max_value().unwrap_or(T::one()) * c::<T>(2.0);
-        let (s1, s2, s3) = (self.s1, self.s2, self.s3);
-        let (sd_m, sdd_m) = (mid.sd.abs(), mid.sdd.abs());
+        let ProfilePeaks { s2, s3, .. } = self.profile;
         let steps = !s2.is_finite();
         let smooth = s2.is_finite() && s3.is_finite();
         // The profile on the interval: |ṡ| at most sd, |s̈| at most sdd, s̈ moves by at most dsdd.
-        let (sd, sdd, dsdd) = if steps {
-            (s1, T::zero(), sdd_m)
-        } else if smooth {
-            (
-                s1.min(sd_m + h * s2),
-                s2.min(sdd_m + h * s3),
-                (h * s3).min(s2 + sdd_m),
-            )
-        } else {
-            (s1.min(sd_m + h * s2), s2, s2 + sdd_m)
-        };
+        let OnInterval { sd, sdd, dsdd } = self.profile.on_interval(mid.sd, mid.sdd, h);
         let ds = h * sd;
         // The body's turn and angular motion.
         let w = self.turn;

@@ -32,6 +32,7 @@ mod file;
 pub mod foothold;
 mod halving;
 mod plan;
+mod profile_bounds;
 pub mod roles;
 pub mod targets;
 pub mod timing;
