@@ -32,7 +32,6 @@ use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::kinematics::{Branch, Family};
 use crate::mapping::Stance;
 use crate::planner::foothold::Swing;
-use crate::planner::profile_bounds::ProfilePeaks;
 use crate::planner::SwingShape;
 use crate::profile::{AttitudePath, AttitudeTrajectory, Profile, Scaled};
 use crate::robot::{Leg, Robot};
@@ -394,7 +393,7 @@ pub(crate) struct Motion<T: Real> {
     /// `|Δα||Δβ| + |Δα||Δγ| + |Δβ||Δγ|`: what the Euler rates' products add to `|ω̇|`.
     pub(crate) pair: T,
     /// The profile's peaks at period 1.
-    pub(crate) profile: ProfilePeaks<T>,
+    pub(crate) profile: crate::planner::profile_bounds::ProfilePeaks<T>,
     /// `|P − c|` in W at most: the foot's distance from the body origin (the fixed foot's, or
     /// the swing's farthest point, the body's translation included).
     pub(crate) far: T,
@@ -433,7 +432,7 @@ impl<T: Real> Motion<T> {
     /// of period 1 whose peaks are `profile`.
     pub(crate) fn new(
         path: &AttitudePath<T>,
-        profile: ProfilePeaks<T>,
+        profile: crate::planner::profile_bounds::ProfilePeaks<T>,
         foot: FootMotion<'_, T>,
     ) -> Self {
         let delta = path.delta();
@@ -706,6 +705,7 @@ mod tests {
     //! (tight) for each motion on its own, where the bound is attained.
     use super::*;
     use crate::mapping::BodyPose;
+    use crate::planner::profile_bounds::ProfilePeaks;
     use crate::profile::{AnyProfile, Quintic};
 
     /// The largest `|dp/dx|` over `[0, 1]`, by central differences at 4001 points.
