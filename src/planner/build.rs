@@ -8,7 +8,7 @@ use crate::error::{f64_of, Blocked, BlockedLegs, Cause, Error, Joint, LimitKind}
 use crate::mapping::Stance;
 use crate::planner::certify::{
     certify_leg, prove_rates, turn_rate_bound, FootMotion, LegCertificate, Motion, RateFailure,
-    RateGoal, SwingFoot, VISIT_BUDGET,
+    RateGoal, RateProof, SwingFoot, VISIT_BUDGET,
 };
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
@@ -284,7 +284,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         } else {
             RateGoal::Below(limits.map(|l| l * period * slack))
         };
-        let bounds = prove_leg_rates(&plan, &unit, i, goal).map_err(|(tau, f)| match f {
+        let proof = prove_leg_rates(&plan, &unit, i, goal).map_err(|(tau, f)| match f {
             RateFailure::Mapping(e) => e.with_leg(i + 1).at_time(f64_of(tau * period)),
             RateFailure::Exceeds { joint, value, .. } => Error::JointLimit {
                 leg: Some(i + 1),
@@ -296,9 +296,9 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             },
         })?;
         for j in 0..3 {
-            t_proof = t_proof.max(bounds[j] / limits[j]);
+            t_proof = t_proof.max(proof.bounds[j] / limits[j]);
         }
-        plan.rate_bounds[i] = bounds;
+        plan.rate_bounds[i] = proof.bounds;
     }
     if tight && t_proof > period {
         period = t_proof;
@@ -531,7 +531,7 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
     unit: &AttitudeTrajectory<T, Scaled<T, P>>,
     i: usize,
     goal: RateGoal<T>,
-) -> Result<[T; 3], (T, RateFailure<T>)> {
+) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
     let foot = match (plan.roles[i], &plan.swings[i]) {
@@ -599,4 +599,151 @@ fn prove_air_height<T: Real>(
         }
     })?;
     Ok(lowest)
+}
+
+#[cfg(test)]
+mod tests {
+    //! The rate proof run on its own against the Section 5 plan's legs, with goals the planner
+    //! does not ask for: past its budget, above a fixed goal, and how much work it takes.
+    use super::*;
+    use crate::planner::certify::RATE_INTERVAL_BUDGET;
+    use crate::{HexapodPlanner, PlanRequest};
+
+    type Paper = PosturePlan<f64, 6, crate::AnyProfile<f64>>;
+
+    fn section5(period: PeriodChoice<f64>) -> Paper {
+        let planner = HexapodPlanner::new(PlannerConfig {
+            period,
+            ..PlannerConfig::new(crate::paper_prototype::<f64>())
+        });
+        planner.plan(&PlanRequest::paper_section5()).unwrap()
+    }
+
+    /// Leg `i`'s largest `|dq_j/dτ|` at 20 001 instants, and when.
+    fn sampled_peaks(
+        plan: &Paper,
+        unit: &AttitudeTrajectory<f64, Scaled<f64, crate::AnyProfile<f64>>>,
+        i: usize,
+    ) -> [(f64, f64); 3] {
+        let mut peaks = [(0.0f64, 0.0f64); 3];
+        for k in 0..=20_000 {
+            let tau = f64::from(k) / 20_000.0;
+            let (_, f) = plan.heel_point(unit, tau, i).unwrap();
+            for j in 0..3 {
+                if f[j].abs() > peaks[j].0 {
+                    peaks[j] = (f[j].abs(), tau);
+                }
+            }
+        }
+        peaks
+    }
+
+    /// Asked for bounds within 10⁻¹² of the rates found, the proof cannot get there within its
+    /// budget: it stops halving there and keeps the bounds it proved, which still hold.
+    #[test]
+    fn a_tight_rate_proof_past_its_budget_keeps_what_it_proved() {
+        let plan = section5(PeriodChoice::Natural);
+        let unit = plan.trajectory.with_period(1.0).unwrap();
+        for i in [0, 1] {
+            let peaks = sampled_peaks(&plan, &unit, i);
+            let goal = RateGoal::Tight {
+                start: peaks.map(|p| p.0),
+                rtol: 1e-12,
+            };
+            let proof = prove_leg_rates(&plan, &unit, i, goal).unwrap();
+            assert!(proof.intervals >= RATE_INTERVAL_BUDGET, "{proof:?}");
+            assert!(
+                proof.intervals < RATE_INTERVAL_BUDGET + 32 * 64,
+                "{proof:?}"
+            );
+            for j in 0..3 {
+                assert!(proof.bounds[j] >= peaks[j].0, "leg {}: {proof:?}", i + 1);
+            }
+        }
+    }
+
+    /// A goal just under a joint's largest rate is refused at the first midpoint found above
+    /// it, with the rate found there (not a bound), near when the rate peaks.
+    #[test]
+    fn a_rate_found_above_a_fixed_goal_is_refused_with_that_rate() {
+        let plan = section5(PeriodChoice::Natural);
+        let unit = plan.trajectory.with_period(1.0).unwrap();
+        for i in [0, 1, 5] {
+            let peaks = sampled_peaks(&plan, &unit, i);
+            let j = (0..3)
+                .max_by(|&a, &b| peaks[a].0.total_cmp(&peaks[b].0))
+                .unwrap();
+            let mut goal = peaks.map(|p| p.0 * 10.0);
+            goal[j] = peaks[j].0 * (1.0 - 1e-3);
+            let (tau, failure) =
+                prove_leg_rates(&plan, &unit, i, RateGoal::Below(goal)).unwrap_err();
+            let RateFailure::Exceeds { joint, value } = failure else {
+                panic!("leg {}: {failure:?}", i + 1);
+            };
+            assert_eq!(joint.index(), j, "leg {}", i + 1);
+            let (_, f) = plan.heel_point(&unit, tau, i).unwrap();
+            assert_eq!(value, f[j].abs(), "leg {}", i + 1);
+            assert!(value > goal[j], "leg {}", i + 1);
+            assert!(
+                (tau - peaks[j].1).abs() < 0.05,
+                "leg {}: {tau} {:?}",
+                i + 1,
+                peaks[j]
+            );
+        }
+    }
+
+    /// How many intervals the Section 5 rate proofs take, at the natural period and asked for
+    /// bounds within the planner's tolerance of the sampled peaks: a regression pin on the
+    /// proof's work (it is planning time), each held within a quarter above what it took when
+    /// the pin was set (natural: 46 for the follower, the 32 starting intervals for the support
+    /// legs; tight: 1900, 2152, 1838, 1412).
+    #[test]
+    fn the_section5_rate_proofs_take_few_intervals() {
+        let plan = section5(PeriodChoice::Natural);
+        let unit = plan.trajectory.with_period(1.0).unwrap();
+        let period = plan.period();
+        for (i, natural_then, tight_then) in
+            [(0, 46, 1900), (1, 32, 2152), (2, 32, 1838), (5, 32, 1412)]
+        {
+            let limits = plan.report.rate_limits[i];
+            let natural =
+                prove_leg_rates(&plan, &unit, i, RateGoal::Below(limits.map(|l| l * period)))
+                    .unwrap();
+            let peaks = sampled_peaks(&plan, &unit, i);
+            let tight = prove_leg_rates(
+                &plan,
+                &unit,
+                i,
+                RateGoal::Tight {
+                    start: peaks.map(|p| p.0),
+                    rtol: RATE_PROOF_TOLERANCE,
+                },
+            )
+            .unwrap();
+            let within = |now: usize, then: usize| now * 4 <= then * 5;
+            assert!(
+                within(natural.intervals, natural_then),
+                "leg {}: {natural:?}",
+                i + 1
+            );
+            assert!(
+                within(tight.intervals, tight_then),
+                "leg {}: {tight:?}",
+                i + 1
+            );
+            for j in 0..3 {
+                assert!(tight.bounds[j] >= peaks[j].0, "leg {}: {tight:?}", i + 1);
+                assert!(
+                    tight.bounds[j]
+                        <= peaks[j].0.max(
+                            tight.bounds.iter().fold(0.0, |a: f64, &b| a.max(b))
+                                * RATE_PROOF_TOLERANCE
+                        ) * (1.0 + 2.0 * RATE_PROOF_TOLERANCE),
+                    "leg {}: {tight:?} against {peaks:?}",
+                    i + 1
+                );
+            }
+        }
+    }
 }

@@ -540,6 +540,16 @@ pub(crate) fn swing_speed_bounds<T: Real>(shape: SwingShape) -> (T, T) {
     }
 }
 
+/// What a leg's rate proof proved: an upper bound of each joint's `|dq_j/dτ|` over τ ∈ [0, 1],
+/// and how many intervals it looked at to prove it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct RateProof<T> {
+    /// The bounds, per unit τ.
+    pub(crate) bounds: [T; 3],
+    /// The intervals looked at, proven or halved (at most [`RATE_INTERVAL_BUDGET`]).
+    pub(crate) intervals: usize,
+}
+
 /// How many intervals a leg's rate proof may look at: past it, a proof against fixed limits
 /// gives up (the plan is refused), and a proof for the shortest period accepts looser bounds.
 pub const RATE_INTERVAL_BUDGET: usize = 1 << 14;
@@ -561,7 +571,7 @@ pub(crate) fn prove_rates<T: Real>(
     s_dot: impl Fn(T) -> (T, T),
     point: impl Fn(T) -> Result<(Vector3<T>, Vector3<T>), Error>,
     goal: RateGoal<T>,
-) -> Result<[T; 3], (T, RateFailure<T>)> {
+) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let links = leg.links();
     let (l1, l2, l3) = (links.coxa, links.femur, links.tibia);
     let eps = T::default_epsilon();
@@ -695,7 +705,10 @@ pub(crate) fn prove_rates<T: Real>(
             depth += 2;
         }
     }
-    Ok(proven)
+    Ok(RateProof {
+        bounds: proven,
+        intervals: used,
+    })
 }
 
 #[cfg(test)]
@@ -1139,6 +1152,18 @@ mod tests {
             near(f.speed, b.speed, "swing, speed");
             near(f.accel, b.accel, "swing, acceleration");
         }
+        // A level swing across the yawing body's front, against the turn: halfway, where the
+        // profile and the swing are at their fastest, it moves straight against the turn's
+        // sweep at 0.2 m from the body origin, so its speeds add. The bound takes the foot's
+        // distance there, not the swing's farthest.
+        let across = Swing {
+            from: Vector3::new(0.25, 0.1, -0.05),
+            to: Vector3::new(0.25, -0.1, -0.05),
+            height: 0.0,
+            ..sw
+        };
+        let (f, b) = differenced(&yaw, &quintic, FootMotion::Swing(&across), 0.5, h);
+        near(f.speed, b.speed, "a swing against the turn, speed");
     }
 
     /// A foot path that stands still at `p0` except for a tent around `x0`: it moves out along
