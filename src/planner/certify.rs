@@ -1164,6 +1164,38 @@ mod tests {
         };
         let (f, b) = differenced(&yaw, &quintic, FootMotion::Swing(&across), 0.5, h);
         near(f.speed, b.speed, "a swing against the turn, speed");
+        // A short one, on a wider interval: the distance grows by the swing's speed bound
+        // times the half-width, nothing more.
+        let short = Swing {
+            from: Vector3::new(0.25, 0.01, -0.05),
+            to: Vector3::new(0.25, -0.01, -0.05),
+            ..across
+        };
+        let (f, b) = differenced(&yaw, &quintic, FootMotion::Swing(&short), 0.5, 1e-4);
+        near(f.speed, b.speed, "a short swing against the turn, speed");
+    }
+
+    /// A foot that stays put while the body yaws and moves sideways along the turn's sweep:
+    /// late in the path its distance from the body origin has grown by the shift, and its
+    /// speeds add, so the bound must count the shift in the distance.
+    #[test]
+    fn the_interval_foot_distance_counts_the_shift() {
+        let path = AttitudePath::between(
+            pose([0.05, 0.0, -0.05], [0.0; 3]),
+            pose([0.05, 0.1, -0.05], [40.0, 0.0, 0.0]),
+        )
+        .unwrap();
+        let still = Swing {
+            from: Vector3::new(0.25, 0.0, -0.05),
+            to: Vector3::new(0.25, 0.0, -0.05),
+            up: Vector3::z(),
+            height: 0.0,
+            shape: SwingShape::Quintic,
+        };
+        for m in [0.8, 0.9, 0.95] {
+            let (f, b) = differenced(&path, &unit_profile(4), FootMotion::Swing(&still), m, 1e-5);
+            assert!(f.speed <= b.speed, "at {m}: {} above {b:?}", f.speed);
+        }
     }
 
     /// A foot path that stands still at `p0` except for a tent around `x0`: it moves out along
