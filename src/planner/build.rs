@@ -695,9 +695,10 @@ mod tests {
 
     /// How many intervals the Section 5 rate proofs take, at the natural period and asked for
     /// bounds within the planner's tolerance of the sampled peaks: a regression pin on the
-    /// proof's work (it is planning time), each held within a quarter above what it took when
-    /// the pin was set (natural: 46 for the follower, the 32 starting intervals for the support
-    /// legs; tight: 1900, 2152, 1838, 1412).
+    /// proof's work (it is planning time), each held within 2% above what it took when the pin
+    /// was set (natural: 46 for the follower, the 32 starting intervals for the support legs;
+    /// tight: 1900, 2152, 1838, 1412). A tight goal started 0.1% low instead of 0.1% high
+    /// costs 4-11% more.
     #[test]
     fn the_section5_rate_proofs_take_few_intervals() {
         let plan = section5(PeriodChoice::Natural);
@@ -721,7 +722,7 @@ mod tests {
                 },
             )
             .unwrap();
-            let within = |now: usize, then: usize| now * 4 <= then * 5;
+            let within = |now: usize, then: usize| now * 50 <= then * 51;
             assert!(
                 within(natural.intervals, natural_then),
                 "leg {}: {natural:?}",
