@@ -1230,6 +1230,99 @@ mod tests {
         Leg::new(spec).unwrap()
     }
 
+    /// A swing on a still body whose lift carries the foot straight out along the femur-to-foot
+    /// line to `gap` (m) short of full reach at mid-swing (beyond it if negative); the rate
+    /// proof's result for it, the largest rates found at 20 001 instants (`None` if some instant
+    /// does not map), and whether every starting interval's midpoint maps.
+    #[allow(clippy::type_complexity)]
+    fn rates_near_full_reach(
+        gap: f64,
+    ) -> (
+        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
+        Option<[f64; 3]>,
+        bool,
+    ) {
+        let leg = wide_leg(2.0);
+        let links = leg.links();
+        let reach = links.femur + links.tibia;
+        let u = Vector3::new(30f64.to_radians().cos(), 0.0, -30f64.to_radians().sin());
+        let femur = Vector3::new(links.coxa, 0.0, 0.0);
+        let mount = leg.mount();
+        let start = mount + femur + u * (reach - 0.02);
+        let sw = Swing {
+            from: start,
+            to: start,
+            up: u,
+            height: 0.02 - gap,
+            shape: SwingShape::Quintic,
+        };
+        let still =
+            AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3])).unwrap();
+        let profile = unit_profile(4);
+        let point = |tau: f64| {
+            let (world, v, _) = sw.at(tau);
+            let p = world - mount;
+            let sol = leg.solve(&p)?;
+            Ok((p, leg.rates_at(&sol, &v)?))
+        };
+        let branch = leg.branch(&leg.solve(&(start - mount)).unwrap().joints);
+        let mut found = Some([0.0f64; 3]);
+        for k in 0..=20_000 {
+            match (point(f64::from(k) / 20_000.0), found.as_mut()) {
+                (Ok((_, f)), Some(found)) => {
+                    for j in 0..3 {
+                        found[j] = found[j].max(f[j].abs());
+                    }
+                }
+                _ => found = None,
+            }
+        }
+        let n = START_INTERVALS as f64;
+        let midpoints_map = (0..START_INTERVALS).all(|k| point((k as f64 + 0.5) / n).is_ok());
+        let motion = Motion::new(&still, ProfilePeaks::of(&profile), FootMotion::Swing(&sw));
+        let proof = prove_rates(
+            &leg,
+            &branch,
+            &motion,
+            |tau| {
+                let x = profile.sample(tau);
+                (x.velocity, x.acceleration)
+            },
+            point,
+            // Bounds close to the rates found where there are any; where not, a fixed goal far
+            // above any rate, so that only the reach can make the proof halve.
+            match found {
+                Some(start) => RateGoal::Tight { start, rtol: 1e-3 },
+                None => RateGoal::Below([1e9; 3]),
+            },
+        );
+        (proof, found, midpoints_map)
+    }
+
+    /// Close to full reach (the knee's rate grows as the reciprocal of its sine) the bounds
+    /// hold; a foot that leaves the reach for a moment between the starting intervals'
+    /// midpoints is refused, because each interval's whole ball of foot positions must be
+    /// regular, not only its midpoint.
+    #[test]
+    fn a_rate_proof_near_full_reach_looks_at_the_whole_ball() {
+        for gap in [1e-3, 1e-4, 1e-5] {
+            let (proof, found, _) = rates_near_full_reach(gap);
+            let (bounds, found) = (proof.unwrap().bounds, found.unwrap());
+            for j in 0..3 {
+                assert!(
+                    bounds[j] >= found[j],
+                    "gap {gap}: {bounds:?} below {found:?}"
+                );
+            }
+        }
+        let (proof, found, midpoints_map) = rates_near_full_reach(-3e-5);
+        assert!(midpoints_map && found.is_none());
+        assert!(
+            matches!(proof, Err((_, RateFailure::Mapping(_)))),
+            "{proof:?}"
+        );
+    }
+
     /// The tent of height `rise` (m) around x = 1/32, one of the starting intervals' ends: every
     /// starting midpoint sees the foot at rest, so only the bounds can tell the proof that the
     /// foot leaves.
