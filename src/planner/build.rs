@@ -662,6 +662,37 @@ mod tests {
         }
     }
 
+    /// A tight goal started at half the rates found rises to what the proof finds, and ends
+    /// within the tolerance of the largest rates, inside the budget.
+    #[test]
+    fn a_tight_goal_started_low_rises_to_the_rates_found() {
+        let plan = section5(PeriodChoice::Natural);
+        let unit = plan.trajectory.with_period(1.0).unwrap();
+        for i in [0, 1, 2, 5] {
+            let peaks = sampled_peaks(&plan, &unit, i);
+            let goal = RateGoal::Tight {
+                start: peaks.map(|p| p.0 / 2.0),
+                rtol: RATE_PROOF_TOLERANCE,
+            };
+            let proof = prove_leg_rates(&plan, &unit, i, goal).unwrap();
+            assert!(
+                proof.intervals < RATE_INTERVAL_BUDGET,
+                "leg {}: {proof:?}",
+                i + 1
+            );
+            let fastest = peaks.iter().fold(0.0f64, |a, p| a.max(p.0));
+            for j in 0..3 {
+                let want = peaks[j].0.max(fastest * RATE_PROOF_TOLERANCE / 2.0);
+                assert!(proof.bounds[j] >= peaks[j].0, "leg {}: {proof:?}", i + 1);
+                assert!(
+                    proof.bounds[j] <= want * (1.0 + 3.0 * RATE_PROOF_TOLERANCE),
+                    "leg {}: {proof:?} against {peaks:?}",
+                    i + 1
+                );
+            }
+        }
+    }
+
     /// A goal just under a joint's largest rate is refused at the first midpoint found above
     /// it, with the rate found there (not a bound), near when the rate peaks.
     #[test]
