@@ -1231,12 +1231,14 @@ mod tests {
     }
 
     /// A swing on a still body whose lift carries the foot straight out along the femur-to-foot
-    /// line to `gap` (m) short of full reach at mid-swing (beyond it if negative); the rate
-    /// proof's result for it, the largest rates found at 20 001 instants (`None` if some instant
-    /// does not map), and whether every starting interval's midpoint maps.
+    /// line to `gap` (m) short of full reach at mid-swing (beyond it if negative), reaching
+    /// forwards or, with `behind`, backwards over the coxa axis; the rate proof's result for it,
+    /// the largest rates found at 20 001 instants (`None` if some instant does not map), and
+    /// whether every starting interval's midpoint maps.
     #[allow(clippy::type_complexity)]
     fn rates_near_full_reach(
         gap: f64,
+        behind: bool,
     ) -> (
         Result<RateProof<f64>, (f64, RateFailure<f64>)>,
         Option<[f64; 3]>,
@@ -1245,7 +1247,12 @@ mod tests {
         let leg = wide_leg(2.0);
         let links = leg.links();
         let reach = links.femur + links.tibia;
-        let u = Vector3::new(30f64.to_radians().cos(), 0.0, -30f64.to_radians().sin());
+        let forwards = if behind { -1.0 } else { 1.0 };
+        let u = Vector3::new(
+            forwards * 30f64.to_radians().cos(),
+            0.0,
+            -30f64.to_radians().sin(),
+        );
         let femur = Vector3::new(links.coxa, 0.0, 0.0);
         let mount = leg.mount();
         let start = mount + femur + u * (reach - 0.02);
@@ -1266,6 +1273,12 @@ mod tests {
             Ok((p, leg.rates_at(&sol, &v)?))
         };
         let branch = leg.branch(&leg.solve(&(start - mount)).unwrap().joints);
+        let family = if behind {
+            Family::Behind
+        } else {
+            Family::Ahead
+        };
+        assert_eq!(branch.family(), family);
         let mut found = Some([0.0f64; 3]);
         for k in 0..=20_000 {
             match (point(f64::from(k) / 20_000.0), found.as_mut()) {
@@ -1302,25 +1315,28 @@ mod tests {
     /// Close to full reach (the knee's rate grows as the reciprocal of its sine) the bounds
     /// hold; a foot that leaves the reach for a moment between the starting intervals'
     /// midpoints is refused, because each interval's whole ball of foot positions must be
-    /// regular, not only its midpoint.
+    /// regular, not only its midpoint. Both in front of the coxa axis and behind it, where the
+    /// reach is measured from the femur joint on the far side.
     #[test]
     fn a_rate_proof_near_full_reach_looks_at_the_whole_ball() {
-        for gap in [1e-3, 1e-4, 1e-5] {
-            let (proof, found, _) = rates_near_full_reach(gap);
-            let (bounds, found) = (proof.unwrap().bounds, found.unwrap());
-            for j in 0..3 {
-                assert!(
-                    bounds[j] >= found[j],
-                    "gap {gap}: {bounds:?} below {found:?}"
-                );
+        for behind in [false, true] {
+            for gap in [1e-3, 1e-4, 1e-5] {
+                let (proof, found, _) = rates_near_full_reach(gap, behind);
+                let (bounds, found) = (proof.unwrap().bounds, found.unwrap());
+                for j in 0..3 {
+                    assert!(
+                        bounds[j] >= found[j],
+                        "gap {gap}, behind {behind}: {bounds:?} below {found:?}"
+                    );
+                }
             }
+            let (proof, found, midpoints_map) = rates_near_full_reach(-3e-5, behind);
+            assert!(midpoints_map && found.is_none(), "behind {behind}");
+            assert!(
+                matches!(proof, Err((_, RateFailure::Mapping(_)))),
+                "behind {behind}: {proof:?}"
+            );
         }
-        let (proof, found, midpoints_map) = rates_near_full_reach(-3e-5);
-        assert!(midpoints_map && found.is_none());
-        assert!(
-            matches!(proof, Err((_, RateFailure::Mapping(_)))),
-            "{proof:?}"
-        );
     }
 
     /// The tent of height `rise` (m) around x = 1/32, one of the starting intervals' ends: every
