@@ -1230,15 +1230,17 @@ mod tests {
         Leg::new(spec).unwrap()
     }
 
-    /// A swing on a still body whose lift carries the foot straight out along the femur-to-foot
-    /// line to `gap` (m) short of full reach at mid-swing (beyond it if negative), reaching
-    /// forwards or, with `behind`, backwards over the coxa axis; the rate proof's result for it,
-    /// the largest rates found at 20 001 instants (`None` if some instant does not map), and
-    /// whether every starting interval's midpoint maps.
+    /// A swing on a still body whose lift carries the foot along the femur-to-foot line to
+    /// `gap` (m) short of the edge of the reach at mid-swing (beyond it if negative): straight
+    /// out to full reach, or with `folded` in to the folded knee's; reaching forwards or, with
+    /// `behind`, backwards over the coxa axis. The rate proof's result for it, the largest rates
+    /// found at 20 001 instants (`None` if some instant does not map), and whether every
+    /// starting interval's midpoint maps.
     #[allow(clippy::type_complexity)]
-    fn rates_near_full_reach(
+    fn rates_near_the_edge(
         gap: f64,
         behind: bool,
+        folded: bool,
     ) -> (
         Result<RateProof<f64>, (f64, RateFailure<f64>)>,
         Option<[f64; 3]>,
@@ -1248,18 +1250,21 @@ mod tests {
         let links = leg.links();
         let reach = links.femur + links.tibia;
         let forwards = if behind { -1.0 } else { 1.0 };
-        let u = Vector3::new(
-            forwards * 30f64.to_radians().cos(),
-            0.0,
-            -30f64.to_radians().sin(),
-        );
+        // Folded, the foot is close to the femur joint: steeply below it, clear of the coxa axis.
+        let down = if folded { 60f64 } else { 30f64 }.to_radians();
+        let u = Vector3::new(forwards * down.cos(), 0.0, -down.sin());
         let femur = Vector3::new(links.coxa, 0.0, 0.0);
         let mount = leg.mount();
-        let start = mount + femur + u * (reach - 0.02);
+        let (edge, inwards) = if folded {
+            ((links.femur - links.tibia).abs(), -1.0)
+        } else {
+            (reach, 1.0)
+        };
+        let start = mount + femur + u * (edge - inwards * 0.02);
         let sw = Swing {
             from: start,
             to: start,
-            up: u,
+            up: u * inwards,
             height: 0.02 - gap,
             shape: SwingShape::Quintic,
         };
@@ -1312,29 +1317,31 @@ mod tests {
         (proof, found, midpoints_map)
     }
 
-    /// Close to full reach (the knee's rate grows as the reciprocal of its sine) the bounds
-    /// hold; a foot that leaves the reach for a moment between the starting intervals'
-    /// midpoints is refused, because each interval's whole ball of foot positions must be
-    /// regular, not only its midpoint. Both in front of the coxa axis and behind it, where the
-    /// reach is measured from the femur joint on the far side.
+    /// Close to the edge of the reach, straight or folded (the knee's rate grows as the
+    /// reciprocal of its sine), the bounds hold; a foot that leaves the reach for a moment
+    /// between the starting intervals' midpoints is refused, because each interval's whole ball
+    /// of foot positions must be regular, not only its midpoint. At full reach both in front of
+    /// the coxa axis and behind it, where the reach is measured from the femur joint on the far
+    /// side.
     #[test]
-    fn a_rate_proof_near_full_reach_looks_at_the_whole_ball() {
-        for behind in [false, true] {
+    fn a_rate_proof_near_the_edge_of_the_reach_looks_at_the_whole_ball() {
+        for (behind, folded) in [(false, false), (true, false), (false, true)] {
+            let case = format!("behind {behind}, folded {folded}");
             for gap in [1e-3, 1e-4, 1e-5] {
-                let (proof, found, _) = rates_near_full_reach(gap, behind);
+                let (proof, found, _) = rates_near_the_edge(gap, behind, folded);
                 let (bounds, found) = (proof.unwrap().bounds, found.unwrap());
                 for j in 0..3 {
                     assert!(
                         bounds[j] >= found[j],
-                        "gap {gap}, behind {behind}: {bounds:?} below {found:?}"
+                        "gap {gap}, {case}: {bounds:?} below {found:?}"
                     );
                 }
             }
-            let (proof, found, midpoints_map) = rates_near_full_reach(-3e-5, behind);
-            assert!(midpoints_map && found.is_none(), "behind {behind}");
+            let (proof, found, midpoints_map) = rates_near_the_edge(-3e-5, behind, folded);
+            assert!(midpoints_map && found.is_none(), "{case}");
             assert!(
                 matches!(proof, Err((_, RateFailure::Mapping(_)))),
-                "behind {behind}: {proof:?}"
+                "{case}: {proof:?}"
             );
         }
     }
