@@ -1268,6 +1268,30 @@ mod tests {
             height: 0.02 - gap,
             shape: SwingShape::Quintic,
         };
+        let family = if behind {
+            Family::Behind
+        } else {
+            Family::Ahead
+        };
+        prove_swing(&leg, &sw, family)
+    }
+
+    /// The rate proof for leg `leg` on a still body while its foot swings along `sw`, on the
+    /// branch it starts in (which must be of `family`); the largest rates found at 20 001
+    /// instants (`None` if some instant does not map), and whether every starting interval's
+    /// midpoint maps.
+    #[allow(clippy::type_complexity)]
+    fn prove_swing(
+        leg: &Leg<f64>,
+        sw: &Swing<f64>,
+        family: Family,
+    ) -> (
+        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
+        Option<[f64; 3]>,
+        bool,
+    ) {
+        let mount = leg.mount();
+        let branch = leg.branch(&leg.solve(&(sw.from - mount)).unwrap().joints);
         let still =
             AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3])).unwrap();
         let profile = unit_profile(4);
@@ -1276,12 +1300,6 @@ mod tests {
             let p = world - mount;
             let sol = leg.solve(&p)?;
             Ok((p, leg.rates_at(&sol, &v)?))
-        };
-        let branch = leg.branch(&leg.solve(&(start - mount)).unwrap().joints);
-        let family = if behind {
-            Family::Behind
-        } else {
-            Family::Ahead
         };
         assert_eq!(branch.family(), family);
         let mut found = Some([0.0f64; 3]);
@@ -1297,9 +1315,9 @@ mod tests {
         }
         let n = START_INTERVALS as f64;
         let midpoints_map = (0..START_INTERVALS).all(|k| point((k as f64 + 0.5) / n).is_ok());
-        let motion = Motion::new(&still, ProfilePeaks::of(&profile), FootMotion::Swing(&sw));
+        let motion = Motion::new(&still, ProfilePeaks::of(&profile), FootMotion::Swing(sw));
         let proof = prove_rates(
-            &leg,
+            leg,
             &branch,
             &motion,
             |tau| {
@@ -1344,6 +1362,26 @@ mod tests {
                 "{case}: {proof:?}"
             );
         }
+    }
+
+    /// A foot that crosses the coxa axis halfway through its swing, on the boundary between two
+    /// starting intervals, so that every starting midpoint maps: the proof is refused there,
+    /// because each interval's ball must keep clear of the axis.
+    #[test]
+    fn a_rate_proof_refuses_a_foot_crossing_the_coxa_axis_between_midpoints() {
+        let leg = wide_leg(2.0);
+        let links = leg.links();
+        let z = -0.6 * (links.femur + links.tibia);
+        let sw = Swing {
+            from: leg.mount() + Vector3::new(0.03, 0.01, z),
+            to: leg.mount() + Vector3::new(-0.03, -0.01, z),
+            up: Vector3::z(),
+            height: 0.0,
+            shape: SwingShape::Quintic,
+        };
+        let (proof, found, midpoints_map) = prove_swing(&leg, &sw, Family::Ahead);
+        assert!(midpoints_map && found.is_none());
+        assert!(proof.is_err(), "{proof:?}");
     }
 
     /// The tent of height `rise` (m) around x = 1/32, one of the starting intervals' ends: every
