@@ -1290,17 +1290,45 @@ mod tests {
         Option<[f64; 3]>,
         bool,
     ) {
-        let mount = leg.mount();
-        let branch = leg.branch(&leg.solve(&(sw.from - mount)).unwrap().joints);
         let still =
             AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3])).unwrap();
-        let profile = unit_profile(4);
+        prove_level(leg, &still, 4, FootMotion::Swing(sw), family)
+    }
+
+    /// The rate proof for leg `leg` while the body moves along `path` without turning (level
+    /// throughout) with the profile `unit_profile(kind)`, its foot moving as `foot`; as
+    /// [`prove_swing`].
+    #[allow(clippy::type_complexity)]
+    fn prove_level(
+        leg: &Leg<f64>,
+        path: &AttitudePath<f64>,
+        kind: u8,
+        foot: FootMotion<'_, f64>,
+        family: Family,
+    ) -> (
+        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
+        Option<[f64; 3]>,
+        bool,
+    ) {
+        assert_eq!(turn_rate_bound(&path.delta()), 0.0);
+        let mount = leg.mount();
+        let profile = unit_profile(kind);
         let point = |tau: f64| {
-            let (world, v, _) = sw.at(tau);
-            let p = world - mount;
+            let x = profile.sample(tau);
+            let (world, v) = match foot {
+                FootMotion::Swing(sw) => {
+                    let (p, v, _) = sw.at(tau);
+                    (p, v)
+                }
+                FootMotion::Fixed(f) => (*f, Vector3::zeros()),
+            };
+            let p = world - path.position_at(x.position) - mount;
+            let v = v - path.translation() * x.velocity;
             let sol = leg.solve(&p)?;
             Ok((p, leg.rates_at(&sol, &v)?))
         };
+        let (start, _) = point(0.0).unwrap();
+        let branch = leg.branch(&leg.solve(&start).unwrap().joints);
         assert_eq!(branch.family(), family);
         let mut found = Some([0.0f64; 3]);
         for k in 0..=20_000 {
@@ -1315,7 +1343,7 @@ mod tests {
         }
         let n = START_INTERVALS as f64;
         let midpoints_map = (0..START_INTERVALS).all(|k| point((k as f64 + 0.5) / n).is_ok());
-        let motion = Motion::new(&still, ProfilePeaks::of(&profile), FootMotion::Swing(sw));
+        let motion = Motion::new(path, ProfilePeaks::of(&profile), foot);
         let proof = prove_rates(
             leg,
             &branch,
@@ -1333,6 +1361,37 @@ mod tests {
             },
         );
         (proof, found, midpoints_map)
+    }
+
+    /// A fixed foot seen from a body that translates at a constant rate (the linear baseline
+    /// between its steps): the foot moves on a straight line at constant speed, so the joints'
+    /// accelerations are all velocity-squared terms, and the tight bounds, which rest on them,
+    /// still hold. The foot moving in, out and up, and across.
+    #[test]
+    fn a_rate_proof_holds_where_the_joint_accelerations_are_all_velocity_terms() {
+        let leg = wide_leg(2.0);
+        let mount = leg.mount();
+        for (foot, shift, family) in [
+            ([0.16, 0.0, -0.09], [-0.05, 0.0, 0.0], Family::Ahead),
+            ([0.16, 0.0, -0.09], [0.03, 0.0, 0.04], Family::Ahead),
+            ([0.14, 0.02, -0.10], [0.0, 0.1, 0.0], Family::Ahead),
+        ] {
+            let foot = mount + Vector3::from(foot);
+            let path =
+                AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose(shift, [0.0; 3])).unwrap();
+            for kind in [3, 4] {
+                let (proof, found, _) =
+                    prove_level(&leg, &path, kind, FootMotion::Fixed(&foot), family);
+                let case = format!("{foot:?} {shift:?} profile {kind}");
+                let (bounds, found) = (proof.expect(&case).bounds, found.expect(&case));
+                for j in 0..3 {
+                    assert!(
+                        bounds[j] >= found[j],
+                        "{foot:?} {shift:?} profile {kind}: {bounds:?} below {found:?}"
+                    );
+                }
+            }
+        }
     }
 
     /// Close to the edge of the reach, straight or folded (the knee's rate grows as the
