@@ -721,6 +721,24 @@ mod tests {
     use crate::planner::profile_bounds::ProfilePeaks;
     use crate::profile::{AnyProfile, Quintic};
 
+    /// Uniform draws in `[lo, hi)` from a 64-bit linear congruential generator (Knuth's MMIX
+    /// constants) seeded with `seed`: the same cases on every run.
+    fn uniform(mut seed: u64) -> impl FnMut(f64, f64) -> f64 {
+        move |lo, hi| {
+            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
+        }
+    }
+
+    /// A body path between random poses: origins within 0.1 m of W's, attitudes within 60° on
+    /// every axis.
+    fn random_path(draw: &mut dyn FnMut(f64, f64) -> f64) -> AttitudePath<f64> {
+        let mut v = |r: f64| [draw(-r, r), draw(-r, r), draw(-r, r)];
+        let (c0, c1) = (v(0.1), v(0.1));
+        let (e0, e1) = (v(60.0), v(60.0));
+        AttitudePath::between(pose(c0, e0), pose(c1, e1)).unwrap()
+    }
+
     /// The largest `|dp/dx|` over `[0, 1]`, by central differences at 4001 points.
     fn sampled_speed(p: impl Fn(f64) -> Vector3<f64>) -> f64 {
         let (n, h) = (4000, 1e-6);
@@ -880,15 +898,10 @@ mod tests {
     /// origin, and turns up to a radian on every axis): the bound is never below the speed.
     #[test]
     fn a_swing_speed_bound_holds_for_every_motion() {
-        let mut seed = 0x2545_f491_u64;
-        let mut draw = |lo: f64, hi: f64| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut draw = uniform(0x2545_f491_u64);
         for _ in 0..200 {
+            let path = random_path(&mut draw);
             let v = |d: &mut dyn FnMut(f64, f64) -> f64, r: f64| [d(-r, r), d(-r, r), d(-r, r)];
-            let (c0, c1) = (v(&mut draw, 0.1), v(&mut draw, 0.1));
-            let (e0, e1) = (v(&mut draw, 60.0), v(&mut draw, 60.0));
             let from = v(&mut draw, 0.3);
             let to = v(&mut draw, 0.3);
             let height = draw(0.0, 0.1);
@@ -898,7 +911,6 @@ mod tests {
                 SwingShape::Septic
             };
             let profile = Scaled::new(Quintic::new(1.0).unwrap(), 1.0).unwrap();
-            let path = AttitudePath::between(pose(c0, e0), pose(c1, e1)).unwrap();
             let body = AttitudeTrajectory::along(path, profile).unwrap();
             let sw = Swing {
                 from: Vector3::from(from),
@@ -992,11 +1004,7 @@ mod tests {
     /// next angle at constant rates (`|ω̇| = |Δα||Δβ|·s'²`, the rates' product alone).
     #[test]
     fn the_turn_bounds_hold_and_are_attained() {
-        let mut seed = 0x51_7cc1_b727_220a_u64;
-        let mut draw = |lo: f64, hi: f64| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut draw = uniform(0x51_7cc1_b727_220a_u64);
         let motion_of = |delta: Attitude<f64>| {
             let path = AttitudePath::between(
                 pose([0.0; 3], [0.0; 3]),
@@ -1054,16 +1062,10 @@ mod tests {
     /// turns with every profile on random intervals: never below the differenced foot.
     #[test]
     fn the_interval_foot_bounds_hold_for_every_motion() {
-        let mut seed = 0x2f6b_3c9d_u64;
-        let mut draw = |lo: f64, hi: f64| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        };
+        let mut draw = uniform(0x2f6b_3c9d_u64);
         for case in 0..600 {
+            let path = random_path(&mut draw);
             let v = |d: &mut dyn FnMut(f64, f64) -> f64, r: f64| [d(-r, r), d(-r, r), d(-r, r)];
-            let (c0, c1) = (v(&mut draw, 0.1), v(&mut draw, 0.1));
-            let (e0, e1) = (v(&mut draw, 60.0), v(&mut draw, 60.0));
-            let path = AttitudePath::between(pose(c0, e0), pose(c1, e1)).unwrap();
             let profile = unit_profile(case as u8);
             let sw = Swing {
                 from: Vector3::from(v(&mut draw, 0.3)),
