@@ -1243,6 +1243,7 @@ mod tests {
         gap: f64,
         behind: bool,
         folded: bool,
+        tight: bool,
     ) -> (
         Result<RateProof<f64>, (f64, RateFailure<f64>)>,
         Option<[f64; 3]>,
@@ -1275,7 +1276,7 @@ mod tests {
         } else {
             Family::Ahead
         };
-        prove_swing(&leg, &sw, family)
+        prove_swing(&leg, &sw, family, tight)
     }
 
     /// The rate proof for leg `leg` on a still body while its foot swings along `sw`, on the
@@ -1287,6 +1288,7 @@ mod tests {
         leg: &Leg<f64>,
         sw: &Swing<f64>,
         family: Family,
+        tight: bool,
     ) -> (
         Result<RateProof<f64>, (f64, RateFailure<f64>)>,
         Option<[f64; 3]>,
@@ -1294,7 +1296,7 @@ mod tests {
     ) {
         let still =
             AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3])).unwrap();
-        prove_level(leg, &still, 4, FootMotion::Swing(sw), family)
+        prove_level(leg, &still, 4, FootMotion::Swing(sw), family, tight)
     }
 
     /// The rate proof for leg `leg` while the body moves along `path` without turning (level
@@ -1307,6 +1309,7 @@ mod tests {
         kind: u8,
         foot: FootMotion<'_, f64>,
         family: Family,
+        tight: bool,
     ) -> (
         Result<RateProof<f64>, (f64, RateFailure<f64>)>,
         Option<[f64; 3]>,
@@ -1355,11 +1358,13 @@ mod tests {
                 (x.velocity, x.acceleration)
             },
             point,
-            // Bounds close to the rates found where there are any; where not, a fixed goal far
-            // above any rate, so that only the reach can make the proof halve.
+            // With `tight`, bounds close to the rates found where there are any; else a fixed
+            // goal far above any rate, so that only the reach can make the proof halve, and the
+            // bounds are those of the starting intervals, where the peaks fall between the
+            // midpoints.
             match found {
-                Some(start) => RateGoal::Tight { start, rtol: 1e-3 },
-                None => RateGoal::Below([1e9; 3]),
+                Some(start) if tight => RateGoal::Tight { start, rtol: 1e-3 },
+                _ => RateGoal::Below([1e9; 3]),
             },
         );
         (proof, found, midpoints_map)
@@ -1367,8 +1372,9 @@ mod tests {
 
     /// A fixed foot seen from a body that translates at a constant rate (the linear baseline
     /// between its steps): the foot moves on a straight line at constant speed, so the joints'
-    /// accelerations are all velocity-squared terms, and the tight bounds, which rest on them,
-    /// still hold. The foot moving in, out and up, and across.
+    /// accelerations are all velocity-squared terms, and the bounds, which rest on them, still
+    /// hold: the tight ones, and those of the starting intervals alone. The foot moving in, out
+    /// and up, and across.
     #[test]
     fn a_rate_proof_holds_where_the_joint_accelerations_are_all_velocity_terms() {
         let leg = wide_leg(2.0);
@@ -1381,23 +1387,21 @@ mod tests {
             let foot = mount + Vector3::from(foot);
             let path =
                 AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose(shift, [0.0; 3])).unwrap();
-            for kind in [3, 4] {
+            for (kind, tight) in [(3, true), (3, false), (4, true), (4, false)] {
                 let (proof, found, _) =
-                    prove_level(&leg, &path, kind, FootMotion::Fixed(&foot), family);
-                let case = format!("{foot:?} {shift:?} profile {kind}");
+                    prove_level(&leg, &path, kind, FootMotion::Fixed(&foot), family, tight);
+                let case = format!("{foot:?} {shift:?} profile {kind}, tight {tight}");
                 let (bounds, found) = (proof.expect(&case).bounds, found.expect(&case));
                 for j in 0..3 {
-                    assert!(
-                        bounds[j] >= found[j],
-                        "{foot:?} {shift:?} profile {kind}: {bounds:?} below {found:?}"
-                    );
+                    assert!(bounds[j] >= found[j], "{case}: {bounds:?} below {found:?}");
                 }
             }
         }
     }
 
     /// Close to the edge of the reach, straight or folded (the knee's rate grows as the
-    /// reciprocal of its sine), the bounds hold; a foot that leaves the reach for a moment
+    /// reciprocal of its sine), the bounds hold, tight or from the starting intervals alone
+    /// (whose midpoints miss the peak); a foot that leaves the reach for a moment
     /// between the starting intervals' midpoints is refused, because each interval's whole ball
     /// of foot positions must be regular, not only its midpoint. At full reach both in front of
     /// the coxa axis and behind it, where the reach is measured from the femur joint on the far
@@ -1407,16 +1411,18 @@ mod tests {
         for (behind, folded) in [(false, false), (true, false), (false, true)] {
             let case = format!("behind {behind}, folded {folded}");
             for gap in [1e-3, 1e-4, 1e-5] {
-                let (proof, found, _) = rates_near_the_edge(gap, behind, folded);
-                let (bounds, found) = (proof.unwrap().bounds, found.unwrap());
-                for j in 0..3 {
-                    assert!(
-                        bounds[j] >= found[j],
-                        "gap {gap}, {case}: {bounds:?} below {found:?}"
-                    );
+                for tight in [true, false] {
+                    let (proof, found, _) = rates_near_the_edge(gap, behind, folded, tight);
+                    let (bounds, found) = (proof.unwrap().bounds, found.unwrap());
+                    for j in 0..3 {
+                        assert!(
+                            bounds[j] >= found[j],
+                            "gap {gap}, {case}, tight {tight}: {bounds:?} below {found:?}"
+                        );
+                    }
                 }
             }
-            let (proof, found, midpoints_map) = rates_near_the_edge(-3e-5, behind, folded);
+            let (proof, found, midpoints_map) = rates_near_the_edge(-3e-5, behind, folded, false);
             assert!(midpoints_map && found.is_none(), "{case}");
             assert!(
                 matches!(proof, Err((_, RateFailure::Mapping(_)))),
@@ -1440,7 +1446,7 @@ mod tests {
             height: 0.0,
             shape: SwingShape::Quintic,
         };
-        let (proof, found, midpoints_map) = prove_swing(&leg, &sw, Family::Ahead);
+        let (proof, found, midpoints_map) = prove_swing(&leg, &sw, Family::Ahead, false);
         assert!(midpoints_map && found.is_none());
         assert!(proof.is_err(), "{proof:?}");
     }
