@@ -121,9 +121,8 @@ impl<T: Real> MotionBounds<T> {
     /// the midpoint (m), rounded up; infinite when the normal force could reach zero there.
     pub(crate) fn pressure_drift(&self, mid: &MidState<T>, h: T) -> T {
         let inf = T::max_value().unwrap_or(T::one()) * c::<T>(2.0);
-        let ProfilePeaks { s2, s3, .. } = self.profile;
-        let steps = !s2.is_finite();
-        let smooth = s2.is_finite() && s3.is_finite();
+        let s3 = self.profile.s3;
+        let (steps, smooth) = (self.profile.velocity_steps(), self.profile.smooth());
         // The profile on the interval: |ṡ| at most sd, |s̈| at most sdd, s̈ moves by at most dsdd.
         let OnInterval { sd, sdd, dsdd } = self.profile.on_interval(mid.sd, mid.sdd, h);
         let ds = h * sd;

@@ -34,6 +34,16 @@ impl<T: Real> ProfilePeaks<T> {
         }
     }
 
+    /// Whether the velocity steps (infinite `s2`): the linear baseline.
+    pub(crate) fn velocity_steps(&self) -> bool {
+        !self.s2.is_finite()
+    }
+
+    /// Whether `s̈` is continuous with a finite jerk peak.
+    pub(crate) fn smooth(&self) -> bool {
+        self.s2.is_finite() && self.s3.is_finite()
+    }
+
     /// The profile within `h` of a midpoint where `|ṡ| = sd_m` and `|s̈| = sdd_m`, by Taylor's
     /// theorem with the next derivative's peak, never above the peaks themselves.
     ///
@@ -44,7 +54,7 @@ impl<T: Real> ProfilePeaks<T> {
     pub(crate) fn on_interval(&self, sd_m: T, sdd_m: T, h: T) -> OnInterval<T> {
         let (s1, s2, s3) = (self.s1, self.s2, self.s3);
         let (sd_m, sdd_m) = (sd_m.abs(), sdd_m.abs());
-        if !s2.is_finite() {
+        if self.velocity_steps() {
             return OnInterval {
                 sd: s1,
                 sdd: T::zero(),
@@ -52,7 +62,7 @@ impl<T: Real> ProfilePeaks<T> {
             };
         }
         let first = sd_m + h * s2;
-        if !s3.is_finite() {
+        if !self.smooth() {
             return OnInterval {
                 sd: s1.min(first),
                 sdd: s2,
