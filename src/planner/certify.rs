@@ -1315,6 +1315,31 @@ mod tests {
         Option<[f64; 3]>,
         bool,
     ) {
+        // With `tight`, bounds close to the rates found where there are any; else a fixed goal
+        // far above any rate, so that only the reach can make the proof halve, and the bounds
+        // are those of the starting intervals, where the peaks fall between the midpoints.
+        let goal = |found: Option<[f64; 3]>, _: &dyn Fn(f64) -> [f64; 3]| match found {
+            Some(start) if tight => RateGoal::Tight { start, rtol: 1e-3 },
+            _ => RateGoal::Below([1e9; 3]),
+        };
+        prove_level_to(leg, path, kind, foot, family, goal)
+    }
+
+    /// As [`prove_level`], against the goal `goal(found, rates)` makes from the largest rates
+    /// found and the joint rates' magnitudes at τ.
+    #[allow(clippy::type_complexity)]
+    fn prove_level_to(
+        leg: &Leg<f64>,
+        path: &AttitudePath<f64>,
+        kind: u8,
+        foot: FootMotion<'_, f64>,
+        family: Family,
+        goal: impl FnOnce(Option<[f64; 3]>, &dyn Fn(f64) -> [f64; 3]) -> RateGoal<f64>,
+    ) -> (
+        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
+        Option<[f64; 3]>,
+        bool,
+    ) {
         assert_eq!(turn_rate_bound(&path.delta()), 0.0);
         let mount = leg.mount();
         let profile = unit_profile(kind);
@@ -1349,6 +1374,8 @@ mod tests {
         let n = START_INTERVALS as f64;
         let midpoints_map = (0..START_INTERVALS).all(|k| point((k as f64 + 0.5) / n).is_ok());
         let motion = Motion::new(path, ProfilePeaks::of(&profile), foot);
+        let rates = |tau: f64| point(tau).map_or([f64::NAN; 3], |(_, f)| f.abs().into());
+        let goal = goal(found, &rates);
         let proof = prove_rates(
             leg,
             &branch,
@@ -1358,14 +1385,7 @@ mod tests {
                 (x.velocity, x.acceleration)
             },
             point,
-            // With `tight`, bounds close to the rates found where there are any; else a fixed
-            // goal far above any rate, so that only the reach can make the proof halve, and the
-            // bounds are those of the starting intervals, where the peaks fall between the
-            // midpoints.
-            match found {
-                Some(start) if tight => RateGoal::Tight { start, rtol: 1e-3 },
-                _ => RateGoal::Below([1e9; 3]),
-            },
+            goal,
         );
         (proof, found, midpoints_map)
     }
@@ -1428,6 +1448,129 @@ mod tests {
                 matches!(proof, Err((_, RateFailure::Mapping(_)))),
                 "{case}: {proof:?}"
             );
+        }
+    }
+
+    /// Whether `m` is the midpoint of one of the narrowest intervals the halving looks at: of
+    /// width 2⁻³⁰, the first below [`MIN_WIDTH`] from the starting width 2⁻⁵, so an odd
+    /// multiple of 2⁻³¹.
+    fn at_the_narrowest_width(m: f64) -> bool {
+        let k = m * 2f64.powi(31);
+        k.fract() == 0.0 && k % 2.0 == 1.0
+    }
+
+    /// A fixed goal a hair (1e-11 of itself) above one joint's peak rate, and far above the
+    /// others': no midpoint finds a rate above it and no interval wider than the narrowest
+    /// proves a bound below it, so the proof halves towards the peak until it gives up there,
+    /// naming that joint and a bound above its goal. Where the peak is at an end of the motion,
+    /// with the rate steepest there (the linear baseline's velocity steps), the bound's slack
+    /// and the rate's fall are both linear in the width, a few intervals per level stay
+    /// unproven, and the proof is refused at the narrowest width. Where the peak is a smooth
+    /// maximum inside, the rate falls only quadratically, ever more intervals around it stay
+    /// unproven as they narrow, and the budget runs out first. A fixed foot under a body that
+    /// shifts along all three axes.
+    #[test]
+    fn a_goal_a_hair_above_a_peak_is_refused_naming_its_joint() {
+        let leg = wide_leg(2.0);
+        let foot = leg.mount() + Vector3::new(0.14, 0.02, -0.10);
+        let shift = pose([0.03, 0.1, 0.04], [0.0; 3]);
+        let path = AttitudePath::between(pose([0.0; 3], [0.0; 3]), shift).unwrap();
+        // The profile, the joint, and whether its peak is at the end.
+        for (kind, joint, at_end) in [
+            (3, Joint::Coxa, false),
+            (3, Joint::Femur, true),
+            (3, Joint::Tibia, true),
+            (4, Joint::Coxa, false),
+            (4, Joint::Femur, false),
+            (4, Joint::Tibia, false),
+        ] {
+            let j = joint.index();
+            let (mut at, mut peak, mut hair) = (0.0, 0.0, 0.0);
+            let goal = |_: Option<[f64; 3]>, rates: &dyn Fn(f64) -> [f64; 3]| {
+                // The peak: the best of 1001 instants, refined by golden sections.
+                let g = |tau: f64| rates(tau)[j];
+                let best = (0..=1000).map(|k| f64::from(k) / 1000.0);
+                let best = best.fold(0.0, |b: f64, t| if g(t) > g(b) { t } else { b });
+                let (mut lo, mut hi) = ((best - 1e-3).max(0.0), (best + 1e-3).min(1.0));
+                let r = (5f64.sqrt() - 1.0) / 2.0;
+                (at, peak) = (best, g(best));
+                for _ in 0..200 {
+                    let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+                    let (g1, g2) = (g(x1), g(x2));
+                    for (x, v) in [(x1, g1), (x2, g2)] {
+                        if v > peak {
+                            (at, peak) = (x, v);
+                        }
+                    }
+                    if g1 > g2 {
+                        hi = x2;
+                    } else {
+                        lo = x1;
+                    }
+                }
+                hair = peak * (1.0 + 1e-11);
+                let mut goals = [1e9; 3];
+                goals[j] = hair;
+                RateGoal::Below(goals)
+            };
+            let foot = FootMotion::Fixed(&foot);
+            let (proof, _, _) = prove_level_to(&leg, &path, kind, foot, Family::Ahead, goal);
+            let case = format!("profile {kind}, {joint}: peak {peak} at {at}");
+            assert!(peak > 0.5, "{case}");
+            assert_eq!(at > 1.0 - 1e-6, at_end, "{case}");
+            assert!(at_end || at > 0.1, "{case}");
+            match proof {
+                Err((
+                    m,
+                    RateFailure::Exceeds {
+                        joint: named,
+                        value,
+                    },
+                )) if named == joint
+                    && value > hair
+                    && value < peak * (1.0 + 1e-4)
+                    && at_the_narrowest_width(m) == at_end
+                    && (m - at).abs() < 1e-3 => {}
+                other => panic!("{case}: {other:?}"),
+            }
+        }
+    }
+
+    /// A fixed foot under a body that shifts at a constant rate (the linear baseline), ending
+    /// with the foot at the edge of the reach, straight or folded, in front of the coxa axis or
+    /// behind it. Every interval's midpoint maps, but the last interval's ball of foot
+    /// positions reaches the edge however narrow it is: the proof halves towards the end and is
+    /// refused as singular at the narrowest width, neither halving past it nor giving up sooner.
+    #[test]
+    fn a_foot_that_ends_at_the_edge_of_the_reach_is_refused_at_the_narrowest_width() {
+        let leg = wide_leg(2.0);
+        let links = *leg.links();
+        for (behind, folded) in [(false, false), (true, false), (false, true)] {
+            let case = format!("behind {behind}, folded {folded}");
+            let forwards = if behind { -1.0 } else { 1.0 };
+            let down = if folded { 60f64 } else { 30f64 }.to_radians();
+            let u = Vector3::new(forwards * down.cos(), 0.0, -down.sin());
+            let (edge, inwards) = if folded {
+                ((links.femur - links.tibia).abs(), -1.0)
+            } else {
+                (links.femur + links.tibia, 1.0)
+            };
+            let femur = Vector3::new(links.coxa, 0.0, 0.0);
+            let foot = leg.mount() + femur + u * edge;
+            let from = (u * (0.02 * inwards)).into();
+            let path = AttitudePath::between(pose(from, [0.0; 3]), pose([0.0; 3], [0.0; 3]));
+            let family = if behind {
+                Family::Behind
+            } else {
+                Family::Ahead
+            };
+            let foot = FootMotion::Fixed(&foot);
+            let (proof, _, _) = prove_level(&leg, &path.unwrap(), 3, foot, family, false);
+            match proof {
+                Err((m, RateFailure::Mapping(Error::Singular { .. })))
+                    if at_the_narrowest_width(m) && m > 1.0 - 1e-3 => {}
+                other => panic!("{case}: {other:?}"),
+            }
         }
     }
 
