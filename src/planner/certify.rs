@@ -29,8 +29,9 @@ use nalgebra::Vector3;
 
 use crate::attitude::Attitude;
 use crate::error::{f64_of, Error, Joint, LimitKind};
-use crate::kinematics::{Branch, Family};
+use crate::kinematics::Branch;
 use crate::mapping::Stance;
+use crate::planner::foot_ball::FootBall;
 use crate::planner::foothold::Swing;
 use crate::planner::SwingShape;
 use crate::profile::{AttitudePath, AttitudeTrajectory, Profile, Scaled};
@@ -207,15 +208,11 @@ pub(crate) fn certify_leg<T: Real>(
     start: usize,
 ) -> Result<LegCertificate<T>, (T, Error)> {
     let links = leg.links();
-    let (l1, l2, l3) = (links.coxa, links.femur, links.tibia);
     let eps = T::default_epsilon();
     let speed = path.speed_bound() * (T::one() + c::<T>(64.0) * eps);
-    let reach_lo = (l2 - l3).abs();
-    let reach_hi = l2 + l3;
     let limits = leg.limits();
     let reference = branch.reference();
     let min_width: T = c(MIN_WIDTH);
-    let knee_tol = eps.sqrt();
     let mut cert = LegCertificate {
         intervals: 0,
         min_clearance: T::max_value().unwrap_or(T::one() / eps),
@@ -240,60 +237,39 @@ pub(crate) fn certify_leg<T: Real>(
             let p = path.foot(m);
             let sol = leg.solve_on(&p, branch).map_err(fail)?;
             let q = sol.joints;
-            // The foot's ball, widened by the rounding of p itself.
-            let delta = h * speed + c::<T>(64.0) * eps * (p.norm() + l1 + reach_hi);
-            let rho = (p.x * p.x + p.y * p.y).sqrt();
-            let r = match branch.family() {
-                Family::Ahead => rho,
-                Family::Behind => -rho,
-            };
-            let d = ((r - l1) * (r - l1) + p.z * p.z).sqrt();
-            let (d_lo, d_hi) = (d - delta, d + delta);
-            // Regular by the margins the joint rates need (`Leg::rates_at`): |sin θ3| and |r|
-            // at least √ε (relative to the leg's length for r), so every sample maps.
-            let regular =
-                rho - delta > knee_tol * (l1 + reach_hi) && d_lo > reach_lo && d_hi < reach_hi;
+            // The foot's ball, regular by the margins the joint rates need.
+            let ball = FootBall::around(links, branch.family(), &p, h * speed);
+            let regular = ball.is_some();
             let mut proven = false;
-            if regular {
-                let s3 = |e: T| {
-                    let c3 = (e * e - l2 * l2 - l3 * l3) / (c::<T>(2.0) * l2 * l3);
-                    (T::one() - c3 * c3).max(T::zero()).sqrt()
-                };
-                let s3_min = s3(d_lo).min(s3(d_hi));
-                if s3_min > knee_tol {
-                    let k_rate = [
-                        speed / (rho - delta),
-                        speed / (l2 * s3_min),
-                        d_hi * speed / (l2 * l3 * s3_min),
-                    ];
-                    proven = true;
-                    let mut worst = (T::max_value().unwrap_or(T::one() / eps), Joint::Coxa);
-                    for joint in Joint::ALL {
-                        let j = joint.index();
-                        let round = c::<T>(ANGLE_ROUNDING_EPS) * eps * (T::one() + q[j].abs());
-                        let spread = h * k_rate[j] + round;
-                        let (lo, hi) = (q[j] - spread, q[j] + spread);
-                        let lim = limits.get(joint);
-                        let clearance = (lo - lim.min).min(lim.max - hi);
-                        let no_wrap = hi - reference[j] < T::pi() && reference[j] - lo < T::pi();
-                        if !no_wrap {
-                            wrapped = Some(joint);
-                        }
-                        if clearance < T::zero() || !no_wrap {
-                            proven = false;
-                            break;
-                        }
-                        if clearance < worst.0 {
-                            worst = (clearance, joint);
-                        }
+            if let Some(ball) = ball {
+                let k_rate = ball.rate_bounds(links, speed);
+                proven = true;
+                let mut worst = (T::max_value().unwrap_or(T::one() / eps), Joint::Coxa);
+                for joint in Joint::ALL {
+                    let j = joint.index();
+                    let round = c::<T>(ANGLE_ROUNDING_EPS) * eps * (T::one() + q[j].abs());
+                    let spread = h * k_rate[j] + round;
+                    let (lo, hi) = (q[j] - spread, q[j] + spread);
+                    let lim = limits.get(joint);
+                    let clearance = (lo - lim.min).min(lim.max - hi);
+                    let no_wrap = hi - reference[j] < T::pi() && reference[j] - lo < T::pi();
+                    if !no_wrap {
+                        wrapped = Some(joint);
                     }
-                    if proven {
-                        cert.intervals += 1;
-                        if worst.0 < cert.min_clearance {
-                            cert.min_clearance = worst.0;
-                            cert.joint = worst.1;
-                            cert.at = m;
-                        }
+                    if clearance < T::zero() || !no_wrap {
+                        proven = false;
+                        break;
+                    }
+                    if clearance < worst.0 {
+                        worst = (clearance, joint);
+                    }
+                }
+                if proven {
+                    cert.intervals += 1;
+                    if worst.0 < cert.min_clearance {
+                        cert.min_clearance = worst.0;
+                        cert.joint = worst.1;
+                        cert.at = m;
                     }
                 }
             }
@@ -573,10 +549,7 @@ pub(crate) fn prove_rates<T: Real>(
     goal: RateGoal<T>,
 ) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let links = leg.links();
-    let (l1, l2, l3) = (links.coxa, links.femur, links.tibia);
     let eps = T::default_epsilon();
-    let knee_tol = eps.sqrt();
-    let (reach_lo, reach_hi) = ((l2 - l3).abs(), l2 + l3);
     let two: T = c(2.0);
     let grow = T::one() + c::<T>(64.0) * eps;
     let min_width: T = c(MIN_WIDTH);
@@ -624,67 +597,38 @@ pub(crate) fn prove_rates<T: Real>(
                 speed: v_bound,
                 accel: a_bound,
             } = motion.on_interval(sd_m, sdd_m, m, h);
-            let delta = h * v_bound + c::<T>(64.0) * eps * (p.norm() + l1 + reach_hi);
-            let rho = (p.x * p.x + p.y * p.y).sqrt();
-            let r = match branch.family() {
-                Family::Ahead => rho,
-                Family::Behind => -rho,
-            };
-            let d = ((r - l1) * (r - l1) + p.z * p.z).sqrt();
-            let (rho_lo, rho_hi, d_lo, d_hi) = (rho - delta, rho + delta, d - delta, d + delta);
             let mut done = false;
-            if rho_lo > knee_tol * (l1 + reach_hi) && d_lo > reach_lo && d_hi < reach_hi {
-                let s3 = |e: T| {
-                    let c3 = (e * e - l2 * l2 - l3 * l3) / (two * l2 * l3);
-                    (T::one() - c3 * c3).max(T::zero()).sqrt()
-                };
-                let s3_min = s3(d_lo).min(s3(d_hi));
-                if s3_min > knee_tol {
-                    let mut k = [
-                        v_bound / rho_lo,
-                        v_bound / (l2 * s3_min),
-                        d_hi * v_bound / (l2 * l3 * s3_min),
-                    ];
-                    // Rate bounds K give acceleration bounds M(K), which give rate bounds
-                    // |f(m)| + h·M(K), valid again and usually far below K: feed them back once.
-                    let mut upper = k;
-                    for _ in 0..4 {
-                        let q = l2 * k[1] * k[1] + l3 * (k[1] + k[2]) * (k[1] + k[2]);
-                        // |ṙ| from the joint rates, or from the foot's speed.
-                        let r_dot = (l2 * k[1] + l3 * (k[1] + k[2])).min(v_bound);
-                        let wu = a_bound + rho_hi * k[0] * k[0] + q;
-                        let wz = a_bound + q;
-                        let wn = (wu * wu + wz * wz).sqrt();
-                        let m2 = [
-                            (a_bound + two * r_dot * k[0]) / rho_lo,
-                            wn / (l2 * s3_min),
-                            d_hi * wn / (l2 * l3 * s3_min),
-                        ];
-                        upper = [0, 1, 2].map(|j| (f[j].abs() + h * m2[j]) * grow);
-                        k = [0, 1, 2].map(|j| k[j].min(upper[j]));
+            if let Some(ball) = FootBall::around(links, branch.family(), &p, h * v_bound) {
+                // Rate bounds K give acceleration bounds M(K), which give rate bounds
+                // |f(m)| + h·M(K), valid again and usually far below K: feed them back.
+                let mut k = ball.rate_bounds(links, v_bound);
+                let mut upper = k;
+                for _ in 0..4 {
+                    let m2 = ball.acceleration_bounds(links, &k, v_bound, a_bound);
+                    upper = [0, 1, 2].map(|j| (f[j].abs() + h * m2[j]) * grow);
+                    k = [0, 1, 2].map(|j| k[j].min(upper[j]));
+                }
+                // Past the budget a tight goal is relaxed to what this interval proves: the
+                // bound stays proven, the period it sets only gets longer.
+                if rtol.is_some() && used >= RATE_INTERVAL_BUDGET {
+                    for j in 0..3 {
+                        goals[j] = goals[j].max(upper[j]);
                     }
-                    // Past the budget a tight goal is relaxed to what this interval proves: the
-                    // bound stays proven, the period it sets only gets longer.
-                    if rtol.is_some() && used >= RATE_INTERVAL_BUDGET {
-                        for j in 0..3 {
-                            goals[j] = goals[j].max(upper[j]);
-                        }
+                }
+                if (0..3).all(|j| upper[j] <= goals[j]) {
+                    done = true;
+                    for j in 0..3 {
+                        proven[j] = proven[j].max(upper[j]);
                     }
-                    if (0..3).all(|j| upper[j] <= goals[j]) {
-                        done = true;
-                        for j in 0..3 {
-                            proven[j] = proven[j].max(upper[j]);
-                        }
-                    } else if b - a < min_width || used >= RATE_INTERVAL_BUDGET {
-                        let j = (0..3).find(|&j| upper[j] > goals[j]).unwrap_or(0);
-                        return Err((
-                            m,
-                            RateFailure::Exceeds {
-                                joint: Joint::from_index(j).unwrap_or(Joint::Coxa),
-                                value: upper[j],
-                            },
-                        ));
-                    }
+                } else if b - a < min_width || used >= RATE_INTERVAL_BUDGET {
+                    let j = (0..3).find(|&j| upper[j] > goals[j]).unwrap_or(0);
+                    return Err((
+                        m,
+                        RateFailure::Exceeds {
+                            joint: Joint::from_index(j).unwrap_or(Joint::Coxa),
+                            value: upper[j],
+                        },
+                    ));
                 }
             }
             if done {
@@ -695,7 +639,7 @@ pub(crate) fn prove_rates<T: Real>(
                     m,
                     RateFailure::Mapping(Error::Singular {
                         leg: None,
-                        value: f64_of(rho),
+                        value: f64_of((p.x * p.x + p.y * p.y).sqrt()),
                         reason: "within rounding of the edge of the workspace or the coxa axis",
                     }),
                 ));
@@ -717,6 +661,7 @@ mod tests {
     //! differencing the foot's path: never below it (sound) for any motion, and equal to it
     //! (tight) for each motion on its own, where the bound is attained.
     use super::*;
+    use crate::kinematics::Family;
     use crate::mapping::BodyPose;
     use crate::planner::profile_bounds::ProfilePeaks;
     use crate::profile::{AnyProfile, Quintic};

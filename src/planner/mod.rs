@@ -29,6 +29,7 @@ mod certify_margin;
 mod extrema;
 #[cfg(feature = "serde")]
 mod file;
+mod foot_ball;
 pub mod foothold;
 mod halving;
 mod plan;
