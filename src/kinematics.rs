@@ -1342,4 +1342,26 @@ mod tests {
             );
         }
     }
+
+    /// The branch's boundaries are as documented: a straight knee (sin θ3 = 0) is knee-down,
+    /// and a foot exactly on the coxa axis (r = 0: a coxa as long as the femur and tibia
+    /// together, both pointing straight back) is ahead.
+    #[test]
+    fn a_branch_boundary_is_knee_down_and_ahead() {
+        let mut spec = *paper_prototype::<f64>().legs()[1].spec();
+        spec.links = crate::robot::LinkLengths {
+            coxa: 0.75,
+            femur: 0.25,
+            tibia: 0.5,
+        };
+        spec.limits.femur.max = 3.2;
+        let leg = Leg::new(spec).unwrap();
+        let straight_back = Vector3::new(0.0, core::f64::consts::PI, 0.0);
+        let branch = leg.branch(&straight_back);
+        assert_eq!(branch.knee(), Knee::Down);
+        assert_eq!(branch.family(), Family::Ahead);
+        // Bent the other way by a hair, the knee is up.
+        let bent = leg.branch(&Vector3::new(0.0, core::f64::consts::PI, 1e-9));
+        assert_eq!(bent.knee(), Knee::Up);
+    }
 }
