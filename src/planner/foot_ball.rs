@@ -198,11 +198,12 @@ mod tests {
     }
 
     /// A random leg, a random foot on it (a random branch, clear of the edges) and a random
-    /// ball around the foot, regular; with the branch.
+    /// ball around the foot, regular; with the branch. Most draws are regular: a hundred in a
+    /// row that are not fail the test.
     fn random_ball(
         draw: &mut impl FnMut(f64, f64) -> f64,
     ) -> (Leg<f64>, Branch<f64>, Vector3<f64>, f64, FootBall<f64>) {
-        loop {
+        for _ in 0..100 {
             let leg = leg([draw(0.001, 0.08), draw(0.04, 0.15), draw(0.04, 0.2)]);
             let knee = draw(0.05, 3.05) * if draw(0.0, 1.0) < 0.7 { -1.0 } else { 1.0 };
             let q = Vector3::new(draw(-1.5, 1.5), draw(-2.5, 2.5), knee);
@@ -213,6 +214,7 @@ mod tests {
                 return (leg, branch, p, radius, ball);
             }
         }
+        panic!("no regular ball in a hundred draws");
     }
 
     /// The ball's ranges hold every point of it (2000 random balls, 50 points each, and the
