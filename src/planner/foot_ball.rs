@@ -485,6 +485,23 @@ mod tests {
                 (acc.x.abs() - own[0]).abs() < 1e-5 * own[0],
                 "{acc} {own:?}"
             );
+            if joint == 1 {
+                // The femur vertical and the tibia horizontal, the velocity mostly across: the
+                // Coriolis term's bound from the rates (below V²/ρ) takes |ρ̇| ≤ l2·|θ̇2| +
+                // l3·(|θ̇2| + |θ̇3|), here 0.042 m/s where |ρ̇| = l2·|θ̇2| = 0.02 m/s (the tibia
+                // only translates, so θ̇2 + θ̇3 = 0, which the bounds cannot see): within 40% of
+                // the acceleration.
+                let v = (out * 0.1 + across * 0.99) * speed;
+                let rates = leg.rates_at(&sol, &v).unwrap();
+                let own = ball.acceleration_bounds(links, &rates.abs().into(), speed, accel);
+                let acc = leg
+                    .accelerations_at(&sol, &rates, &(across * -accel))
+                    .unwrap();
+                assert!(
+                    own[0] >= acc.x.abs() && own[0] < 1.4 * acc.x.abs(),
+                    "{acc} {own:?}"
+                );
+            }
         }
     }
 
