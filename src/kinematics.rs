@@ -1364,4 +1364,32 @@ mod tests {
         let bent = leg.branch(&Vector3::new(0.0, core::f64::consts::PI, 1e-9));
         assert_eq!(bent.knee(), Knee::Up);
     }
+
+    /// A leg whose femur and tibia are equally long, folded to within 3e-8 m of shut (f64) or
+    /// 2e-4 m (f32): the knee's cosine is within rounding of −1, so the quick unit vector
+    /// for θ2 (whose length rests on the law of cosines) is off by more than 1e-3, and the
+    /// solver renormalises it. The solution's Jacobian, from that vector, agrees with the one
+    /// from its joints; with the femur level, and raised and lowered to within 1e-4 rad of
+    /// vertical.
+    #[test]
+    fn a_leg_folded_all_but_shut_keeps_a_unit_femur_direction() {
+        fn check<T: Real>(fold: f64, tol: f64) {
+            let mut spec = *paper_prototype::<T>().legs()[1].spec();
+            spec.links.femur = c(0.1);
+            spec.links.tibia = c(0.1);
+            spec.limits.femur.min = c(-3.0);
+            spec.limits.femur.max = c(3.0);
+            spec.limits.tibia.min = c(-3.3);
+            let leg = Leg::new(spec).unwrap();
+            for femur in [0.0, 1.5707, -1.5707] {
+                let q = Vector3::new(0.0, femur, fold - core::f64::consts::PI).map(c::<T>);
+                let sol = leg.solve(&leg.forward(&q)).unwrap();
+                let (from_sol, from_joints) = (sol.jacobian(&leg), leg.jacobian(&sol.joints));
+                let err = f64_of((from_sol - from_joints).norm() / from_joints.norm());
+                assert!(err < tol, "femur {femur}: {err}");
+            }
+        }
+        check::<f64>(3e-7, 1e-6);
+        check::<f32>(2e-3, 1e-3);
+    }
 }
