@@ -1381,7 +1381,8 @@ mod tests {
             spec.limits.femur.max = c(3.0);
             spec.limits.tibia.min = c(-3.3);
             let leg = Leg::new(spec).unwrap();
-            for femur in [0.0, 1.5707, -1.5707] {
+            let up = core::f64::consts::FRAC_PI_2 - 1e-4;
+            for femur in [0.0, up, -up] {
                 let q = Vector3::new(0.0, femur, fold - core::f64::consts::PI).map(c::<T>);
                 let sol = leg.solve(&leg.forward(&q)).unwrap();
                 let (from_sol, from_joints) = (sol.jacobian(&leg), leg.jacobian(&sol.joints));
