@@ -1369,8 +1369,8 @@ mod tests {
     /// 2e-4 m (f32): the knee's cosine is within rounding of −1, so the quick unit vector
     /// for θ2 (whose length rests on the law of cosines) is off by more than 1e-3, and the
     /// solver renormalises it. The solution's Jacobian, from that vector, agrees with the one
-    /// from its joints; with the femur level, and raised and lowered to within 1e-4 rad of
-    /// vertical.
+    /// from its joints; with the femur level, raised by 0.8 rad (where neither of the
+    /// direction's parts is small), and raised and lowered to within 1e-4 rad of vertical.
     #[test]
     fn a_leg_folded_all_but_shut_keeps_a_unit_femur_direction() {
         fn check<T: Real>(fold: f64, tol: f64) {
@@ -1382,7 +1382,7 @@ mod tests {
             spec.limits.tibia.min = c(-3.3);
             let leg = Leg::new(spec).unwrap();
             let up = core::f64::consts::FRAC_PI_2 - 1e-4;
-            for femur in [0.0, up, -up] {
+            for femur in [0.0, 0.8, up, -up] {
                 let q = Vector3::new(0.0, femur, fold - core::f64::consts::PI).map(c::<T>);
                 let sol = leg.solve(&leg.forward(&q)).unwrap();
                 let (from_sol, from_joints) = (sol.jacobian(&leg), leg.jacobian(&sol.joints));
