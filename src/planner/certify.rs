@@ -656,7 +656,7 @@ pub(crate) fn prove_rates<T: Real>(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     //! The foot-speed bounds the proofs rest on, held against the largest speed found by
     //! differencing the foot's path: never below it (sound) for any motion, and equal to it
     //! (tight) for each motion on its own, where the bound is attained.
@@ -668,7 +668,7 @@ mod tests {
 
     /// Uniform draws in `[lo, hi)` from a 64-bit linear congruential generator (Knuth's MMIX
     /// constants) seeded with `seed`: the same cases on every run.
-    fn uniform(mut seed: u64) -> impl FnMut(f64, f64) -> f64 {
+    pub(crate) fn uniform(mut seed: u64) -> impl FnMut(f64, f64) -> f64 {
         move |lo, hi| {
             seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
             lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
@@ -1177,23 +1177,21 @@ mod tests {
         Leg::new(spec).unwrap()
     }
 
+    /// A test's rate proof: its result, the largest rates found at 20 001 instants (`None` if
+    /// some instant does not map), and whether every starting interval's midpoint maps.
+    type TestProof = (
+        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
+        Option<[f64; 3]>,
+        bool,
+    );
+
     /// A swing on a still body whose lift carries the foot along the femur-to-foot line to
     /// `gap` (m) short of the edge of the reach at mid-swing (beyond it if negative): straight
     /// out to full reach, or with `folded` in to the folded knee's; reaching forwards or, with
     /// `behind`, backwards over the coxa axis. The rate proof's result for it, the largest rates
     /// found at 20 001 instants (`None` if some instant does not map), and whether every
     /// starting interval's midpoint maps.
-    #[allow(clippy::type_complexity)]
-    fn rates_near_the_edge(
-        gap: f64,
-        behind: bool,
-        folded: bool,
-        tight: bool,
-    ) -> (
-        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
-        Option<[f64; 3]>,
-        bool,
-    ) {
+    fn rates_near_the_edge(gap: f64, behind: bool, folded: bool, tight: bool) -> TestProof {
         let leg = wide_leg(2.0);
         let links = leg.links();
         let reach = links.femur + links.tibia;
@@ -1228,17 +1226,7 @@ mod tests {
     /// branch it starts in (which must be of `family`); the largest rates found at 20 001
     /// instants (`None` if some instant does not map), and whether every starting interval's
     /// midpoint maps.
-    #[allow(clippy::type_complexity)]
-    fn prove_swing(
-        leg: &Leg<f64>,
-        sw: &Swing<f64>,
-        family: Family,
-        tight: bool,
-    ) -> (
-        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
-        Option<[f64; 3]>,
-        bool,
-    ) {
+    fn prove_swing(leg: &Leg<f64>, sw: &Swing<f64>, family: Family, tight: bool) -> TestProof {
         let still =
             AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3])).unwrap();
         prove_level(leg, &still, 4, FootMotion::Swing(sw), family, tight)
@@ -1247,7 +1235,6 @@ mod tests {
     /// The rate proof for leg `leg` while the body moves along `path` without turning (level
     /// throughout) with the profile `unit_profile(kind)`, its foot moving as `foot`; as
     /// [`prove_swing`].
-    #[allow(clippy::type_complexity)]
     fn prove_level(
         leg: &Leg<f64>,
         path: &AttitudePath<f64>,
@@ -1255,11 +1242,7 @@ mod tests {
         foot: FootMotion<'_, f64>,
         family: Family,
         tight: bool,
-    ) -> (
-        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
-        Option<[f64; 3]>,
-        bool,
-    ) {
+    ) -> TestProof {
         // With `tight`, bounds close to the rates found where there are any; else a fixed goal
         // far above any rate, so that only the reach can make the proof halve, and the bounds
         // are those of the starting intervals, where the peaks fall between the midpoints.
@@ -1272,7 +1255,6 @@ mod tests {
 
     /// As [`prove_level`], against the goal `goal(found, rates)` makes from the largest rates
     /// found and the joint rates' magnitudes at τ.
-    #[allow(clippy::type_complexity)]
     fn prove_level_to(
         leg: &Leg<f64>,
         path: &AttitudePath<f64>,
@@ -1280,11 +1262,7 @@ mod tests {
         foot: FootMotion<'_, f64>,
         family: Family,
         goal: impl FnOnce(Option<[f64; 3]>, &dyn Fn(f64) -> [f64; 3]) -> RateGoal<f64>,
-    ) -> (
-        Result<RateProof<f64>, (f64, RateFailure<f64>)>,
-        Option<[f64; 3]>,
-        bool,
-    ) {
+    ) -> TestProof {
         assert_eq!(turn_rate_bound(&path.delta()), 0.0);
         let mount = leg.mount();
         let profile = unit_profile(kind);

@@ -141,16 +141,8 @@ mod tests {
     //! attained.
     use super::*;
     use crate::kinematics::Branch;
+    use crate::planner::certify::tests::uniform;
     use crate::robot::Leg;
-
-    /// Uniform draws in `[lo, hi)` from a 64-bit linear congruential generator (Knuth's MMIX
-    /// constants) seeded with `seed`: the same cases on every run.
-    fn uniform(mut seed: u64) -> impl FnMut(f64, f64) -> f64 {
-        move |lo, hi| {
-            seed = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
-            lo + (hi - lo) * ((seed >> 11) as f64 / (1u64 << 53) as f64)
-        }
-    }
 
     /// A leg pointing along +x with links `l` and every joint free over ±3.1 rad.
     fn leg(l: [f64; 3]) -> Leg<f64> {
@@ -330,33 +322,79 @@ mod tests {
         }
     }
 
-    /// Each rate bound is attained: the coxa's at the ball's point nearest the axis with the
-    /// velocity across the leg's plane, the femur's and the knee's at its point farthest from
-    /// the femur joint (a knee near straight, where `|sin θ3|` falls with `d`) with the
-    /// velocity along their row of `J⁻¹`.
-    #[test]
-    fn rate_bounds_are_attained() {
+    /// A ball of radius 1e-4 around the foot of a leg at (0.3, −0.4, −0.5) rad (the knee near
+    /// straight, where `|sin θ3|` falls with `d`), and where its bounds are attained: its point
+    /// nearest the coxa axis with the unit direction across the leg's plane there, and its
+    /// point farthest from the femur joint with `J⁻¹` there.
+    struct Attaining {
+        leg: Leg<f64>,
+        branch: Branch<f64>,
+        ball: FootBall<f64>,
+        near: Vector3<f64>,
+        across: Vector3<f64>,
+        far: Vector3<f64>,
+        inverse: nalgebra::Matrix3<f64>,
+    }
+
+    fn attaining() -> Attaining {
         let leg = leg([0.05, 0.1, 0.12]);
         let q = Vector3::new(0.3, -0.4, -0.5);
-        let (p, branch, speed, radius) = (leg.forward(&q), leg.branch(&q), 0.3, 1e-4);
-        let ball = FootBall::around(leg.links(), branch.family(), &p, radius).unwrap();
-        let k = ball.rate_bounds(leg.links(), speed);
+        let (p, branch) = (leg.forward(&q), leg.branch(&q));
+        let ball = FootBall::around(leg.links(), branch.family(), &p, 1e-4).unwrap();
         let rho = (p.x * p.x + p.y * p.y).sqrt();
         let near = Vector3::new(p.x, p.y, 0.0) * (ball.rho.0 / rho) + Vector3::z() * p.z;
         let f = femur_joint(&leg, branch.family(), &p);
         let far = f + (p - f) * (ball.d_hi / (p - f).norm());
-        let across = Vector3::new(-p.y, p.x, 0.0) * (speed / rho);
-        let rates = |x: &Vector3<f64>, v: &Vector3<f64>| {
-            leg.rates_at(&leg.solve_on(x, &branch).unwrap(), v).unwrap()
-        };
-        assert!((rates(&near, &across).x.abs() - k[0]).abs() < 1e-9 * k[0]);
         let inverse = leg.jacobian(&leg.solve_on(&far, &branch).unwrap().joints);
-        let inverse = inverse.try_inverse().unwrap();
-        for j in [1, 2] {
-            let row = inverse.row(j).transpose();
-            let v = row * (speed / row.norm());
-            assert!((rates(&far, &v)[j].abs() - k[j]).abs() < 1e-9 * k[j], "{j}");
+        Attaining {
+            across: Vector3::new(-p.y, p.x, 0.0) / rho,
+            inverse: inverse.try_inverse().unwrap(),
+            leg,
+            branch,
+            ball,
+            near,
+            far,
         }
+    }
+
+    impl Attaining {
+        /// Asserts that `bounds` are attained by `joint(x, u)`, the joints' rates or
+        /// accelerations at `x` for a foot velocity or acceleration `u` of size `size`: the
+        /// coxa's at the nearest point with `u` across the plane, the femur's and the knee's at
+        /// the farthest point with `u` along their rows of `J⁻¹`.
+        fn assert_attained(
+            &self,
+            bounds: [f64; 3],
+            size: f64,
+            joint: impl Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
+        ) {
+            let coxa = joint(&self.near, &(self.across * size)).x.abs();
+            assert!(
+                (coxa - bounds[0]).abs() < 1e-9 * bounds[0],
+                "{coxa} {bounds:?}"
+            );
+            for j in [1, 2] {
+                let row = self.inverse.row(j).transpose();
+                let got = joint(&self.far, &(row * (size / row.norm())))[j].abs();
+                assert!(
+                    (got - bounds[j]).abs() < 1e-9 * bounds[j],
+                    "{j}: {got} {bounds:?}"
+                );
+            }
+        }
+    }
+
+    /// Each rate bound is attained: the coxa's at the ball's point nearest the axis with the
+    /// velocity across the leg's plane, the femur's and the knee's at its point farthest from
+    /// the femur joint with the velocity along their row of `J⁻¹`.
+    #[test]
+    fn rate_bounds_are_attained() {
+        let at = attaining();
+        let k = at.ball.rate_bounds(at.leg.links(), 0.3);
+        at.assert_attained(k, 0.3, |x, v| {
+            let sol = at.leg.solve_on(x, &at.branch).unwrap();
+            at.leg.rates_at(&sol, v).unwrap()
+        });
     }
 
     /// The acceleration bounds are never below the joint accelerations at any point of the
@@ -393,29 +431,14 @@ mod tests {
     /// knee's at the point farthest from the femur joint, along their rows of `J⁻¹`.
     #[test]
     fn acceleration_bounds_are_attained_at_rest() {
-        let leg = leg([0.05, 0.1, 0.12]);
-        let q = Vector3::new(0.3, -0.4, -0.5);
-        let (p, branch, accel, radius) = (leg.forward(&q), leg.branch(&q), 2.0, 1e-4);
-        let links = leg.links();
-        let ball = FootBall::around(links, branch.family(), &p, radius).unwrap();
-        let m = ball.acceleration_bounds(links, &[0.0; 3], 0.0, accel);
-        let rho = (p.x * p.x + p.y * p.y).sqrt();
-        let near = Vector3::new(p.x, p.y, 0.0) * (ball.rho.0 / rho) + Vector3::z() * p.z;
-        let f = femur_joint(&leg, branch.family(), &p);
-        let far = f + (p - f) * (ball.d_hi / (p - f).norm());
-        let across = Vector3::new(-p.y, p.x, 0.0) * (accel / rho);
-        let acc = |x: &Vector3<f64>, a: &Vector3<f64>| {
-            let sol = leg.solve_on(x, &branch).unwrap();
-            leg.accelerations_at(&sol, &Vector3::zeros(), a).unwrap()
-        };
-        assert!((acc(&near, &across).x.abs() - m[0]).abs() < 1e-9 * m[0]);
-        let inverse = leg.jacobian(&leg.solve_on(&far, &branch).unwrap().joints);
-        let inverse = inverse.try_inverse().unwrap();
-        for j in [1, 2] {
-            let row = inverse.row(j).transpose();
-            let a = row * (accel / row.norm());
-            assert!((acc(&far, &a)[j].abs() - m[j]).abs() < 1e-9 * m[j], "{j}");
-        }
+        let at = attaining();
+        let m = at
+            .ball
+            .acceleration_bounds(at.leg.links(), &[0.0; 3], 0.0, 2.0);
+        at.assert_attained(m, 2.0, |x, a| {
+            let sol = at.leg.solve_on(x, &at.branch).unwrap();
+            at.leg.accelerations_at(&sol, &Vector3::zeros(), a).unwrap()
+        });
     }
 
     /// The velocity terms are attained where the foot moves fast across the leg's plane close
