@@ -93,8 +93,8 @@ impl<T: Real> FootBall<T> {
     /// `d/(l2·l3·|s3|)`. The velocity terms are bounded twice, taking the smaller: by `k`, and
     /// by the foot's speed split between the tangential part (`V_t²/ρ`) and the planar part
     /// (`V_p²·λ/s3²`, λ the largest eigenvalue of `e23·e23ᵀ/l2 + e2·e2ᵀ/l3` over the ball),
-    /// with `V_t² + V_p² ≤ V²`. `|θ̇2 + θ̇3| ≤ V/(l3·|s3|)` (the tibia's direction turns at the
-    /// planar speed across the femur over `l3·|s3|`).
+    /// with `V_t² + V_p² ≤ V²`. `|θ̇2 + θ̇3| ≤ V/(l3·|s3|)`: the tibia's direction turns at the
+    /// foot's planar velocity along the femur, over `l3·|s3|`.
     pub(crate) fn acceleration_bounds(
         &self,
         links: &LinkLengths<T>,
