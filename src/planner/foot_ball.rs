@@ -26,6 +26,9 @@ pub(crate) struct FootBall<T> {
     d_hi: T,
     /// The least `|sin θ3|` over the ball.
     s3_min: T,
+    /// The most the velocity-squared terms of the planar acceleration reach per squared foot
+    /// speed over the ball: `max(1/ρ, λ/s3²)` ([`FootBall::acceleration_bounds`]).
+    velocity_gain: T,
 }
 
 impl<T: Real> FootBall<T> {
@@ -65,6 +68,8 @@ impl<T: Real> FootBall<T> {
             rho: (rho - delta, rho + delta),
             d_hi,
             s3_min,
+            velocity_gain: (T::one() / (rho - delta))
+                .max(planar_gain(l2, l3, s3_min) / (s3_min * s3_min)),
         })
     }
 
@@ -110,8 +115,8 @@ impl<T: Real> FootBall<T> {
         let k23 = (k[1] + k[2]).min(speed / (l3 * s3));
         let rho_dot = (l2 * k[1] + l3 * k23).min(speed);
         let coriolis = (c::<T>(2.0) * rho_dot * k[0]).min(vv / rho_lo);
-        let velocity = (rho_hi * k[0] * k[0] + l2 * k[1] * k[1] + l3 * k23 * k23)
-            .min(vv * (T::one() / rho_lo).max(planar_gain(l2, l3, s3) / (s3 * s3)));
+        let velocity =
+            (rho_hi * k[0] * k[0] + l2 * k[1] * k[1] + l3 * k23 * k23).min(vv * self.velocity_gain);
         let w = accel + velocity;
         [
             (accel + coriolis) / rho_lo,
