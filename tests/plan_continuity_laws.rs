@@ -3,7 +3,9 @@
 //! natural, fixed (up to very long) and shortest periods, with and without a body translation. Each `Ok` plan is sampled densely and
 //! must give: the measured joints as its first sample, exactly; no joint moving between two
 //! samples by more than its rate limit allows (plus rounding); a sample at every instant; every
-//! joint inside its limits; the margin above its threshold.
+//! joint inside its limits; the margin above its threshold; where the joints have acceleration
+//! limits (about half the cases), no rate changing between two samples faster than the proven
+//! acceleration bound allows, and that bound within the limit.
 
 use hexapose::nalgebra::Vector3;
 use hexapose::robot::{LegLimits, LegSpec, LinkLengths, Side};
@@ -115,6 +117,15 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
             zeros: hexapose::LegZeros::identity(),
         }
     });
+    let mut specs = specs;
+    if let Some(limit) = acceleration_limit(c) {
+        for spec in &mut specs {
+            let l = &mut spec.limits;
+            for joint in [&mut l.coxa, &mut l.femur, &mut l.tibia] {
+                joint.max_acceleration = Some(limit);
+            }
+        }
+    }
     let robot = Robot::new(specs).ok()?;
     // Femur up by the case's angle, the knee bent so that the foot is 0.7·l3 below the hip.
     let leg = &robot.legs()[0];
@@ -169,6 +180,12 @@ fn robot_and_request<const N: usize>(c: &Case) -> Option<(Robot<f64, N>, PlanReq
     Some((robot, request))
 }
 
+/// About half the cases limit every joint's acceleration, to 2-42 rad/s², drawn from the
+/// case's coxa fraction so that the other cases stay as they were.
+fn acceleration_limit(c: &Case) -> Option<f64> {
+    (c.coxa_frac < 0.2).then(|| 2.0 + 40.0 * (c.coxa_frac - 0.05) / 0.15)
+}
+
 fn config<const N: usize>(robot: Robot<f64, N>, c: &Case) -> PlannerConfig<f64, N> {
     let mut config = PlannerConfig::new(robot);
     config.profile = match c.profile {
@@ -209,6 +226,7 @@ fn check<const N: usize>(c: &Case) -> Result<(bool, bool), TestCaseError> {
         );
     }
     let n = 3000;
+    let mut accelerations_proven = false;
     let dt = plan.period() / n as f64;
     let mut prev = first;
     for k in 1..=n {
@@ -247,6 +265,26 @@ fn check<const N: usize>(c: &Case) -> Result<(bool, bool), TestCaseError> {
                     "leg {} {joint}: bound {bound} over the limit",
                     i + 1
                 );
+                // The proven acceleration bound holds between every two samples (by the mean
+                // value theorem on the rate, which is continuous), and is within the limit.
+                if let Some(limit) = l.max_acceleration {
+                    let bound = plan.report().acceleration_bounds[i][j];
+                    let change = (s.legs[i].rates[j] - prev.legs[i].rates[j]).abs();
+                    let allowed = bound * (t - prev.time) * (1.0 + 1e-9) + 1e-12;
+                    prop_assert!(
+                        change <= allowed,
+                        "leg {} {joint}: rate change {change} > {allowed} at t = {t}",
+                        i + 1
+                    );
+                    prop_assert!(
+                        bound <= limit * (1.0 + 1e-6),
+                        "leg {} {joint}: acceleration bound {bound} over the limit {limit}",
+                        i + 1
+                    );
+                    if plan.roles()[i] != LegRole::Air {
+                        accelerations_proven = true;
+                    }
+                }
                 let step = (q - prev.legs[i].joints[j]).abs();
                 let allowed = l.max_rate * (t - prev.time) * (1.0 + 1e-6) + 1e-9;
                 prop_assert!(
@@ -257,6 +295,12 @@ fn check<const N: usize>(c: &Case) -> Result<(bool, bool), TestCaseError> {
             }
         }
         prev = s;
+    }
+    if acceleration_limit(c).is_some() {
+        prop_assert!(
+            accelerations_proven,
+            "no moving leg had its accelerations proven"
+        );
     }
     Ok((true, plan.roles().contains(&LegRole::Follower)))
 }

@@ -551,3 +551,66 @@ fn attitude_trajectory_f32_and_f64() {
         epsilon = 1e-6
     );
 }
+
+/// Inside every segment between the knots, the acceleration changes no faster than
+/// `peak_jerk_between_knots` says (differenced at 4000 points a segment, scaled and not): zero
+/// for the trapezoid and the linear baseline, whose `s''` only jumps at the knots, and the peak
+/// jerk for the smooth profiles; the trapezoid's acceleration does jump at its inner knots.
+#[test]
+fn the_jerk_between_knots_bounds_each_segment() {
+    let limits = JerkLimits::new(1.5, 4.0, 30.0).unwrap();
+    let profiles = [
+        AnyProfile::from(Quintic::new(1.3).unwrap()),
+        AnyProfile::from(Septic::new(0.7).unwrap()),
+        AnyProfile::from(PaperSCurve::new(2.0, 0.5).unwrap()),
+        AnyProfile::from(JerkLimited::new(1.0, limits).unwrap()),
+        AnyProfile::from(Trapezoidal::new(2.0, 0.25).unwrap()),
+        AnyProfile::from(Linear::new(1.5).unwrap()),
+    ];
+    for profile in profiles {
+        check_segments(&profile, &format!("{profile:?}"));
+        check_segments(
+            &profile.scaled_to(0.8).unwrap(),
+            &format!("{profile:?} at 0.8 s"),
+        );
+    }
+    let trapezoid = Trapezoidal::<f64>::new(2.0, 0.25).unwrap();
+    assert_eq!(trapezoid.peak_jerk_between_knots(), 0.0);
+    assert_eq!(
+        Linear::<f64>::new(1.0).unwrap().peak_jerk_between_knots(),
+        0.0
+    );
+    let k = trapezoid.knots();
+    let jump = trapezoid
+        .sample(k.as_slice()[1] * (1.0 + 1e-9))
+        .acceleration
+        - trapezoid
+            .sample(k.as_slice()[1] * (1.0 - 1e-9))
+            .acceleration;
+    assert!(jump.abs() > 1.0, "{jump}");
+    let quintic = Quintic::<f64>::new(1.3).unwrap();
+    assert_eq!(quintic.peak_jerk_between_knots(), quintic.peak_jerk());
+}
+
+fn check_segments<P: Profile<f64>>(p: &P, name: &str) {
+    let bound = p.peak_jerk_between_knots();
+    assert!(bound.is_finite(), "{name}");
+    let knots = p.knots();
+    for w in knots.as_slice().windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let n = 4000;
+        let h = (b - a) / f64::from(n);
+        let mut worst = 0.0f64;
+        for k in 1..n {
+            let t = a + h * f64::from(k);
+            let d = (p.sample(t + h / 4.0).acceleration - p.sample(t - h / 4.0).acceleration)
+                / (h / 2.0);
+            worst = worst.max(d.abs());
+        }
+        let scale = p.peak_acceleration().min(1e12) / (b - a);
+        assert!(
+            worst <= bound * (1.0 + 1e-6) + 1e-9 * scale,
+            "{name}: {worst} above {bound} in [{a}, {b}]"
+        );
+    }
+}

@@ -10,6 +10,7 @@ use crate::planner::certify::{
     certify_leg, prove_rates, turn_rate_bound, FootMotion, LegCertificate, Motion, RateFailure,
     RateGoal, RateProof, SwingFoot, VISIT_BUDGET,
 };
+use crate::planner::certify_accel::{prove_accelerations, turn_cubed, JerkMotion};
 use crate::planner::extrema::Troughs;
 use crate::planner::foothold::{footholds, Swing};
 use crate::planner::halving::{prove_by_halving, Verdict};
@@ -22,6 +23,7 @@ use crate::planner::validate::validate;
 use crate::planner::{
     Ground, LegRole, PeriodChoice, PlanRequest, PlannerConfig, RATE_PROOF_TOLERANCE,
 };
+use crate::profile::common::infinity;
 use crate::profile::{AttitudePath, AttitudeTrajectory, Profile, Scaled};
 use crate::scalar::{c, Real};
 use crate::stability::{Plane, SupportPolygon};
@@ -122,6 +124,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         rate_peak_taus: [[T::zero(); 3]; N],
         min_clearance_tau: T::zero(),
         rate_bounds: [[T::zero(); 3]; N],
+        acc_bounds: [[infinity(); 3]; N],
         acc_peaks: [[T::zero(); 3]; N],
         report: ValidationReport {
             static_margin: T::zero(),
@@ -135,6 +138,7 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
             peak_rates: [[T::zero(); 3]; N],
             peak_rate_times: [[T::zero(); 3]; N],
             rate_bounds: [[T::zero(); 3]; N],
+            acceleration_bounds: [[infinity(); 3]; N],
             rate_limits: robot.legs().map(|l| {
                 let lim = l.limits();
                 [lim.coxa.max_rate, lim.femur.max_rate, lim.tibia.max_rate]
@@ -303,6 +307,52 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
     if tight && t_proof > period {
         period = t_proof;
         plan.report.shortest_period = t_proof;
+    }
+
+    // The accelerations proven between the instants, for every joint with an acceleration
+    // limit: below it at a natural or fixed period; for the shortest period, bounds within
+    // RATE_PROOF_TOLERANCE of the largest found, which lengthen the period if they need to.
+    let mut t_acc = T::zero();
+    for i in 0..N {
+        let limits = acc_limits[i];
+        if roles[i] == LegRole::Air {
+            // Held joints do not move.
+            plan.acc_bounds[i] = [T::zero(); 3];
+            continue;
+        }
+        if limits.iter().all(Option::is_none) {
+            continue;
+        }
+        let unlimited = infinity::<T>();
+        let goal = if tight {
+            RateGoal::Tight {
+                start: limits.map(|l| l.map_or(unlimited, |l| l * period * period)),
+                rtol: c(RATE_PROOF_TOLERANCE),
+            }
+        } else {
+            RateGoal::Below(limits.map(|l| l.map_or(unlimited, |l| l * period * period * slack)))
+        };
+        let proof = prove_leg_accelerations(&plan, &unit, i, goal).map_err(|(tau, f)| match f {
+            RateFailure::Mapping(e) => e.with_leg(i + 1).at_time(f64_of(tau * period)),
+            RateFailure::Exceeds { joint, value } => Error::JointLimit {
+                leg: Some(i + 1),
+                joint,
+                kind: LimitKind::Acceleration,
+                value: f64_of(value / period / period),
+                bound: limits[joint.index()].map_or(f64::INFINITY, f64_of),
+                time: Some(f64_of(tau * period)),
+            },
+        })?;
+        for j in 0..3 {
+            if let Some(l) = limits[j] {
+                plan.acc_bounds[i][j] = proof.bounds[j];
+                t_acc = t_acc.max((proof.bounds[j] / l).sqrt());
+            }
+        }
+    }
+    if tight && t_acc > period {
+        period = t_acc;
+        plan.report.shortest_period = t_acc;
     }
 
     // Validation, lengthening the shortest period while only the inertial term breaks the
@@ -552,6 +602,51 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
     )
 }
 
+/// Runs the acceleration proof for support or follower leg `i` along `unit`: the profile's
+/// jerk between its knots bounds `s'''`, and where its acceleration jumps (no finite peak
+/// jerk) the proof splits its intervals at the inner knots.
+fn prove_leg_accelerations<T: Real, const N: usize, P: Profile<T>>(
+    plan: &PosturePlan<T, N, P>,
+    unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+    i: usize,
+    goal: RateGoal<T>,
+) -> Result<RateProof<T>, (T, RateFailure<T>)> {
+    let leg = &plan.config.robot.legs()[i];
+    let profile = unit.profile();
+    let foot = match (plan.roles[i], &plan.swings[i]) {
+        (LegRole::Follower, Some(sw)) => FootMotion::Swing(sw),
+        _ => FootMotion::Fixed(&plan.stance.feet[i]),
+    };
+    let peaks = ProfilePeaks {
+        s3: profile.peak_jerk_between_knots(),
+        ..ProfilePeaks::of(profile)
+    };
+    let jumps = !profile.peak_jerk().is_finite();
+    let knots = profile.knots();
+    let inner = knots.as_slice();
+    let inner = if jumps && inner.len() > 2 {
+        &inner[1..inner.len() - 1]
+    } else {
+        &[]
+    };
+    let motion = JerkMotion {
+        motion: Motion::new(unit.path(), peaks, foot),
+        turn_cubed: turn_cubed(&unit.path().delta()),
+        knots: inner,
+    };
+    prove_accelerations(
+        leg,
+        &plan.branches[i],
+        &motion,
+        |tau| {
+            let x = profile.sample(tau);
+            (x.velocity, x.acceleration)
+        },
+        |tau| plan.heel_acceleration(unit, tau, i),
+        goal,
+    )
+}
+
 /// Proves that a foot held at `foot` in the body frame stays more than `clearance` above
 /// `plane` while the body moves along `path`: its height `h(s) = n·(R(E(s))·f + c(s) − p₀)`
 /// changes at most `L = (|Δα| + |Δβ| + |Δγ|)·|f| + |Δc|` per unit of s, so on an interval of
@@ -776,6 +871,194 @@ mod tests {
                     i + 1
                 );
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod acceleration_tests {
+    //! The acceleration proof run on its own against the Section 5 plan's legs, with the paper's
+    //! S-curve and with the trapezoid, whose acceleration jumps at its knots.
+    use super::*;
+    use crate::planner::certify::{RATE_INTERVAL_BUDGET, START_INTERVALS};
+    use crate::{AnyProfile, PlanRequest, PosturePlanner};
+
+    type Paper = PosturePlan<f64, 6, AnyProfile<f64>>;
+    type Unit = AttitudeTrajectory<f64, Scaled<f64, AnyProfile<f64>>>;
+
+    fn section5(profile: AnyProfile<f64>) -> (Paper, Unit) {
+        let planner = PosturePlanner::new(PlannerConfig {
+            profile,
+            ..PlannerConfig::new(crate::paper_prototype::<f64>())
+        });
+        let plan = planner.plan(&PlanRequest::paper_section5()).unwrap();
+        let unit = plan.trajectory.with_period(1.0).unwrap();
+        (plan, unit)
+    }
+
+    /// Leg `i`'s largest `|d²q_j/dτ²|` at 20 001 instants, and when.
+    fn sampled_peaks(plan: &Paper, unit: &Unit, i: usize) -> [(f64, f64); 3] {
+        let mut peaks = [(0.0f64, 0.0f64); 3];
+        for k in 0..=20_000 {
+            let tau = f64::from(k) / 20_000.0;
+            let [_, _, g] = plan.heel_acceleration(unit, tau, i).unwrap();
+            for j in 0..3 {
+                if g[j].abs() > peaks[j].0 {
+                    peaks[j] = (g[j].abs(), tau);
+                }
+            }
+        }
+        peaks
+    }
+
+    /// The trapezoid with knots at 0.29 and 0.71: inside a starting interval (dyadic knots
+    /// would never be), on the far side of its midpoint from the accelerating segment, so
+    /// that the midpoint sees the cruise.
+    fn trapezoid() -> AnyProfile<f64> {
+        AnyProfile::from(crate::Trapezoidal::new(1.0, 0.29).unwrap())
+    }
+
+    fn profiles() -> [AnyProfile<f64>; 2] {
+        [AnyProfile::paper(), trapezoid()]
+    }
+
+    /// A tight goal started at half the accelerations found rises to what the proof finds and
+    /// ends within the tolerance of the largest accelerations found (or of the floor), inside
+    /// the budget, for support legs and the follower, with either profile.
+    #[test]
+    fn a_tight_acceleration_proof_rises_to_the_accelerations_found() {
+        for profile in profiles() {
+            let (plan, unit) = section5(profile);
+            for i in [0, 1, 2, 5] {
+                let peaks = sampled_peaks(&plan, &unit, i);
+                let goal = RateGoal::Tight {
+                    start: peaks.map(|p| p.0 / 2.0),
+                    rtol: RATE_PROOF_TOLERANCE,
+                };
+                let proof = prove_leg_accelerations(&plan, &unit, i, goal).unwrap();
+                assert!(
+                    proof.intervals < RATE_INTERVAL_BUDGET,
+                    "leg {}: {proof:?}",
+                    i + 1
+                );
+                let largest = peaks.iter().fold(0.0f64, |a, p| a.max(p.0));
+                for j in 0..3 {
+                    let want = peaks[j].0.max(largest * RATE_PROOF_TOLERANCE / 2.0);
+                    assert!(proof.bounds[j] >= peaks[j].0, "leg {}: {proof:?}", i + 1);
+                    assert!(
+                        proof.bounds[j] <= want * (1.0 + 3.0 * RATE_PROOF_TOLERANCE),
+                        "leg {} joint {j}: {proof:?} against {peaks:?} ({profile:?})",
+                        i + 1
+                    );
+                }
+            }
+        }
+    }
+
+    /// A goal just under a joint's largest acceleration is refused at the first midpoint found
+    /// above it, with the acceleration found there, near when it peaks; one just above it is
+    /// proven.
+    #[test]
+    fn an_acceleration_found_above_a_fixed_goal_is_refused_with_it() {
+        for profile in profiles() {
+            let (plan, unit) = section5(profile);
+            for i in [0, 1, 5] {
+                let peaks = sampled_peaks(&plan, &unit, i);
+                let j = (0..3)
+                    .max_by(|&a, &b| peaks[a].0.total_cmp(&peaks[b].0))
+                    .unwrap();
+                let mut goal = peaks.map(|p| p.0 * 10.0);
+                goal[j] = peaks[j].0 * (1.0 - 1e-3);
+                let (tau, failure) =
+                    prove_leg_accelerations(&plan, &unit, i, RateGoal::Below(goal)).unwrap_err();
+                let RateFailure::Exceeds { joint, value } = failure else {
+                    panic!("leg {}: {failure:?}", i + 1);
+                };
+                assert_eq!(joint.index(), j, "leg {}", i + 1);
+                let [_, _, g] = plan.heel_acceleration(&unit, tau, i).unwrap();
+                assert_eq!(value, g[j].abs(), "leg {}", i + 1);
+                assert!(value > goal[j], "leg {}", i + 1);
+                goal[j] = peaks[j].0 * 1.01;
+                let proof =
+                    prove_leg_accelerations(&plan, &unit, i, RateGoal::Below(goal)).unwrap();
+                assert!(proof.bounds[j] <= goal[j] && proof.bounds[j] >= peaks[j].0);
+            }
+        }
+    }
+
+    /// An interval that contains one of the trapezoid's knots is bounded on each side from
+    /// that side's own midpoint: the proof looks at `(a + κ)/2` and `(κ + b)/2`, never at the
+    /// interval's own midpoint, which may lie on the other side of the jump.
+    #[test]
+    fn an_interval_across_a_knot_is_bounded_from_each_side() {
+        let (plan, unit) = section5(trapezoid());
+        let knots = unit.profile().knots();
+        let inner = &knots.as_slice()[1..3];
+        let i = 1;
+        let leg = &plan.config.robot.legs()[i];
+        let profile = unit.profile();
+        let peaks = ProfilePeaks {
+            s3: profile.peak_jerk_between_knots(),
+            ..ProfilePeaks::of(profile)
+        };
+        let motion = JerkMotion {
+            motion: Motion::new(unit.path(), peaks, FootMotion::Fixed(&plan.stance.feet[i])),
+            turn_cubed: turn_cubed(&unit.path().delta()),
+            knots: inner,
+        };
+        let seen = core::cell::RefCell::new(std::vec::Vec::new());
+        let found = sampled_peaks(&plan, &unit, i);
+        prove_accelerations(
+            leg,
+            &plan.branches[i],
+            &motion,
+            |tau| {
+                let x = profile.sample(tau);
+                (x.velocity, x.acceleration)
+            },
+            |tau| {
+                seen.borrow_mut().push(tau);
+                plan.heel_acceleration(&unit, tau, i)
+            },
+            RateGoal::Below(found.map(|p| p.0 * 2.0)),
+        )
+        .unwrap();
+        let seen = seen.into_inner();
+        let n = START_INTERVALS as f64;
+        for &kn in inner {
+            let k = (kn * n).floor();
+            let (a, b) = (k / n, (k + 1.0) / n);
+            assert!(a < kn && kn < b);
+            assert!(seen.contains(&((a + kn) / 2.0)), "{kn}: {seen:?}");
+            assert!(seen.contains(&((kn + b) / 2.0)), "{kn}: {seen:?}");
+            assert!(!seen.contains(&((a + b) / 2.0)), "{kn}: {seen:?}");
+        }
+    }
+
+    /// Where the trapezoid's acceleration jumps, the proof bounds each side from its own
+    /// segment: the bound is at least the larger side's value, and splitting at the knots is
+    /// what makes it converge (without the split, the interval across a knot is never proven
+    /// tight and a tight goal runs out of budget).
+    #[test]
+    fn the_trapezoids_jumps_are_bounded_from_either_side() {
+        let (plan, unit) = section5(trapezoid());
+        let knot = unit.profile().knots().as_slice()[1];
+        for i in [0, 1] {
+            let peaks = sampled_peaks(&plan, &unit, i);
+            let sides =
+                [knot - 1e-9, knot + 1e-9].map(|t| plan.heel_acceleration(&unit, t, i).unwrap()[2]);
+            let jump = (sides[0] - sides[1]).abs().max();
+            assert!(jump > 1e-3 * peaks[1].0, "leg {}: {sides:?}", i + 1);
+            let goal = RateGoal::Tight {
+                start: peaks.map(|p| p.0),
+                rtol: RATE_PROOF_TOLERANCE,
+            };
+            let proof = prove_leg_accelerations(&plan, &unit, i, goal).unwrap();
+            for j in 0..3 {
+                let side = sides[0][j].abs().max(sides[1][j].abs());
+                assert!(proof.bounds[j] >= side, "leg {}: {proof:?}", i + 1);
+            }
+            assert!(proof.intervals < RATE_INTERVAL_BUDGET, "{proof:?}");
         }
     }
 }

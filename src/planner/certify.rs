@@ -677,7 +677,7 @@ pub(crate) mod tests {
 
     /// A body path between random poses: origins within 0.1 m of W's, attitudes within 60° on
     /// every axis.
-    fn random_path(draw: &mut dyn FnMut(f64, f64) -> f64) -> AttitudePath<f64> {
+    pub(crate) fn random_path(draw: &mut dyn FnMut(f64, f64) -> f64) -> AttitudePath<f64> {
         let mut v = |r: f64| [draw(-r, r), draw(-r, r), draw(-r, r)];
         let (c0, c1) = (v(0.1), v(0.1));
         let (e0, e1) = (v(60.0), v(60.0));
@@ -696,7 +696,7 @@ pub(crate) mod tests {
             .fold(0.0, f64::max)
     }
 
-    fn pose(position: [f64; 3], deg: [f64; 3]) -> BodyPose<f64> {
+    pub(crate) fn pose(position: [f64; 3], deg: [f64; 3]) -> BodyPose<f64> {
         BodyPose {
             position: Vector3::from(position),
             attitude: Attitude::from_degrees(deg),
@@ -892,7 +892,7 @@ pub(crate) mod tests {
 
     /// The profiles the rate proof meets, at period 1: smooth, with stepping acceleration,
     /// with stepping velocity.
-    fn unit_profile(kind: u8) -> Scaled<f64, AnyProfile<f64>> {
+    pub(crate) fn unit_profile(kind: u8) -> Scaled<f64, AnyProfile<f64>> {
         let p = match kind % 6 {
             0 => AnyProfile::paper(),
             1 => AnyProfile::jerk_limited(0.9, 2.5, 20.0).unwrap(),

@@ -50,6 +50,8 @@ struct PlanFile<T: Real, const N: usize, P> {
     min_clearance_tau: T,
     #[serde(with = "crate::serde_array")]
     rate_bounds: [[T; 3]; N],
+    #[serde(with = "crate::serde_array::unbounded")]
+    acc_bounds: [[T; 3]; N],
     report: ValidationReport<T, N>,
     #[serde(with = "crate::serde_array")]
     branches: [Branch<T>; N],
@@ -71,6 +73,7 @@ impl<T: Real, const N: usize, P: Profile<T> + Clone> PlanFile<T, N, P> {
             acc_peaks: plan.acc_peaks,
             min_clearance_tau: plan.min_clearance_tau,
             rate_bounds: plan.rate_bounds,
+            acc_bounds: plan.acc_bounds,
             report: plan.report,
             branches: plan.branches,
         }

@@ -124,6 +124,46 @@ impl<T: Real> FootBall<T> {
             self.d_hi * w / (l2 * l3 * s3),
         ]
     }
+
+    /// Bounds on `|θ⃛1|`, `|θ⃛2|`, `|θ⃛3|` anywhere in the ball for foot speeds up to `speed`,
+    /// accelerations up to `accel` and jerks up to `jerk`, given bounds `k` on the joint rates
+    /// and `m` on the joint accelerations there (those of [`FootBall::rate_bounds`] and
+    /// [`FootBall::acceleration_bounds`], or tighter).
+    ///
+    /// Eq. 1 three times differentiated, in the leg's cylindrical coordinates. The coxa: from
+    /// `ρ·θ̈1 + 2·ρ̇·θ̇1 = a_t` (the acceleration across the leg's plane) and
+    /// `ρ̈ = a_r + ρ·θ̇1²`, `ρ·θ⃛1 = j_t − 3·θ̇1·a_r − 3·ρ̇·θ̈1 − 2·ρ·θ̇1³`. The plane: with
+    /// `w = l2·u(θ2) + l3·u(θ2 + θ3)` the femur-to-foot vector, `J₂·(θ⃛2, θ⃛3) = w⃛ +
+    /// l2·(3·θ̇2·θ̈2·u2 + θ̇2³·u2⊥) + l3·(3·θ̇23·θ̈23·u23 + θ̇23³·u23⊥)`, where
+    /// `w⃛ = (±ρ⃛, z⃛)` and `ρ⃛ = j_r + θ̇1·a_t + ρ̇·θ̇1² + 2·ρ·θ̇1·θ̈1`; `J₂⁻¹`'s rows have
+    /// norms `1/(l2·|s3|)` and `d/(l2·l3·|s3|)` as for the rates.
+    pub(crate) fn jerk_bounds(
+        &self,
+        links: &LinkLengths<T>,
+        k: &[T; 3],
+        m: &[T; 3],
+        motion: [T; 3],
+    ) -> [T; 3] {
+        let [speed, accel, jerk] = motion;
+        let (l2, l3) = (links.femur, links.tibia);
+        let (rho_lo, rho_hi) = self.rho;
+        let s3 = self.s3_min;
+        let (two, three): (T, T) = (c(2.0), c(3.0));
+        let k23 = (k[1] + k[2]).min(speed / (l3 * s3));
+        let m23 = m[1] + m[2];
+        let rho_dot = (l2 * k[1] + l3 * k23).min(speed);
+        let coxa = jerk
+            + three * k[0] * accel
+            + three * rho_dot * m[0]
+            + two * rho_hi * k[0] * k[0] * k[0];
+        let w = jerk
+            + k[0] * accel
+            + rho_dot * k[0] * k[0]
+            + two * rho_hi * k[0] * m[0]
+            + l2 * k[1] * (three * m[1] + k[1] * k[1])
+            + l3 * k23 * (three * m23 + k23 * k23);
+        [coxa / rho_lo, w / (l2 * s3), self.d_hi * w / (l2 * l3 * s3)]
+    }
 }
 
 /// The largest eigenvalue of `e23·e23ᵀ/l2 + e2·e2ᵀ/l3` for unit vectors `e2`, `e23` at an
@@ -373,16 +413,27 @@ mod tests {
             size: f64,
             joint: impl Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
         ) {
+            self.assert_attained_within(bounds, size, 1e-9, joint);
+        }
+
+        /// [`Attaining::assert_attained`] to a relative `tol`.
+        fn assert_attained_within(
+            &self,
+            bounds: [f64; 3],
+            size: f64,
+            tol: f64,
+            joint: impl Fn(&Vector3<f64>, &Vector3<f64>) -> Vector3<f64>,
+        ) {
             let coxa = joint(&self.near, &(self.across * size)).x.abs();
             assert!(
-                (coxa - bounds[0]).abs() < 1e-9 * bounds[0],
+                (coxa - bounds[0]).abs() < tol * bounds[0],
                 "{coxa} {bounds:?}"
             );
             for j in [1, 2] {
                 let row = self.inverse.row(j).transpose();
                 let got = joint(&self.far, &(row * (size / row.norm())))[j].abs();
                 assert!(
-                    (got - bounds[j]).abs() < 1e-9 * bounds[j],
+                    (got - bounds[j]).abs() < tol * bounds[j],
                     "{j}: {got} {bounds:?}"
                 );
             }
@@ -443,6 +494,92 @@ mod tests {
         at.assert_attained(m, 2.0, |x, a| {
             let sol = at.leg.solve_on(x, &at.branch).unwrap();
             at.leg.accelerations_at(&sol, &Vector3::zeros(), a).unwrap()
+        });
+    }
+
+    /// The joints' jerk at `x` on `branch` for a foot moving with velocity `v`, acceleration
+    /// `a` and jerk `j` there: the accelerations (`Leg::accelerations_at`, exact) along the
+    /// cubic foot path `x + v·t + a·t²/2 + j·t³/6` differenced centrally over a time short
+    /// against the ball's own scale (the foot moves 1e-5 of its smallest length `g`).
+    fn joint_jerk(
+        leg: &Leg<f64>,
+        branch: &Branch<f64>,
+        g: f64,
+        [x, v, a, j]: [Vector3<f64>; 4],
+    ) -> Vector3<f64> {
+        let move_by = 1e-5 * g;
+        let dt = [
+            move_by / v.norm(),
+            (2.0 * move_by / a.norm()).sqrt(),
+            (6.0 * move_by / j.norm()).cbrt(),
+        ]
+        .into_iter()
+        .fold(f64::INFINITY, f64::min);
+        let acc = |t: f64| {
+            let p = x + v * t + a * (t * t / 2.0) + j * (t * t * t / 6.0);
+            let sol = leg.solve_on(&p, branch).unwrap();
+            let rates = leg
+                .rates_at(&sol, &(v + a * t + j * (t * t / 2.0)))
+                .unwrap();
+            leg.accelerations_at(&sol, &rates, &(a + j * t)).unwrap()
+        };
+        (acc(dt) - acc(-dt)) / (2.0 * dt)
+    }
+
+    /// The jerk bounds are never below the joints' jerk at any point of the ball, for any
+    /// velocity, acceleration and jerk of the foot up to their bounds (1000 random balls, 20
+    /// points each): with the ball's own rate and acceleration bounds, and with each point's
+    /// own rates and accelerations as the bounds, as the proof's feedback makes them.
+    #[test]
+    fn jerk_bounds_hold_over_the_ball() {
+        let mut draw = uniform(15);
+        for case in 0..1000 {
+            let (leg, branch, p, radius, ball) = random_ball(&mut draw);
+            let motion = [draw(0.01, 1.0), draw(0.0, 10.0), draw(0.0, 100.0)];
+            let links = leg.links();
+            let k = ball.rate_bounds(links, motion[0]);
+            let m = ball.acceleration_bounds(links, &k, motion[0], motion[1]);
+            let bounds = ball.jerk_bounds(links, &k, &m, motion);
+            let g = ball.rho.0.min(links.femur.min(links.tibia) * ball.s3_min);
+            for _ in 0..20 {
+                let x = p + in_ball(&mut draw, radius);
+                let sol = leg.solve_on(&x, &branch).unwrap();
+                let [v, a, j] = motion.map(|size| in_ball(&mut draw, size));
+                let rates = leg.rates_at(&sol, &v).unwrap();
+                let acc = leg.accelerations_at(&sol, &rates, &a).unwrap();
+                let own = ball.jerk_bounds(links, &rates.abs().into(), &acc.abs().into(), motion);
+                let jerk = joint_jerk(&leg, &branch, g, [x, v, a, j]);
+                for i in 0..3 {
+                    let tol = 1e-6 * bounds[i];
+                    assert!(jerk[i].abs() <= bounds[i] + tol, "case {case}: {i}");
+                    assert!(
+                        jerk[i].abs() <= own[i] + 1e-6 * own[i] + 1e-9,
+                        "case {case}: {i}, own: {jerk} {own:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The jerk bounds are attained by the foot's jerk alone (at rest, neither moving nor
+    /// accelerating): the coxa's at the point nearest the axis, across the leg's plane; the
+    /// femur's and the knee's at the point farthest from the femur joint, along their rows of
+    /// `J⁻¹`.
+    #[test]
+    fn jerk_bounds_are_attained_at_rest() {
+        let at = attaining();
+        let links = at.leg.links();
+        let j = at
+            .ball
+            .jerk_bounds(links, &[0.0; 3], &[0.0; 3], [0.0, 0.0, 5.0]);
+        let g = at
+            .ball
+            .rho
+            .0
+            .min(links.femur.min(links.tibia) * at.ball.s3_min);
+        at.assert_attained_within(j, 5.0, 1e-7, |x, u| {
+            let zero = Vector3::zeros();
+            joint_jerk(&at.leg, &at.branch, g, [*x, zero, zero, *u])
         });
     }
 

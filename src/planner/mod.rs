@@ -25,6 +25,7 @@ use crate::stability::{MassProperties, Plane};
 
 mod build;
 pub mod certify;
+mod certify_accel;
 mod certify_margin;
 mod extrema;
 #[cfg(feature = "serde")]

@@ -110,6 +110,15 @@ pub struct ValidationReport<T: Real, const N: usize> {
     /// ([`certify`](super::certify)).
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub rate_bounds: [[T; 3]; N],
+    /// A proven upper bound of each joint's |θ̈| over the whole plan (rad/s²) where the joint
+    /// has an acceleration limit: at most that limit ([model: certified
+    /// accelerations](crate::model#certified-accelerations)). `+∞` for a joint without one
+    /// (nothing is proven there; [`peak_accelerations`](Self::peak_accelerations) gives what
+    /// the analysis found); zero for legs in the air, whose joints are held.
+    ///
+    /// With `serde`, `+∞` is written as none (JSON's `null`) and read back as `+∞`.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array::unbounded"))]
+    pub acceleration_bounds: [[T; 3]; N],
     /// Each joint's rate limit (rad/s), for comparison.
     #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub rate_limits: [[T; 3]; N],
@@ -192,10 +201,16 @@ pub struct PosturePlan<T: Real, const N: usize, P> {
     pub(super) min_clearance_tau: T,
     /// Proven upper bounds of each joint's |dq/dτ| (rad per unit of normalised time).
     pub(super) rate_bounds: [[T; 3]; N],
+    /// Proven upper bounds of each joint's |d²q/dτ²| where it has an acceleration limit, zero
+    /// for legs in the air, +∞ elsewhere (rad per unit of normalised time squared).
+    pub(super) acc_bounds: [[T; 3]; N],
     pub(super) report: ValidationReport<T, N>,
     /// The branch each leg was measured in, which support and follower legs continue on.
     pub(super) branches: [Branch<T>; N],
 }
+
+/// A leg's foot in its heel frame, its joint motion and its joint accelerations.
+type HeelMotion<T> = (Vector3<T>, LegMotion<T>, Vector3<T>);
 
 /// The quantities every leg shares at one instant of a plan.
 pub(super) struct Instant<T: Real> {
@@ -577,6 +592,24 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         at: &Instant<T>,
         i: usize,
     ) -> Result<(LegMotion<T>, Vector3<T>), Error> {
+        self.heel_motion(at, i).map(|(_, m, acc)| (m, acc))
+    }
+
+    /// Leg `i`'s foot in its heel frame, its joint motion and its joint accelerations at
+    /// normalised time `tau` along `unit` (the plan's path at period 1), for the acceleration
+    /// proof: `[p, dq/dτ, d²q/dτ²]`.
+    pub(super) fn heel_acceleration(
+        &self,
+        unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+        tau: T,
+        i: usize,
+    ) -> Result<[Vector3<T>; 3], Error> {
+        let (p, m, acc) = self.heel_motion(&self.instant(unit, tau), i)?;
+        Ok([p, m.rates, acc])
+    }
+
+    /// [`leg_with_acceleration`](Self::leg_with_acceleration) with the heel-frame foot first.
+    fn heel_motion(&self, at: &Instant<T>, i: usize) -> Result<HeelMotion<T>, Error> {
         let leg = &self.config.robot.legs()[i];
         let (foot, velocity, acceleration) = match (self.roles[i], &self.swings[i]) {
             (LegRole::Follower, Some(sw)) => {
@@ -601,6 +634,7 @@ impl<T: Real, const N: usize, P: Profile<T>> PosturePlan<T, N, P> {
         let rates = leg.rates_at(&sol, &v).map_err(named)?;
         let acc = leg.accelerations_at(&sol, &rates, &a).map_err(named)?;
         Ok((
+            p,
             LegMotion {
                 joints: sol.joints,
                 rates,

@@ -42,6 +42,7 @@ pub(super) fn validate<T: Real, const N: usize, P: Profile<T>>(
             };
             report.peak_rate_times[i][j] = plan.rate_peak_taus[i][j] * period;
             report.rate_bounds[i][j] = plan.rate_bounds[i][j] / period;
+            report.acceleration_bounds[i][j] = plan.acc_bounds[i][j] / period / period;
         }
     }
     let snapshot = &*plan;

@@ -191,6 +191,10 @@ impl<T: Real> Profile<T> for AnyProfile<T> {
         dispatch!(self, p => p.peak_jerk())
     }
 
+    fn peak_jerk_between_knots(&self) -> T {
+        dispatch!(self, p => p.peak_jerk_between_knots())
+    }
+
     fn knots(&self) -> Knots<T> {
         dispatch!(self, p => p.knots())
     }

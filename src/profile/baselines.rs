@@ -179,6 +179,11 @@ impl<T: Real> Profile<T> for Trapezoidal<T> {
         infinity()
     }
 
+    /// Zero: s'' is constant on every segment; it jumps only at the knots.
+    fn peak_jerk_between_knots(&self) -> T {
+        T::zero()
+    }
+
     fn knots(&self) -> Knots<T> {
         let ta = self.acceleration_time();
         let tt = self.period;
@@ -280,6 +285,11 @@ impl<T: Real> Profile<T> for Linear<T> {
     /// Infinite: s' jumps.
     fn peak_jerk(&self) -> T {
         infinity()
+    }
+
+    /// Zero: between its two knots (its ends) s' is constant.
+    fn peak_jerk_between_knots(&self) -> T {
+        T::zero()
     }
 
     fn knots(&self) -> Knots<T> {

@@ -9,7 +9,7 @@ use crate::scalar::Real;
 
 mod any;
 mod baselines;
-mod common;
+pub(crate) mod common;
 mod jerk_limited;
 mod paper_scurve;
 mod period;
@@ -85,6 +85,15 @@ pub trait Profile<T: Real> {
 
     /// The largest |s'''| over the profile (1/s³); infinite when s'' jumps.
     fn peak_jerk(&self) -> T;
+
+    /// The largest |s'''| inside the segments between the [`knots`](Profile::knots) (1/s³),
+    /// where the profile is smooth: finite for a profile whose acceleration jumps only at its
+    /// knots (the trapezoid's is zero). The planner's acceleration proof splits its intervals
+    /// at the knots and bounds each piece with it. By default the peak jerk, which is always
+    /// an upper bound (infinite, and so no use to the proof, when s'' jumps).
+    fn peak_jerk_between_knots(&self) -> T {
+        self.peak_jerk()
+    }
 
     /// The segment boundaries, including 0 and T.
     fn knots(&self) -> Knots<T>;

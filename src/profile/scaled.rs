@@ -161,6 +161,10 @@ impl<T: Real, P: Profile<T>> Profile<T> for Scaled<T, P> {
         self.inner.peak_jerk() * self.rate * self.rate * self.rate
     }
 
+    fn peak_jerk_between_knots(&self) -> T {
+        self.inner.peak_jerk_between_knots() * self.rate * self.rate * self.rate
+    }
+
     /// The inner knots times T′/T0 (the last one exactly T′; knots that rounding merges count
     /// once).
     fn knots(&self) -> Knots<T> {
