@@ -714,16 +714,12 @@ mod tests {
         planner.plan(&PlanRequest::paper_section5()).unwrap()
     }
 
-    /// Leg `i`'s largest `|dq_j/dτ|` at 20 001 instants, and when.
-    fn sampled_peaks(
-        plan: &Paper,
-        unit: &AttitudeTrajectory<f64, Scaled<f64, crate::AnyProfile<f64>>>,
-        i: usize,
-    ) -> [(f64, f64); 3] {
+    /// Each component's largest `|f(τ)|` at 20 001 instants, and when.
+    pub(super) fn peaks_of(f: impl Fn(f64) -> Vector3<f64>) -> [(f64, f64); 3] {
         let mut peaks = [(0.0f64, 0.0f64); 3];
         for k in 0..=20_000 {
             let tau = f64::from(k) / 20_000.0;
-            let (_, f) = plan.heel_point(unit, tau, i).unwrap();
+            let f = f(tau);
             for j in 0..3 {
                 if f[j].abs() > peaks[j].0 {
                     peaks[j] = (f[j].abs(), tau);
@@ -731,6 +727,54 @@ mod tests {
             }
         }
         peaks
+    }
+
+    /// Leg `i`'s largest `|dq_j/dτ|` at 20 001 instants, and when.
+    fn sampled_peaks(
+        plan: &Paper,
+        unit: &AttitudeTrajectory<f64, Scaled<f64, crate::AnyProfile<f64>>>,
+        i: usize,
+    ) -> [(f64, f64); 3] {
+        peaks_of(|tau| plan.heel_point(unit, tau, i).unwrap().1)
+    }
+
+    /// A tight proof started low: inside the budget, never below the values found, and within
+    /// the tolerance of them (or of the floor, the tolerance times the largest).
+    pub(super) fn assert_risen_to(proof: &RateProof<f64>, peaks: &[(f64, f64); 3], what: &str) {
+        assert!(proof.intervals < RATE_INTERVAL_BUDGET, "{what}: {proof:?}");
+        let largest = peaks.iter().fold(0.0f64, |a, p| a.max(p.0));
+        for j in 0..3 {
+            let want = peaks[j].0.max(largest * RATE_PROOF_TOLERANCE / 2.0);
+            assert!(proof.bounds[j] >= peaks[j].0, "{what}: {proof:?}");
+            assert!(
+                proof.bounds[j] <= want * (1.0 + 3.0 * RATE_PROOF_TOLERANCE),
+                "{what}, joint {j}: {proof:?} against {peaks:?}"
+            );
+        }
+    }
+
+    /// Proves against a goal ten times the peaks but just under the largest one's: it must be
+    /// refused at a midpoint where `at` (the value the proof looks at) is above the goal, with
+    /// that value, naming the joint. Returns the goal, the joint and where it was refused.
+    pub(super) fn assert_refused_with_found(
+        peaks: &[(f64, f64); 3],
+        prove: impl Fn(RateGoal<f64>) -> Result<RateProof<f64>, (f64, RateFailure<f64>)>,
+        at: impl Fn(f64) -> Vector3<f64>,
+        what: &str,
+    ) -> ([f64; 3], usize, f64) {
+        let j = (0..3)
+            .max_by(|&a, &b| peaks[a].0.total_cmp(&peaks[b].0))
+            .unwrap();
+        let mut goal = peaks.map(|p| p.0 * 10.0);
+        goal[j] = peaks[j].0 * (1.0 - 1e-3);
+        let (tau, failure) = prove(RateGoal::Below(goal)).unwrap_err();
+        let RateFailure::Exceeds { joint, value } = failure else {
+            panic!("{what}: {failure:?}");
+        };
+        assert_eq!(joint.index(), j, "{what}");
+        assert_eq!(value, at(tau)[j].abs(), "{what}");
+        assert!(value > goal[j], "{what}");
+        (goal, j, tau)
     }
 
     /// Asked for bounds within 10⁻¹² of the rates found, the proof cannot get there within its
@@ -770,21 +814,7 @@ mod tests {
                 rtol: RATE_PROOF_TOLERANCE,
             };
             let proof = prove_leg_rates(&plan, &unit, i, goal).unwrap();
-            assert!(
-                proof.intervals < RATE_INTERVAL_BUDGET,
-                "leg {}: {proof:?}",
-                i + 1
-            );
-            let fastest = peaks.iter().fold(0.0f64, |a, p| a.max(p.0));
-            for j in 0..3 {
-                let want = peaks[j].0.max(fastest * RATE_PROOF_TOLERANCE / 2.0);
-                assert!(proof.bounds[j] >= peaks[j].0, "leg {}: {proof:?}", i + 1);
-                assert!(
-                    proof.bounds[j] <= want * (1.0 + 3.0 * RATE_PROOF_TOLERANCE),
-                    "leg {}: {proof:?} against {peaks:?}",
-                    i + 1
-                );
-            }
+            assert_risen_to(&proof, &peaks, &format!("leg {}", i + 1));
         }
     }
 
@@ -796,20 +826,12 @@ mod tests {
         let unit = plan.trajectory.with_period(1.0).unwrap();
         for i in [0, 1, 5] {
             let peaks = sampled_peaks(&plan, &unit, i);
-            let j = (0..3)
-                .max_by(|&a, &b| peaks[a].0.total_cmp(&peaks[b].0))
-                .unwrap();
-            let mut goal = peaks.map(|p| p.0 * 10.0);
-            goal[j] = peaks[j].0 * (1.0 - 1e-3);
-            let (tau, failure) =
-                prove_leg_rates(&plan, &unit, i, RateGoal::Below(goal)).unwrap_err();
-            let RateFailure::Exceeds { joint, value } = failure else {
-                panic!("leg {}: {failure:?}", i + 1);
-            };
-            assert_eq!(joint.index(), j, "leg {}", i + 1);
-            let (_, f) = plan.heel_point(&unit, tau, i).unwrap();
-            assert_eq!(value, f[j].abs(), "leg {}", i + 1);
-            assert!(value > goal[j], "leg {}", i + 1);
+            let (_, j, tau) = assert_refused_with_found(
+                &peaks,
+                |goal| prove_leg_rates(&plan, &unit, i, goal),
+                |tau| plan.heel_point(&unit, tau, i).unwrap().1,
+                &format!("leg {}", i + 1),
+            );
             assert!(
                 (tau - peaks[j].1).abs() < 0.05,
                 "leg {}: {tau} {:?}",
@@ -879,6 +901,7 @@ mod tests {
 mod acceleration_tests {
     //! The acceleration proof run on its own against the Section 5 plan's legs, with the paper's
     //! S-curve and with the trapezoid, whose acceleration jumps at its knots.
+    use super::tests::{assert_refused_with_found, assert_risen_to, peaks_of};
     use super::*;
     use crate::planner::certify::{RATE_INTERVAL_BUDGET, START_INTERVALS};
     use crate::{AnyProfile, PlanRequest, PosturePlanner};
@@ -898,17 +921,7 @@ mod acceleration_tests {
 
     /// Leg `i`'s largest `|d²q_j/dτ²|` at 20 001 instants, and when.
     fn sampled_peaks(plan: &Paper, unit: &Unit, i: usize) -> [(f64, f64); 3] {
-        let mut peaks = [(0.0f64, 0.0f64); 3];
-        for k in 0..=20_000 {
-            let tau = f64::from(k) / 20_000.0;
-            let [_, _, g] = plan.heel_acceleration(unit, tau, i).unwrap();
-            for j in 0..3 {
-                if g[j].abs() > peaks[j].0 {
-                    peaks[j] = (g[j].abs(), tau);
-                }
-            }
-        }
-        peaks
+        peaks_of(|tau| plan.heel_acceleration(unit, tau, i).unwrap()[2])
     }
 
     /// The trapezoid with knots at 0.29 and 0.71: inside a starting interval (dyadic knots
@@ -936,21 +949,7 @@ mod acceleration_tests {
                     rtol: RATE_PROOF_TOLERANCE,
                 };
                 let proof = prove_leg_accelerations(&plan, &unit, i, goal).unwrap();
-                assert!(
-                    proof.intervals < RATE_INTERVAL_BUDGET,
-                    "leg {}: {proof:?}",
-                    i + 1
-                );
-                let largest = peaks.iter().fold(0.0f64, |a, p| a.max(p.0));
-                for j in 0..3 {
-                    let want = peaks[j].0.max(largest * RATE_PROOF_TOLERANCE / 2.0);
-                    assert!(proof.bounds[j] >= peaks[j].0, "leg {}: {proof:?}", i + 1);
-                    assert!(
-                        proof.bounds[j] <= want * (1.0 + 3.0 * RATE_PROOF_TOLERANCE),
-                        "leg {} joint {j}: {proof:?} against {peaks:?} ({profile:?})",
-                        i + 1
-                    );
-                }
+                assert_risen_to(&proof, &peaks, &format!("{profile:?} leg {}", i + 1));
             }
         }
     }
@@ -964,20 +963,12 @@ mod acceleration_tests {
             let (plan, unit) = section5(profile);
             for i in [0, 1, 5] {
                 let peaks = sampled_peaks(&plan, &unit, i);
-                let j = (0..3)
-                    .max_by(|&a, &b| peaks[a].0.total_cmp(&peaks[b].0))
-                    .unwrap();
-                let mut goal = peaks.map(|p| p.0 * 10.0);
-                goal[j] = peaks[j].0 * (1.0 - 1e-3);
-                let (tau, failure) =
-                    prove_leg_accelerations(&plan, &unit, i, RateGoal::Below(goal)).unwrap_err();
-                let RateFailure::Exceeds { joint, value } = failure else {
-                    panic!("leg {}: {failure:?}", i + 1);
-                };
-                assert_eq!(joint.index(), j, "leg {}", i + 1);
-                let [_, _, g] = plan.heel_acceleration(&unit, tau, i).unwrap();
-                assert_eq!(value, g[j].abs(), "leg {}", i + 1);
-                assert!(value > goal[j], "leg {}", i + 1);
+                let (mut goal, j, _) = assert_refused_with_found(
+                    &peaks,
+                    |goal| prove_leg_accelerations(&plan, &unit, i, goal),
+                    |tau| plan.heel_acceleration(&unit, tau, i).unwrap()[2],
+                    &format!("{profile:?} leg {}", i + 1),
+                );
                 goal[j] = peaks[j].0 * 1.01;
                 let proof =
                     prove_leg_accelerations(&plan, &unit, i, RateGoal::Below(goal)).unwrap();

@@ -904,7 +904,25 @@ pub(crate) mod tests {
         Scaled::new(p, 1.0).unwrap()
     }
 
-    /// The heel-frame foot `p(τ) = Rᵀ(P − c) − mount` of a foot moving as `foot` while the
+    /// The heel-frame foot `p(τ) = Rᵀ(P − c) − mount` (for a fixed mount) of a foot moving as
+    /// `foot` while the body moves along `path` at `profile`.
+    pub(crate) fn heel_foot<'a>(
+        path: &'a AttitudePath<f64>,
+        profile: &'a Scaled<f64, AnyProfile<f64>>,
+        foot: FootMotion<'a, f64>,
+    ) -> impl Fn(f64) -> Vector3<f64> + 'a {
+        let mount = Vector3::new(0.06, 0.02, -0.01);
+        move |tau: f64| {
+            let s = profile.sample(tau).position;
+            let world = match foot {
+                FootMotion::Fixed(f) => *f,
+                FootMotion::Swing(sw) => sw.at(tau).0,
+            };
+            path.at(s).matrix().transpose() * (world - path.position_at(s)) - mount
+        }
+    }
+
+    /// The heel-frame foot ([`heel_foot`]) of a foot moving as `foot` while the
     /// body moves along `path` at `profile`; its largest speed and acceleration on
     /// `[m − h, m + h]` by central differences at 201 points (kept a step inside `[0, 1]`,
     /// where a stepping velocity is constant); and `Motion::on_interval`'s bounds there.
@@ -915,15 +933,7 @@ pub(crate) mod tests {
         m: f64,
         h: f64,
     ) -> (FootBounds<f64>, FootBounds<f64>) {
-        let mount = Vector3::new(0.06, 0.02, -0.01);
-        let p = |tau: f64| {
-            let s = profile.sample(tau).position;
-            let world = match foot {
-                FootMotion::Fixed(f) => *f,
-                FootMotion::Swing(sw) => sw.at(tau).0,
-            };
-            path.at(s).matrix().transpose() * (world - path.position_at(s)) - mount
-        };
+        let p = heel_foot(path, profile, foot);
         let d = 1e-4;
         let mut found = FootBounds {
             speed: 0.0f64,
@@ -1042,6 +1052,41 @@ pub(crate) mod tests {
         }
     }
 
+    /// Motions one at a time: a foot, the body shifting without turning, yawing about an origin
+    /// level with the foot, holding still, and a swing (lifted by `height`).
+    pub(crate) struct Alone {
+        pub(crate) foot: Vector3<f64>,
+        pub(crate) shift: AttitudePath<f64>,
+        pub(crate) yaw: AttitudePath<f64>,
+        pub(crate) still: AttitudePath<f64>,
+        pub(crate) swing: Swing<f64>,
+    }
+
+    pub(crate) fn alone(height: f64) -> Alone {
+        Alone {
+            foot: Vector3::new(0.25, 0.1, -0.05),
+            shift: AttitudePath::between(
+                pose([0.0, 0.0, 0.0], [20.0, -5.0, 3.0]),
+                pose([0.05, -0.03, 0.02], [20.0, -5.0, 3.0]),
+            )
+            .unwrap(),
+            yaw: AttitudePath::between(
+                pose([0.05, 0.0, -0.05], [0.0; 3]),
+                pose([0.05, 0.0, -0.05], [40.0, 0.0, 0.0]),
+            )
+            .unwrap(),
+            still: AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3]))
+                .unwrap(),
+            swing: Swing {
+                from: Vector3::new(0.2, -0.05, -0.1),
+                to: Vector3::new(0.25, 0.05, -0.1),
+                up: Vector3::z(),
+                height,
+                shape: SwingShape::Quintic,
+            },
+        }
+    }
+
     /// Each motion alone on a tiny interval, where the bound is attained: the body shifting
     /// (speed where ṡ peaks, acceleration where s̈ does), turning about one axis (the speed,
     /// the centripetal acceleration where s̈ is zero, the tangential one where ṡ is), and a
@@ -1052,27 +1097,13 @@ pub(crate) mod tests {
         let quintic = unit_profile(4);
         let trapezoid = unit_profile(2);
         let peak_s2 = 0.5 - 3f64.sqrt() / 6.0;
-        let foot = Vector3::new(0.25, 0.1, -0.05);
-        let shift = AttitudePath::between(
-            pose([0.0, 0.0, 0.0], [20.0, -5.0, 3.0]),
-            pose([0.05, -0.03, 0.02], [20.0, -5.0, 3.0]),
-        )
-        .unwrap();
-        // The body origin level with the foot, yawing about it.
-        let yaw = AttitudePath::between(
-            pose([0.05, 0.0, -0.05], [0.0; 3]),
-            pose([0.05, 0.0, -0.05], [40.0, 0.0, 0.0]),
-        )
-        .unwrap();
-        let still =
-            AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3])).unwrap();
-        let sw = Swing {
-            from: Vector3::new(0.2, -0.05, -0.1),
-            to: Vector3::new(0.25, 0.05, -0.1),
-            up: Vector3::z(),
-            height: 0.04,
-            shape: SwingShape::Quintic,
-        };
+        let Alone {
+            foot,
+            shift,
+            yaw,
+            still,
+            swing: sw,
+        } = alone(0.04);
         let near = |found: f64, bound: f64, what: &str| {
             assert!(
                 found <= bound * (1.0 + 1e-7),

@@ -224,7 +224,9 @@ mod tests {
     //! random motions with every profile, and attained by each motion alone where its jerk
     //! peaks.
     use super::*;
-    use crate::planner::certify::tests::{pose, random_path, uniform, unit_profile};
+    use crate::planner::certify::tests::{
+        alone, heel_foot, random_path, uniform, unit_profile, Alone,
+    };
     use crate::planner::certify::FootMotion;
     use crate::planner::foothold::Swing;
     use crate::planner::profile_bounds::ProfilePeaks;
@@ -242,15 +244,7 @@ mod tests {
         h: f64,
         d: f64,
     ) -> (f64, f64) {
-        let mount = Vector3::new(0.06, 0.02, -0.01);
-        let p = |tau: f64| {
-            let s = profile.sample(tau).position;
-            let world = match foot {
-                FootMotion::Fixed(f) => *f,
-                FootMotion::Swing(sw) => sw.at(tau).0,
-            };
-            path.at(s).matrix().transpose() * (world - path.position_at(s)) - mount
-        };
+        let p = heel_foot(path, profile, foot);
         let mut found = 0.0f64;
         for k in 0..=100 {
             let t = m - h + 2.0 * h * f64::from(k) / 100.0;
@@ -323,26 +317,13 @@ mod tests {
     fn the_heel_jerk_bound_is_attained_by_each_motion_alone() {
         let quintic = unit_profile(4);
         let (m, h, d) = (5e-4, 1e-6, 2e-4);
-        let foot = Vector3::new(0.25, 0.1, -0.05);
-        let shift = AttitudePath::between(
-            pose([0.0, 0.0, 0.0], [20.0, -5.0, 3.0]),
-            pose([0.05, -0.03, 0.02], [20.0, -5.0, 3.0]),
-        )
-        .unwrap();
-        let yaw = AttitudePath::between(
-            pose([0.05, 0.0, -0.05], [0.0; 3]),
-            pose([0.05, 0.0, -0.05], [40.0, 0.0, 0.0]),
-        )
-        .unwrap();
-        let still =
-            AttitudePath::between(pose([0.0; 3], [0.0; 3]), pose([0.0; 3], [0.0; 3])).unwrap();
-        let sw = Swing {
-            from: Vector3::new(0.2, -0.05, -0.1),
-            to: Vector3::new(0.25, 0.05, -0.1),
-            up: Vector3::z(),
-            height: 0.0,
-            shape: SwingShape::Quintic,
-        };
+        let Alone {
+            foot,
+            shift,
+            yaw,
+            still,
+            swing: sw,
+        } = alone(0.0);
         for (what, path, foot) in [
             ("shift", &shift, FootMotion::Fixed(&foot)),
             ("yaw", &yaw, FootMotion::Fixed(&foot)),
