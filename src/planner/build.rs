@@ -753,28 +753,33 @@ mod tests {
         }
     }
 
-    /// Proves against a goal ten times the peaks but just under the largest one's: it must be
-    /// refused at a midpoint where `at` (the value the proof looks at) is above the goal, with
-    /// that value, naming the joint. Returns the goal, the joint and where it was refused.
-    pub(super) fn assert_refused_with_found(
-        peaks: &[(f64, f64); 3],
-        prove: impl Fn(RateGoal<f64>) -> Result<RateProof<f64>, (f64, RateFailure<f64>)>,
-        at: impl Fn(f64) -> Vector3<f64>,
-        what: &str,
-    ) -> ([f64; 3], usize, f64) {
+    /// A goal ten times the peaks but just under the largest one's, and that joint.
+    pub(super) fn under_the_peak(peaks: &[(f64, f64); 3]) -> ([f64; 3], usize) {
         let j = (0..3)
             .max_by(|&a, &b| peaks[a].0.total_cmp(&peaks[b].0))
             .unwrap();
         let mut goal = peaks.map(|p| p.0 * 10.0);
         goal[j] = peaks[j].0 * (1.0 - 1e-3);
-        let (tau, failure) = prove(RateGoal::Below(goal)).unwrap_err();
+        (goal, j)
+    }
+
+    /// A proof against [`under_the_peak`]'s goal must be refused at a midpoint where `at` (the
+    /// value the proof looks at) is above the goal, with that value, naming the joint. Returns
+    /// where it was refused.
+    pub(super) fn assert_refused_with_found(
+        proved: Result<RateProof<f64>, (f64, RateFailure<f64>)>,
+        (goal, j): ([f64; 3], usize),
+        at: impl Fn(f64) -> Vector3<f64>,
+        what: &str,
+    ) -> f64 {
+        let (tau, failure) = proved.unwrap_err();
         let RateFailure::Exceeds { joint, value } = failure else {
             panic!("{what}: {failure:?}");
         };
         assert_eq!(joint.index(), j, "{what}");
         assert_eq!(value, at(tau)[j].abs(), "{what}");
         assert!(value > goal[j], "{what}");
-        (goal, j, tau)
+        tau
     }
 
     /// Asked for bounds within 10⁻¹² of the rates found, the proof cannot get there within its
@@ -826,9 +831,10 @@ mod tests {
         let unit = plan.trajectory.with_period(1.0).unwrap();
         for i in [0, 1, 5] {
             let peaks = sampled_peaks(&plan, &unit, i);
-            let (_, j, tau) = assert_refused_with_found(
-                &peaks,
-                |goal| prove_leg_rates(&plan, &unit, i, goal),
+            let (goal, j) = under_the_peak(&peaks);
+            let tau = assert_refused_with_found(
+                prove_leg_rates(&plan, &unit, i, RateGoal::Below(goal)),
+                (goal, j),
                 |tau| plan.heel_point(&unit, tau, i).unwrap().1,
                 &format!("leg {}", i + 1),
             );
@@ -901,7 +907,7 @@ mod tests {
 mod acceleration_tests {
     //! The acceleration proof run on its own against the Section 5 plan's legs, with the paper's
     //! S-curve and with the trapezoid, whose acceleration jumps at its knots.
-    use super::tests::{assert_refused_with_found, assert_risen_to, peaks_of};
+    use super::tests::{assert_refused_with_found, assert_risen_to, peaks_of, under_the_peak};
     use super::*;
     use crate::planner::certify::{RATE_INTERVAL_BUDGET, START_INTERVALS};
     use crate::{AnyProfile, PlanRequest, PosturePlanner};
@@ -963,9 +969,10 @@ mod acceleration_tests {
             let (plan, unit) = section5(profile);
             for i in [0, 1, 5] {
                 let peaks = sampled_peaks(&plan, &unit, i);
-                let (mut goal, j, _) = assert_refused_with_found(
-                    &peaks,
-                    |goal| prove_leg_accelerations(&plan, &unit, i, goal),
+                let (mut goal, j) = under_the_peak(&peaks);
+                assert_refused_with_found(
+                    prove_leg_accelerations(&plan, &unit, i, RateGoal::Below(goal)),
+                    (goal, j),
                     |tau| plan.heel_acceleration(&unit, tau, i).unwrap()[2],
                     &format!("{profile:?} leg {}", i + 1),
                 );
