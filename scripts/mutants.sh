@@ -66,11 +66,13 @@ if $ci; then
 fi
 
 # The functions that carry the method (regexes over the mutant names).
-METHOD_FILES=(src/planner/roles.rs src/planner/certify.rs src/planner/foot_ball.rs src/control.rs
+METHOD_FILES=(src/planner/roles.rs src/planner/certify.rs src/planner/certify_accel.rs
+    src/planner/foot_ball.rs src/control.rs
     src/stability.rs src/kinematics.rs src/planner/timing.rs src/profile/period.rs src/planner/extrema.rs
     src/planner/plan.rs src/attitude.rs src/planner/validate.rs src/mapping.rs
     src/planner/targets.rs)
-METHOD_RE='planner/roles\.rs|planner/certify\.rs|planner/foot_ball\.rs|::check_reading'
+METHOD_RE='planner/roles\.rs|planner/certify\.rs|planner/certify_accel\.rs|planner/foot_ball\.rs'
+METHOD_RE+='|::check_reading'
 METHOD_RE+='|::update_correction|pressure_centre'
 METHOD_RE+='|support_margin|Leg<T>::solve|Leg<T>::check_limits|Leg<T>::heel_direction'
 METHOD_RE+='|Leg<T>::branch|unwrap_towards|Leg<T>::rates_at|Leg<T>::accelerations_at'

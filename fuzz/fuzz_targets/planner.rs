@@ -1,14 +1,15 @@
 //! The whole planner on arbitrary joint angles, ground flags, attitudes and configuration values,
-//! in f64 and f32, then its samples: every `Ok` is finite, every sampled joint inside its limits.
+//! in f64 and f32, half the robots with acceleration limits, then its samples: every `Ok` is
+//! finite, every sampled joint inside its limits, every proven acceleration bound within its limit.
 //!
 //! `path_samples` and `validation_samples` come from the input but are capped at 24 and 40 so
 //! that one run stays around a millisecond.
 #![no_main]
 
 use hexapose::{
-    corner_hexapod, paper_prototype, AnyProfile, Attitude, Ground, MassProperties, PaperSCurve,
-    PeriodChoice, PlanRequest, Plane, PlannerConfig, PosturePlanner, Profile, Robot, SwingShape,
-    Trapezoidal,
+    corner_hexapod, paper_prototype, AnyProfile, Attitude, Ground, Joint, MassProperties,
+    PaperSCurve, PeriodChoice, PlanRequest, Plane, PlannerConfig, PosturePlanner, Profile, Robot,
+    SwingShape, Trapezoidal,
 };
 use hexapose_fuzz::{finite, finite3, note, oracle, printable, within_limits, Float, Input};
 use libfuzzer_sys::fuzz_target;
@@ -17,14 +18,31 @@ use nalgebra::{Matrix3, Vector3};
 fuzz_target!(|data: &[u8]| {
     let mut u = Input::new(data);
     let robot_choice = u.byte();
+    // The byte's upper bits give half the robots acceleration limits (1 to 16 rad/s² on every
+    // joint), without reading more of the input.
+    let limit = (robot_choice & 0x80 != 0).then(|| 1.0 + f64::from((robot_choice >> 3) & 0x0f));
     if robot_choice % 4 == 3 {
-        run::<f32>(&mut u, paper_prototype());
+        run::<f32>(&mut u, limited(paper_prototype(), limit));
     } else if robot_choice % 2 == 0 {
-        run::<f64>(&mut u, paper_prototype());
+        run::<f64>(&mut u, limited(paper_prototype(), limit));
     } else {
-        run::<f64>(&mut u, corner_hexapod());
+        run::<f64>(&mut u, limited(corner_hexapod(), limit));
     }
 });
+
+/// `robot` with every joint's acceleration limited to `limit` (rad/s²), or as it is.
+fn limited<T: Float>(robot: Robot<T, 6>, limit: Option<f64>) -> Robot<T, 6> {
+    let Some(limit) = limit else {
+        return robot;
+    };
+    let mut specs = robot.specs();
+    for s in &mut specs {
+        for l in [&mut s.limits.coxa, &mut s.limits.femur, &mut s.limits.tibia] {
+            l.max_acceleration = Some(T::of(limit));
+        }
+    }
+    Robot::new(specs).expect("a preset with acceleration limits is valid")
+}
 
 fn attitude<T: Float>(u: &mut Input<'_>, deg: f64) -> Attitude<T> {
     let r = deg.to_radians();
@@ -175,6 +193,22 @@ fn run<T: Float>(u: &mut Input<'_>, robot: Robot<T, 6>) {
                     a.is_finite() || (step && a > T::zero()),
                     "NON-FINITE: peak acceleration = {a:?}"
                 );
+                // Proven where a joint has an acceleration limit, and within it; +∞ elsewhere.
+                let bound = rep.acceleration_bounds[i][j];
+                match plan.robot().legs()[i]
+                    .limits()
+                    .get(Joint::ALL[j])
+                    .max_acceleration
+                {
+                    Some(l) => assert!(
+                        bound >= T::zero() && bound <= l * T::of(1.0 + 1e-5),
+                        "RANGE: acceleration bound {bound:?} against the limit {l:?}"
+                    ),
+                    None => assert!(
+                        bound == T::zero() || (!bound.is_finite() && bound > T::zero()),
+                        "RANGE: acceleration bound {bound:?} without a limit"
+                    ),
+                }
             }
         }
         finite("profile duration", plan.profile().duration());

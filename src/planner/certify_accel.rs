@@ -60,19 +60,37 @@ pub(crate) fn heel_jerk_bound<T: Real>(
         return T::max_value().unwrap_or(T::one() / T::default_epsilon());
     }
     let grow = T::one() + c::<T>(64.0) * T::default_epsilon();
-    let three: T = c(3.0);
     let at = peaks.on_interval(sd_m, sdd_m, h);
     let (sd, sdd, sddd) = (at.sd * grow, at.sdd * grow, peaks.s3);
     let (w, wd) = motion.turn_bounds(sd, sdd);
-    let wdd =
-        (motion.turn * sddd + three * motion.pair * sd * sdd + turn_cubed * sd * sd * sd) * grow;
+    let wdd = turn_jerk_bound(motion, turn_cubed, [sd, sdd, sddd]);
     let swing_jerk = motion.swing.as_ref().map_or(T::zero(), |s| s.1);
-    let r0 = motion.far;
-    let r1 = motion.speed + motion.shift * sd;
-    let r2 = motion.accel + motion.shift * sdd;
-    let r3 = swing_jerk + motion.shift * sddd;
-    (r3 + three * w * r2 + three * (wd + w * w) * r1 + (wdd + three * w * wd + w * w * w) * r0)
-        * grow
+    let r = [
+        motion.far,
+        motion.speed + motion.shift * sd,
+        motion.accel + motion.shift * sdd,
+        swing_jerk + motion.shift * sddd,
+    ];
+    frame_jerk_bound(r, [w, wd, wdd]) * grow
+}
+
+/// A bound on `|ω̈|` per unit τ where `|s'|`, `|s''|`, `|s'''|` are at most `s`, rounded up:
+/// `|ΔE|₁·|s'''| + 3·(|Δα||Δβ| + |Δα||Δγ| + |Δβ||Δγ|)·|s'||s''| + turn_cubed·|s'|³`
+/// ([`heel_jerk_bound`]).
+pub(crate) fn turn_jerk_bound<T: Real>(motion: &Motion<T>, turn_cubed: T, s: [T; 3]) -> T {
+    let grow = T::one() + c::<T>(64.0) * T::default_epsilon();
+    let [sd, sdd, sddd] = s;
+    (motion.turn * sddd + c::<T>(3.0) * motion.pair * sd * sdd + turn_cubed * sd * sd * sd) * grow
+}
+
+/// `|d³(Rᵀ·r)/dt³|` at most, from `r = [|r|, |r'|, |r''|, |r'''|]` and
+/// `turn = [|ω|, |ω̇|, |ω̈|]`: `|r'''| + 3|ω||r''| + 3(|ω̇| + |ω|²)|r'| +
+/// (|ω̈| + 3|ω||ω̇| + |ω|³)|r|` ([`heel_jerk_bound`]).
+pub(crate) fn frame_jerk_bound<T: Real>(r: [T; 4], turn: [T; 3]) -> T {
+    let three: T = c(3.0);
+    let [r0, r1, r2, r3] = r;
+    let [w, wd, wdd] = turn;
+    r3 + three * w * r2 + three * (wd + w * w) * r1 + (wdd + three * w * wd + w * w * w) * r0
 }
 
 /// Where an acceleration proof failed (normalised time) and why.
@@ -225,7 +243,7 @@ mod tests {
     //! peaks.
     use super::*;
     use crate::planner::certify::tests::{
-        alone, heel_foot, random_path, uniform, unit_profile, Alone,
+        alone, heel_foot, pose, random_path, uniform, unit_profile, Alone,
     };
     use crate::planner::certify::FootMotion;
     use crate::planner::foothold::Swing;
@@ -336,6 +354,168 @@ mod tests {
             );
             assert!(
                 bound <= found * (1.0 + 1e-2),
+                "{what}: {bound} against {found}"
+            );
+        }
+    }
+
+    /// `Rᵀ·r` for a body turning about ẑ by `theta(t)` and a point at `r(t)`, differenced three
+    /// times at t = 0 (the third central difference of step 1e-3).
+    fn turned_jerk(theta: impl Fn(f64) -> f64, r: impl Fn(f64) -> Vector3<f64>) -> f64 {
+        let p = |t: f64| {
+            nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), theta(t)).transpose() * r(t)
+        };
+        let d = 1e-3;
+        let third = p(2.0 * d) - p(d) * 2.0 + p(-d) * 2.0 - p(-2.0 * d);
+        third.norm() / (2.0 * d * d * d)
+    }
+
+    /// Each term of the frame's jerk bound is attained by the motion that has it alone: the
+    /// point's own jerk; its acceleration, speed and position turned at a constant rate
+    /// (`3|ω||r''|`, `3|ω|²|r'|`, `|ω|³|r|`); its speed under a turn starting to accelerate
+    /// (`3|ω̇||r'|`); a still point under a turn whose acceleration ramps (`|ω̈||r|`); and a
+    /// point under a slow turn accelerating hard (`3|ω||ω̇||r|`, whose companion `|ω|³|r|`
+    /// is orthogonal and negligible).
+    #[test]
+    fn each_term_of_the_frame_jerk_bound_is_attained_alone() {
+        let x = Vector3::x();
+        let (w, wd, wdd, a) = (1.3, 2.1, 4.7, 0.4);
+        let cases: [(&str, [f64; 4], [f64; 3], f64); 7] = [
+            (
+                "r'''",
+                [0.0, 0.0, 0.0, a],
+                [0.0; 3],
+                turned_jerk(|_| 0.0, |t| x * (a * t * t * t / 6.0)),
+            ),
+            (
+                "3ωr''",
+                [0.0, 0.0, a, 0.0],
+                [w, 0.0, 0.0],
+                turned_jerk(|t| w * t, |t| x * (a * t * t / 2.0)),
+            ),
+            (
+                "3ω²r'",
+                [0.0, a, 0.0, 0.0],
+                [w, 0.0, 0.0],
+                turned_jerk(|t| w * t, |t| x * (a * t)),
+            ),
+            (
+                "ω³r",
+                [a, 0.0, 0.0, 0.0],
+                [w, 0.0, 0.0],
+                turned_jerk(|t| w * t, |_| x * a),
+            ),
+            (
+                "3ω̇r'",
+                [0.0, a, 0.0, 0.0],
+                [0.0, wd, 0.0],
+                turned_jerk(|t| wd * t * t / 2.0, |t| x * (a * t)),
+            ),
+            (
+                "ω̈r",
+                [a, 0.0, 0.0, 0.0],
+                [0.0, 0.0, wdd],
+                turned_jerk(|t| wdd * t * t * t / 6.0, |_| x * a),
+            ),
+            (
+                "3ωω̇r",
+                [a, 0.0, 0.0, 0.0],
+                [1e-3, 50.0, 0.0],
+                turned_jerk(|t| 1e-3 * t + 25.0 * t * t, |_| x * a),
+            ),
+        ];
+        for (what, r, turn, found) in cases {
+            let bound = frame_jerk_bound(r, turn);
+            assert!(
+                found <= bound * (1.0 + 1e-5),
+                "{what}: {found} above {bound}"
+            );
+            assert!(
+                bound <= found * (1.0 + 1e-4),
+                "{what}: {bound} against {found}"
+            );
+        }
+    }
+
+    /// `|ω̈|` at the attitude `from` on a path turning by `delta`, where the profile has
+    /// `s' = s[0]`, `s'' = s[1]` and `s''' = s[2]`: the angular acceleration along the cubic
+    /// `s(t)`, differenced.
+    fn angular_jerk(from: Attitude<f64>, delta: Attitude<f64>, s: [f64; 3]) -> f64 {
+        let [s1, s2, s3] = s;
+        let at = |t: f64| {
+            let along = s1 * t + s2 * t * t / 2.0 + s3 * t * t * t / 6.0;
+            let e = Attitude::from_vector(&(from.to_vector() + delta.to_vector() * along));
+            let rates =
+                Attitude::from_vector(&(delta.to_vector() * (s1 + s2 * t + s3 * t * t / 2.0)));
+            let acc = Attitude::from_vector(&(delta.to_vector() * (s2 + s3 * t)));
+            e.angular_acceleration(&rates, &acc)
+        };
+        let d = 1e-5;
+        ((at(d) - at(-d)) / (2.0 * d)).norm()
+    }
+
+    /// The turn's jerk bound for a path from rest to `delta`, at profile state `s`.
+    fn turn_bound(delta: Attitude<f64>, s: [f64; 3]) -> f64 {
+        let path = AttitudePath::between(pose([0.0; 3], [0.0; 3]), {
+            let mut p = pose([0.0; 3], [0.0; 3]);
+            p.attitude = delta;
+            p
+        })
+        .unwrap();
+        let motion = Motion::new(
+            &path,
+            ProfilePeaks::of(&unit_profile(4)),
+            FootMotion::Fixed(&Vector3::x()),
+        );
+        turn_jerk_bound(&motion, turn_cubed(&delta), s.map(f64::abs))
+    }
+
+    /// The turn's jerk bound is never below `|ω̈|` differenced along random turns from random
+    /// attitudes at random profile states, and is attained where one term
+    /// alone is present: one axis under the profile's jerk alone (`|ΔE|₁·|s'''|`), yaw and
+    /// pitch at constant rates (`|Δα|²|Δβ|·|s'|³`), and yaw and pitch slow but accelerating
+    /// hard (`3·|Δα||Δβ|·|s'||s''|`, its companion `|s'|³` term orthogonal and negligible).
+    #[test]
+    fn the_turn_jerk_bound_holds_and_is_attained() {
+        let mut draw = uniform(0xbb67_ae85_u64);
+        for _ in 0..2000 {
+            let delta = Attitude::new(draw(-2.0, 2.0), draw(-1.5, 1.5), draw(-2.0, 2.0));
+            let from = Attitude::new(draw(-3.0, 3.0), draw(-1.5, 1.5), draw(-3.0, 3.0));
+            let s = [draw(-2.0, 2.0), draw(-6.0, 6.0), draw(-60.0, 60.0)];
+            let (found, bound) = (angular_jerk(from, delta, s), turn_bound(delta, s));
+            assert!(
+                found <= bound * (1.0 + 1e-6) + 1e-9,
+                "{delta:?} {s:?}: {found} above {bound}"
+            );
+        }
+        for (what, delta, s, tol) in [
+            (
+                "one axis",
+                Attitude::new(0.0, 0.7, 0.0),
+                [0.0, 0.0, 30.0],
+                1e-6,
+            ),
+            (
+                "constant rates",
+                Attitude::new(0.8, -0.6, 0.0),
+                [1.5, 0.0, 0.0],
+                1e-6,
+            ),
+            (
+                "accelerating",
+                Attitude::new(0.8, -0.6, 0.0),
+                [1e-3, 5.0, 0.0],
+                1e-5,
+            ),
+        ] {
+            let from = Attitude::new(0.4, -0.3, 0.2);
+            let (found, bound) = (angular_jerk(from, delta, s), turn_bound(delta, s));
+            assert!(
+                found <= bound * (1.0 + 1e-6),
+                "{what}: {found} above {bound}"
+            );
+            assert!(
+                bound <= found * (1.0 + tol),
                 "{what}: {bound} against {found}"
             );
         }
