@@ -337,6 +337,7 @@ fn the_random_cases_plan_often_enough() {
     use proptest::strategy::ValueTree;
     let mut runner = proptest::test_runner::TestRunner::deterministic();
     let (mut planned, mut followers, mut knee_up, mut wide, mut shifted) = (0, 0, 0, 0, 0);
+    let mut limited = 0;
     let draws = 60;
     for _ in 0..draws {
         let c = case().new_tree(&mut runner).expect("draw").current();
@@ -346,9 +347,15 @@ fn the_random_cases_plan_often_enough() {
         knee_up += usize::from(ok && c.knee_up);
         wide += usize::from(ok && c.coxa_deg > 180.0);
         shifted += usize::from(ok && c.shift != [0.0; 3]);
+        limited += usize::from(ok && acceleration_limit(&c).is_some());
     }
     assert!(
-        planned >= draws / 4 && followers >= 2 && knee_up >= 2 && wide >= 1 && shifted >= 2,
-        "{planned} of {draws} planned: {followers} with a follower, {knee_up} knee-up, {wide} past ±180°, {shifted} translated"
+        planned >= draws / 4
+            && followers >= 2
+            && knee_up >= 2
+            && wide >= 1
+            && shifted >= 2
+            && limited >= 2,
+        "{planned} of {draws} planned: {followers} with a follower, {knee_up} knee-up, {wide} past ±180°, {shifted} translated, {limited} with acceleration limits"
     );
 }
