@@ -8,8 +8,10 @@
 //!    quintic or septic swing with lift.
 //! 3. **Period** ([`timing`], [model: profiles](crate::model#profiles)): a given one, the profile's own, or the shortest that keeps
 //!    every joint within its rate (and acceleration) limits, from the exact time-scaling rule.
-//! 4. **Proof and validation** ([`certify`], [`PosturePlan`]): joint angles, reach and rates
-//!    proven between instants; the centre-of-pressure margin ([model: stability margin](crate::model#stability-margin))
+//! 4. **Proof and validation** ([`certify`], [`PosturePlan`]): joint angles, reach, rates and,
+//!    where a joint has an acceleration limit, accelerations proven between instants
+//!    ([model: certified accelerations](crate::model#certified-accelerations)); the
+//!    centre-of-pressure margin ([model: stability margin](crate::model#stability-margin))
 //!    with its inertial term proven above the threshold between instants too
 //!    ([model: certified margin](crate::model#certified-margin)), the feet pressing on the ground.
 
@@ -111,7 +113,9 @@ pub enum SwingShape {
 
 /// How much longer than the sampled rule's the shortest period may be (relative), so that its
 /// joint rates are proven below their limits everywhere and not only at the samples
-/// ([`certify`]): the proof bounds every rate to within this of the rate the limit allows.
+/// ([`certify`]): the proof bounds every rate to within this of the rate the limit allows. The
+/// acceleration proof bounds every limited joint's acceleration to within this of the largest
+/// found, which lengthens the period by about half as much (it goes as the square root).
 pub const RATE_PROOF_TOLERANCE: f64 = 1e-3;
 
 /// The allowed [`PlannerConfig::path_samples`]. With both sample counts at their largest the
