@@ -1365,6 +1365,55 @@ mod tests {
         assert_eq!(bent.knee(), Knee::Up);
     }
 
+    /// The rates are refused as singular only within `√ε·(l1 + l2 + l3)` of the coxa axis, the
+    /// margin the proofs keep: a foot at 0.6 of it is refused, one at 1.5 of it is not; for
+    /// legs whose links differ (so that a sum taken as a difference or a product, or the
+    /// margin divided by the length, moves the threshold past one of the two).
+    #[test]
+    fn rates_are_singular_only_within_the_margin_of_the_coxa_axis() {
+        let base = *paper_prototype::<f64>().legs()[1].spec();
+        for links in [(0.06, 0.07, 0.13), (0.03, 0.11, 0.09), (0.08, 0.05, 0.16)] {
+            let mut spec = base;
+            spec.links = crate::robot::LinkLengths {
+                coxa: links.0,
+                femur: links.1,
+                tibia: links.2,
+            };
+            for lim in [
+                &mut spec.limits.coxa,
+                &mut spec.limits.femur,
+                &mut spec.limits.tibia,
+            ] {
+                (lim.min, lim.max) = (-3.1, 3.1);
+            }
+            let leg = Leg::new(spec).unwrap();
+            let margin = f64::EPSILON.sqrt() * (links.0 + links.1 + links.2);
+            // The foot below the femur joint, on the coxa axis's side: reachable, knee bent.
+            let z = -0.8 * links.1.max(links.2);
+            for (gap, singular) in [(0.6, true), (1.5, false)] {
+                let p = Vector3::new(gap * margin, 0.0, z);
+                let q = Vector3::new(0.0, -1.0, -1.0);
+                let sol = leg.solve_on(&p, &leg.branch(&q));
+                let sol = match sol {
+                    Ok(sol) => sol,
+                    Err(e) => panic!("{links:?} {gap}: {e}"),
+                };
+                let r = leg.rates_at(&sol, &Vector3::new(0.0, 0.01, 0.0));
+                assert_eq!(
+                    matches!(
+                        r,
+                        Err(Error::Singular {
+                            reason: "foot on the coxa axis",
+                            ..
+                        })
+                    ),
+                    singular,
+                    "{links:?} at {gap} of the margin: {r:?}"
+                );
+            }
+        }
+    }
+
     /// A leg whose femur and tibia are equally long, folded to within 3e-8 m of shut (f64) or
     /// 2e-4 m (f32): the knee's cosine is within rounding of −1, so the quick unit vector
     /// for θ2 (whose length rests on the law of cosines) is off by more than 1e-3, and the
