@@ -359,6 +359,29 @@ mod tests {
         }
     }
 
+    /// The body shifting 0.3 m while it yaws slowly (0.005 rad), the foot near its origin,
+    /// while the trapezoid accelerates (its jerk zero): the foot's jerk is then the shift's
+    /// speed and acceleration turned, `6·|ω|·|Δc|·s'·s''` to first order in the turn, which is
+    /// what the bound's `3|ω||r''| + 3|ω̇||r'|` say (the terms of higher order in the turn are a
+    /// fraction of a percent).
+    #[test]
+    fn the_heel_jerk_bound_is_attained_by_a_shift_under_a_slow_turn() {
+        let trapezoid = unit_profile(2);
+        let yaw = 0.005f64.to_degrees();
+        let path = AttitudePath::between(
+            pose([0.0, 0.0, 0.0], [0.0, 0.0, 0.0]),
+            pose([0.0, 0.3, 0.0], [yaw, 0.0, 0.0]),
+        )
+        .unwrap();
+        let foot = Vector3::new(0.05, 0.0, 0.0);
+        let m = 0.1;
+        assert!(trapezoid.knots().as_slice()[1] > 0.2);
+        let (found, bound) =
+            differenced_jerk(&path, &trapezoid, FootMotion::Fixed(&foot), m, 1e-6, 2e-4);
+        assert!(found <= bound * (1.0 + 1e-3), "{found} above {bound}");
+        assert!(bound <= found * 1.02, "{bound} against {found}");
+    }
+
     /// `Rᵀ·r` for a body turning about ẑ by `theta(t)` and a point at `r(t)`, differenced three
     /// times at t = 0 (the third central difference of step 1e-3).
     fn turned_jerk(theta: impl Fn(f64) -> f64, r: impl Fn(f64) -> Vector3<f64>) -> f64 {
