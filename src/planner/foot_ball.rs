@@ -583,6 +583,39 @@ mod tests {
         });
     }
 
+    /// The coxa's velocity-cubed term is attained by a foot moving straight across the leg's
+    /// plane at the ball's point nearest the axis, neither accelerating nor jerking: there
+    /// `ρ̇ = 0` and `θ̈1 = 0`, so `ρ·θ⃛1 = −2·ρ·θ̇1³` alone, with each joint's own rates and
+    /// accelerations as the bounds.
+    #[test]
+    fn the_coxas_velocity_cubed_term_is_attained() {
+        let at = attaining();
+        let links = at.leg.links();
+        let speed = 0.3;
+        let v = at.across * speed;
+        let sol = at.leg.solve_on(&at.near, &at.branch).unwrap();
+        let rates = at.leg.rates_at(&sol, &v).unwrap();
+        let zero = Vector3::zeros();
+        let acc = at.leg.accelerations_at(&sol, &rates, &zero).unwrap();
+        let bounds = at.ball.jerk_bounds(
+            links,
+            &rates.abs().into(),
+            &acc.abs().into(),
+            [speed, 0.0, 0.0],
+        );
+        let g = at
+            .ball
+            .rho
+            .0
+            .min(links.femur.min(links.tibia) * at.ball.s3_min);
+        let jerk = joint_jerk(&at.leg, &at.branch, g, [at.near, v, zero, zero]);
+        assert!(jerk.x.abs() <= bounds[0], "{jerk} {bounds:?}");
+        assert!(
+            bounds[0] <= jerk.x.abs() * (1.0 + 2e-3),
+            "{jerk} {bounds:?}"
+        );
+    }
+
     /// The velocity terms are attained where the foot moves fast across the leg's plane close
     /// to the coxa axis, with no acceleration of its own: the Coriolis term of the coxa (the
     /// velocity half along the radius, half across, the acceleration across against it), and
