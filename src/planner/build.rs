@@ -984,6 +984,34 @@ mod acceleration_tests {
         }
     }
 
+    /// How many intervals the Section 5 acceleration proofs take, asked for bounds within the
+    /// planner's tolerance of the accelerations found, with the paper's S-curve and the
+    /// trapezoid: a regression pin on the proof's work (planning time, and how tight its jerk
+    /// bounds are), each held within 2% above what it took when the pin was set (S-curve:
+    /// 3528, 598, 338, 186 for legs 1, 2, 3, 6; trapezoid: 3118, 394, 1276, 474).
+    #[test]
+    fn the_section5_acceleration_proofs_take_few_intervals() {
+        for (profile, then) in [
+            (AnyProfile::paper(), [3528, 598, 338, 186]),
+            (trapezoid(), [3118, 394, 1276, 474]),
+        ] {
+            let (plan, unit) = section5(profile);
+            for (k, i) in [0, 1, 2, 5].into_iter().enumerate() {
+                let peaks = sampled_peaks(&plan, &unit, i);
+                let goal = RateGoal::Tight {
+                    start: peaks.map(|p| p.0),
+                    rtol: RATE_PROOF_TOLERANCE,
+                };
+                let proof = prove_leg_accelerations(&plan, &unit, i, goal).unwrap();
+                assert!(
+                    proof.intervals * 50 <= then[k] * 51,
+                    "{profile:?} leg {}: {proof:?}",
+                    i + 1
+                );
+            }
+        }
+    }
+
     /// An interval that contains one of the trapezoid's knots is bounded on each side from
     /// that side's own midpoint: the proof looks at `(a + κ)/2` and `(κ + b)/2`, never at the
     /// interval's own midpoint, which may lie on the other side of the jump.
