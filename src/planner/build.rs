@@ -987,7 +987,8 @@ mod acceleration_tests {
     /// How many intervals the Section 5 acceleration proofs take, asked for bounds within the
     /// planner's tolerance of the accelerations found, with the paper's S-curve and the
     /// trapezoid: a regression pin on the proof's work (planning time, and how tight its jerk
-    /// bounds are), each held within 2% above what it took when the pin was set (S-curve:
+    /// bounds are: looser ones cost more, unsound tighter ones less), each held within 2% of
+    /// what it took when the pin was set (S-curve:
     /// 3528, 598, 338, 186 for legs 1, 2, 3, 6; trapezoid: 3118, 394, 1276, 474).
     #[test]
     fn the_section5_acceleration_proofs_take_few_intervals() {
@@ -1004,7 +1005,7 @@ mod acceleration_tests {
                 };
                 let proof = prove_leg_accelerations(&plan, &unit, i, goal).unwrap();
                 assert!(
-                    proof.intervals * 50 <= then[k] * 51,
+                    proof.intervals * 50 <= then[k] * 51 && proof.intervals * 50 >= then[k] * 49,
                     "{profile:?} leg {}: {proof:?}",
                     i + 1
                 );
