@@ -1365,6 +1365,59 @@ mod tests {
         assert_eq!(bent.knee(), Knee::Up);
     }
 
+    /// The joint accelerations refuse what the rates refuse: a non-finite foot acceleration
+    /// or joint rate alone (either one), a foot within the margin of the coxa axis with the
+    /// knee well bent, and a knee within `√ε` of straight with the foot well off the axis.
+    #[test]
+    fn accelerations_refuse_bad_input_and_singular_solutions_one_at_a_time() {
+        let robot = paper_prototype::<f64>();
+        let leg = &robot.legs()[1];
+        let q = Vector3::new(0.2, -0.4, -1.2);
+        let sol = leg.solve(&leg.forward(&q)).unwrap();
+        let (rates, a) = (Vector3::new(0.1, -0.2, 0.3), Vector3::new(0.01, 0.0, -0.02));
+        assert!(leg.accelerations_at(&sol, &rates, &a).is_ok());
+        for bad in [f64::NAN, f64::INFINITY] {
+            let bad_a = Vector3::new(0.01, bad, -0.02);
+            let bad_rates = Vector3::new(0.1, -0.2, bad);
+            for r in [
+                leg.accelerations_at(&sol, &rates, &bad_a),
+                leg.accelerations_at(&sol, &bad_rates, &a),
+            ] {
+                // Refused as the input it is, not later as a non-finite result.
+                assert!(
+                    matches!(
+                        r,
+                        Err(Error::NonFinite {
+                            what: "foot acceleration or joint rates",
+                            ..
+                        })
+                    ),
+                    "{r:?}"
+                );
+            }
+        }
+        let l = leg.links();
+        let margin = f64::EPSILON.sqrt() * (l.coxa + l.femur + l.tibia);
+        let near_axis = leg
+            .solve_on(
+                &Vector3::new(0.5 * margin, 0.0, -0.1),
+                &leg.branch(&Vector3::new(0.0, -1.0, -1.0)),
+            )
+            .unwrap();
+        assert!(near_axis.s3.abs() > 0.1, "{near_axis:?}");
+        // The knee straight to rounding: the foot at the full reach.
+        let reach = l.femur + l.tibia;
+        let straight = leg
+            .solve(&Vector3::new(l.coxa + reach * (1.0 - 1e-17), 0.0, 0.0))
+            .unwrap();
+        assert!(straight.s3.abs() < f64::EPSILON.sqrt(), "{straight:?}");
+        assert!(straight.r.abs() > 0.1, "{straight:?}");
+        for sol in [near_axis, straight] {
+            let r = leg.accelerations_at(&sol, &rates, &a);
+            assert!(matches!(r, Err(Error::Singular { .. })), "{r:?}");
+        }
+    }
+
     /// The rates are refused as singular only within `√ε·(l1 + l2 + l3)` of the coxa axis, the
     /// margin the proofs keep: a foot at 0.6 of it is refused, one at 1.5 of it is not; for
     /// legs whose links differ (so that a sum taken as a difference or a product, or the
