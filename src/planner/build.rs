@@ -288,16 +288,8 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         } else {
             RateGoal::Below(limits.map(|l| l * period * slack))
         };
-        let proof = prove_leg_rates(&plan, &unit, i, goal).map_err(|(tau, f)| match f {
-            RateFailure::Mapping(e) => e.with_leg(i + 1).at_time(f64_of(tau * period)),
-            RateFailure::Exceeds { joint, value, .. } => Error::JointLimit {
-                leg: Some(i + 1),
-                joint,
-                kind: LimitKind::Rate,
-                value: f64_of(value / period),
-                bound: f64_of(limits[joint.index()]),
-                time: Some(f64_of(tau * period)),
-            },
+        let proof = prove_leg_rates(&plan, &unit, i, goal).map_err(|(tau, f)| {
+            proof_refusal(i, tau, period, f, LimitKind::Rate, |j| f64_of(limits[j]))
         })?;
         for j in 0..3 {
             t_proof = t_proof.max(proof.bounds[j] / limits[j]);
@@ -332,16 +324,10 @@ pub(crate) fn build<T: Real, const N: usize, P: Profile<T> + Clone>(
         } else {
             RateGoal::Below(limits.map(|l| l.map_or(unlimited, |l| l * period * period * slack)))
         };
-        let proof = prove_leg_accelerations(&plan, &unit, i, goal).map_err(|(tau, f)| match f {
-            RateFailure::Mapping(e) => e.with_leg(i + 1).at_time(f64_of(tau * period)),
-            RateFailure::Exceeds { joint, value } => Error::JointLimit {
-                leg: Some(i + 1),
-                joint,
-                kind: LimitKind::Acceleration,
-                value: f64_of(value / period / period),
-                bound: limits[joint.index()].map_or(f64::INFINITY, f64_of),
-                time: Some(f64_of(tau * period)),
-            },
+        let proof = prove_leg_accelerations(&plan, &unit, i, goal).map_err(|(tau, f)| {
+            proof_refusal(i, tau, period, f, LimitKind::Acceleration, |j| {
+                limits[j].map_or(f64::INFINITY, f64_of)
+            })
         })?;
         for j in 0..3 {
             if let Some(l) = limits[j] {
@@ -575,6 +561,44 @@ fn limit_refusal<T: Real, const N: usize, P: Profile<T>>(
     }
 }
 
+/// The refusal for leg `i`'s failed rate or acceleration proof at normalised time `tau`: the
+/// mapping's own error, or the limit broken, its value per unit τ (or τ²) brought to `period`
+/// and the joint's limit from `bound`.
+fn proof_refusal<T: Real>(
+    i: usize,
+    tau: T,
+    period: T,
+    failure: RateFailure<T>,
+    kind: LimitKind,
+    bound: impl Fn(usize) -> f64,
+) -> Error {
+    match failure {
+        RateFailure::Mapping(e) => e.with_leg(i + 1).at_time(f64_of(tau * period)),
+        RateFailure::Exceeds { joint, value } => Error::JointLimit {
+            leg: Some(i + 1),
+            joint,
+            kind,
+            value: f64_of(match kind {
+                LimitKind::Acceleration => value / period / period,
+                _ => value / period,
+            }),
+            bound: bound(joint.index()),
+            time: Some(f64_of(tau * period)),
+        },
+    }
+}
+
+/// How support or follower leg `i`'s foot moves in W: its swing, or held where it stands.
+fn foot_motion<T: Real, const N: usize, P>(
+    plan: &PosturePlan<T, N, P>,
+    i: usize,
+) -> FootMotion<'_, T> {
+    match (plan.roles[i], &plan.swings[i]) {
+        (LegRole::Follower, Some(sw)) => FootMotion::Swing(sw),
+        _ => FootMotion::Fixed(&plan.stance.feet[i]),
+    }
+}
+
 /// Runs the rate proof for support or follower leg `i` along `unit`.
 fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
     plan: &PosturePlan<T, N, P>,
@@ -584,10 +608,7 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
 ) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
-    let foot = match (plan.roles[i], &plan.swings[i]) {
-        (LegRole::Follower, Some(sw)) => FootMotion::Swing(sw),
-        _ => FootMotion::Fixed(&plan.stance.feet[i]),
-    };
+    let foot = foot_motion(plan, i);
     let motion = Motion::new(unit.path(), ProfilePeaks::of(profile), foot);
     prove_rates(
         leg,
@@ -613,10 +634,7 @@ fn prove_leg_accelerations<T: Real, const N: usize, P: Profile<T>>(
 ) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
-    let foot = match (plan.roles[i], &plan.swings[i]) {
-        (LegRole::Follower, Some(sw)) => FootMotion::Swing(sw),
-        _ => FootMotion::Fixed(&plan.stance.feet[i]),
-    };
+    let foot = foot_motion(plan, i);
     let peaks = ProfilePeaks {
         s3: profile.peak_jerk_between_knots(),
         ..ProfilePeaks::of(profile)

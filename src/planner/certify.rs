@@ -696,6 +696,24 @@ pub(crate) mod tests {
             .fold(0.0, f64::max)
     }
 
+    /// A random swing within 0.3 m of the body origin on each axis, lifted up to 0.1 m:
+    /// quintic for half the cases, septic for the others.
+    pub(crate) fn random_swing(draw: &mut dyn FnMut(f64, f64) -> f64, case: usize) -> Swing<f64> {
+        let mut v = |r: f64| Vector3::new(draw(-r, r), draw(-r, r), draw(-r, r));
+        let (from, to) = (v(0.3), v(0.3));
+        Swing {
+            from,
+            to,
+            up: Vector3::z(),
+            height: draw(0.0, 0.1),
+            shape: if case % 4 < 2 {
+                SwingShape::Quintic
+            } else {
+                SwingShape::Septic
+            },
+        }
+    }
+
     pub(crate) fn pose(position: [f64; 3], deg: [f64; 3]) -> BodyPose<f64> {
         BodyPose {
             position: Vector3::from(position),
@@ -1020,19 +1038,8 @@ pub(crate) mod tests {
         let mut draw = uniform(0x2f6b_3c9d_u64);
         for case in 0..600 {
             let path = random_path(&mut draw);
-            let v = |d: &mut dyn FnMut(f64, f64) -> f64, r: f64| [d(-r, r), d(-r, r), d(-r, r)];
             let profile = unit_profile(case as u8);
-            let sw = Swing {
-                from: Vector3::from(v(&mut draw, 0.3)),
-                to: Vector3::from(v(&mut draw, 0.3)),
-                up: Vector3::z(),
-                height: draw(0.0, 0.1),
-                shape: if case % 4 < 2 {
-                    SwingShape::Quintic
-                } else {
-                    SwingShape::Septic
-                },
-            };
+            let sw = random_swing(&mut draw, case);
             let h = 0.25 * draw(0.0, 1.0).powi(3);
             let m = draw(h, 1.0 - h);
             for foot in [FootMotion::Swing(&sw), FootMotion::Fixed(&sw.from)] {

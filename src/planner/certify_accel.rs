@@ -121,12 +121,11 @@ pub(crate) fn prove_accelerations<T: Real>(
     point: impl Fn(T) -> Result<[Vector3<T>; 3], Error>,
     goal: RateGoal<T>,
 ) -> Result<RateProof<T>, (T, RateFailure<T>)> {
-    let JerkMotion {
-        motion,
+    let &JerkMotion {
+        ref motion,
         turn_cubed,
         knots,
     } = jerk_motion;
-    let (motion, turn_cubed) = (motion, *turn_cubed);
     let links = leg.links();
     let two: T = c(2.0);
     let grow = T::one() + c::<T>(64.0) * T::default_epsilon();
@@ -243,12 +242,10 @@ mod tests {
     //! peaks.
     use super::*;
     use crate::planner::certify::tests::{
-        alone, heel_foot, pose, random_path, uniform, unit_profile, Alone,
+        alone, heel_foot, pose, random_path, random_swing, uniform, unit_profile, Alone,
     };
     use crate::planner::certify::FootMotion;
-    use crate::planner::foothold::Swing;
     use crate::planner::profile_bounds::ProfilePeaks;
-    use crate::planner::SwingShape;
     use crate::profile::{AnyProfile, AttitudePath, Profile, Scaled};
 
     /// The heel-frame foot of a foot moving as `foot` while the body moves along `path` at
@@ -295,19 +292,8 @@ mod tests {
         let mut checked = 0;
         for case in 0..600 {
             let path = random_path(&mut draw);
-            let v = |d: &mut dyn FnMut(f64, f64) -> f64, r: f64| [d(-r, r), d(-r, r), d(-r, r)];
             let profile = unit_profile(case as u8);
-            let sw = Swing {
-                from: Vector3::from(v(&mut draw, 0.3)),
-                to: Vector3::from(v(&mut draw, 0.3)),
-                up: Vector3::z(),
-                height: draw(0.0, 0.1),
-                shape: if case % 4 < 2 {
-                    SwingShape::Quintic
-                } else {
-                    SwingShape::Septic
-                },
-            };
+            let sw = random_swing(&mut draw, case);
             let h = 0.2 * draw(0.0, 1.0).powi(3);
             let m = draw(h + 3.0 * d, 1.0 - h - 3.0 * d);
             let reach = h + 2.0 * d;
