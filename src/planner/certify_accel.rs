@@ -175,15 +175,19 @@ pub(crate) fn prove_accelerations<T: Real>(
         };
         let mut k = ball.rate_bounds(links, speed);
         let mut upper = ball.acceleration_bounds(links, &k, speed, accel);
-        for _ in 0..4 {
+        // The direct bound M(k) for the rates `k` of each pass (the first pass's is `upper`).
+        let mut direct = upper;
+        for pass in 0..4 {
             let jerks = ball.jerk_bounds(links, &k, &upper, [speed, accel, jerk]);
-            let direct = ball.acceleration_bounds(links, &k, speed, accel);
             upper = [0, 1, 2].map(|j| {
                 direct[j]
                     .min(upper[j])
                     .min((g[j].abs() + h * jerks[j]) * grow)
             });
             k = [0, 1, 2].map(|j| k[j].min((f[j].abs() + h * upper[j]) * grow));
+            if pass < 3 {
+                direct = ball.acceleration_bounds(links, &k, speed, accel);
+            }
         }
         // Past the budget a tight goal is relaxed to what this interval proves.
         if rtol.is_some() && used >= RATE_INTERVAL_BUDGET {
