@@ -1418,8 +1418,8 @@ mod tests {
         }
     }
 
-    /// The rates are refused as singular only within `√ε·(l1 + l2 + l3)` of the coxa axis, the
-    /// margin the proofs keep: a foot at 0.6 of it is refused, one at 1.5 of it is not; for
+    /// The rates and the accelerations are refused as singular only within `√ε·(l1 + l2 + l3)`
+    /// of the coxa axis, the margin the proofs keep: a foot at 0.6 of it is refused, one at 1.5 of it is not; for
     /// legs whose links differ (so that a sum taken as a difference or a product, or the
     /// margin divided by the length, moves the threshold past one of the two).
     #[test]
@@ -1462,6 +1462,14 @@ mod tests {
                     ),
                     singular,
                     "{links:?} at {gap} of the margin: {r:?}"
+                );
+                // The accelerations keep the same margin.
+                let rates = Vector3::new(0.0, 0.01, -0.02);
+                let acc = leg.accelerations_at(&sol, &rates, &Vector3::new(0.0, 0.0, 0.01));
+                assert_eq!(
+                    matches!(acc, Err(Error::Singular { .. })),
+                    singular,
+                    "{links:?} at {gap} of the margin: {acc:?}"
                 );
             }
         }

@@ -86,10 +86,12 @@ fn plan_digest<T: hexapose::Real + Bits, P: hexapose::Profile<T> + Clone>(
 /// proof's bounds (within its tolerance of the largest rate found), so it moved by 1.6e-5 of
 /// itself when those bounds were tightened (second-order profile bounds, the turn's products),
 /// and by 1.1e-6 more when the joint acceleration bounds over a ball were (the foot's speed
-/// split between its tangential and planar parts); that digest was taken again each time, with
-/// the natural ones unchanged.
+/// split between its tangential and planar parts), and it shortened by 2.4e-4 of itself
+/// (0.408597 to 0.408498 s) when the rate proof gained its second-order bound, whose bounds
+/// close in on the largest rate found instead of stopping anywhere within the tolerance above
+/// it; that digest was taken again each time, with the natural ones unchanged.
 const BEFORE_ZEROS_F64_NATURAL: u64 = 0x97b2_caa7_279c_b1ce;
-const BEFORE_ZEROS_F64_SHORTEST: u64 = 0xbb67_d68d_e243_2b36;
+const BEFORE_ZEROS_F64_SHORTEST: u64 = 0x5e3a_46bb_95c5_bfd6;
 const BEFORE_ZEROS_F32_NATURAL: u64 = 0xc78c_c48f_c848_8c3f;
 
 /// The paper's robot, each leg with every joint's zero written out as offset 0, direction 1.

@@ -8,7 +8,7 @@ use crate::error::{f64_of, Blocked, BlockedLegs, Cause, Error, Joint, LimitKind}
 use crate::mapping::Stance;
 use crate::planner::certify::{
     certify_leg, prove_rates, turn_rate_bound, FootMotion, LegCertificate, Motion, RateFailure,
-    RateGoal, RateProof, SwingFoot, VISIT_BUDGET,
+    RateGoal, RateProof, SecondOrder, SwingFoot, VISIT_BUDGET,
 };
 use crate::planner::certify_accel::{prove_accelerations, turn_cubed, JerkMotion};
 use crate::planner::extrema::Troughs;
@@ -606,10 +606,24 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
     i: usize,
     goal: RateGoal<T>,
 ) -> Result<RateProof<T>, (T, RateFailure<T>)> {
+    leg_rate_proof(plan, unit, i, goal, true)
+}
+
+/// [`prove_leg_rates`], with the second-order bound or without it (first order alone, for the
+/// tests that need the proof to run long).
+fn leg_rate_proof<T: Real, const N: usize, P: Profile<T>>(
+    plan: &PosturePlan<T, N, P>,
+    unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+    i: usize,
+    goal: RateGoal<T>,
+    second_order: bool,
+) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
     let foot = foot_motion(plan, i);
     let motion = Motion::new(unit.path(), ProfilePeaks::of(profile), foot);
+    let knots = profile.knots();
+    let jerk = jerk_motion(plan, unit, i, knots.as_slice());
     prove_rates(
         leg,
         &plan.branches[i],
@@ -619,8 +633,39 @@ fn prove_leg_rates<T: Real, const N: usize, P: Profile<T>>(
             (x.velocity, x.acceleration)
         },
         |tau| plan.heel_point(unit, tau, i),
+        second_order.then_some(SecondOrder {
+            jerk: &jerk,
+            accelerations: |tau| plan.heel_acceleration(unit, tau, i).map(|[_, _, g]| g),
+        }),
         goal,
     )
+}
+
+/// Leg `i`'s foot motion for the bounds on its jerk: the profile's jerk between its knots
+/// bounds `s'''`, and where its acceleration jumps (no finite peak jerk) the inner `knots`
+/// are where a bound must not reach across.
+fn jerk_motion<'a, T: Real, const N: usize, P: Profile<T>>(
+    plan: &PosturePlan<T, N, P>,
+    unit: &AttitudeTrajectory<T, Scaled<T, P>>,
+    i: usize,
+    knots: &'a [T],
+) -> JerkMotion<'a, T> {
+    let profile = unit.profile();
+    let peaks = ProfilePeaks {
+        s3: profile.peak_jerk_between_knots(),
+        ..ProfilePeaks::of(profile)
+    };
+    let jumps = !profile.peak_jerk().is_finite();
+    let inner = if jumps && knots.len() > 2 {
+        &knots[1..knots.len() - 1]
+    } else {
+        &[]
+    };
+    JerkMotion {
+        motion: Motion::new(unit.path(), peaks, foot_motion(plan, i)),
+        turn_cubed: turn_cubed(&unit.path().delta()),
+        knots: inner,
+    }
 }
 
 /// Runs the acceleration proof for support or follower leg `i` along `unit`: the profile's
@@ -634,24 +679,8 @@ fn prove_leg_accelerations<T: Real, const N: usize, P: Profile<T>>(
 ) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
-    let foot = foot_motion(plan, i);
-    let peaks = ProfilePeaks {
-        s3: profile.peak_jerk_between_knots(),
-        ..ProfilePeaks::of(profile)
-    };
-    let jumps = !profile.peak_jerk().is_finite();
     let knots = profile.knots();
-    let inner = knots.as_slice();
-    let inner = if jumps && inner.len() > 2 {
-        &inner[1..inner.len() - 1]
-    } else {
-        &[]
-    };
-    let motion = JerkMotion {
-        motion: Motion::new(unit.path(), peaks, foot),
-        turn_cubed: turn_cubed(&unit.path().delta()),
-        knots: inner,
-    };
+    let motion = jerk_motion(plan, unit, i, knots.as_slice());
     prove_accelerations(
         leg,
         &plan.branches[i],
@@ -800,8 +829,9 @@ mod tests {
         tau
     }
 
-    /// Asked for bounds within 10⁻¹² of the rates found, the proof cannot get there within its
-    /// budget: it stops halving there and keeps the bounds it proved, which still hold.
+    /// Asked for bounds within 10⁻¹² of the rates found, the first-order proof cannot get
+    /// there within its budget: it stops halving there and keeps the bounds it proved, which
+    /// still hold.
     #[test]
     fn a_tight_rate_proof_past_its_budget_keeps_what_it_proved() {
         let plan = section5(PeriodChoice::Natural);
@@ -812,12 +842,38 @@ mod tests {
                 start: peaks.map(|p| p.0),
                 rtol: 1e-12,
             };
-            let proof = prove_leg_rates(&plan, &unit, i, goal).unwrap();
+            let proof = leg_rate_proof(&plan, &unit, i, goal, false).unwrap();
             assert!(proof.intervals >= RATE_INTERVAL_BUDGET, "{proof:?}");
             assert!(
                 proof.intervals < RATE_INTERVAL_BUDGET + 32 * 64,
                 "{proof:?}"
             );
+            for j in 0..3 {
+                assert!(proof.bounds[j] >= peaks[j].0, "leg {}: {proof:?}", i + 1);
+            }
+        }
+    }
+
+    /// The second-order bound closes in on a smooth peak with the square of the width: the
+    /// same goal within 10⁻¹² of the rates found is met in a few hundred intervals. Within
+    /// 10⁻¹⁵, less than the rounding margin of 64 ε every bound carries, it cannot be met, and
+    /// the proof stops halving at the narrowest width, before the budget, keeping what it
+    /// proved.
+    #[test]
+    fn a_second_order_rate_proof_meets_a_tight_goal_in_few_intervals() {
+        let plan = section5(PeriodChoice::Natural);
+        let unit = plan.trajectory.with_period(1.0).unwrap();
+        for i in [0, 1] {
+            let peaks = sampled_peaks(&plan, &unit, i);
+            let goal = |rtol| RateGoal::Tight {
+                start: peaks.map(|p| p.0),
+                rtol,
+            };
+            let proof = prove_leg_rates(&plan, &unit, i, goal(1e-12)).unwrap();
+            assert!(proof.intervals < 2000, "{proof:?}");
+            assert_risen_to(&proof, &peaks, &format!("leg {}", i + 1));
+            let proof = prove_leg_rates(&plan, &unit, i, goal(1e-15)).unwrap();
+            assert!(proof.intervals < RATE_INTERVAL_BUDGET, "{proof:?}");
             for j in 0..3 {
                 assert!(proof.bounds[j] >= peaks[j].0, "leg {}: {proof:?}", i + 1);
             }
@@ -867,17 +923,16 @@ mod tests {
 
     /// How many intervals the Section 5 rate proofs take, at the natural period and asked for
     /// bounds within the planner's tolerance of the sampled peaks: a regression pin on the
-    /// proof's work (it is planning time), each held within 2% above what it took when the pin
-    /// was set (natural: 46 for the follower, the 32 starting intervals for the support legs;
-    /// tight: 1900, 2152, 1838, 1412). A tight goal started 0.1% low instead of 0.1% high
-    /// costs 4-11% more.
+    /// proof's work (it is planning time) and on how tight its bounds are, each held within 2%
+    /// either way of what it took when the pin was set (natural: the 32 starting intervals;
+    /// tight: 134, 124, 130, 88 for legs 1, 2, 3, 6). With the first-order bound alone the
+    /// tight proofs took 1900, 2152, 1838 and 1412, and the follower's natural one 46.
     #[test]
     fn the_section5_rate_proofs_take_few_intervals() {
         let plan = section5(PeriodChoice::Natural);
         let unit = plan.trajectory.with_period(1.0).unwrap();
         let period = plan.period();
-        for (i, natural_then, tight_then) in
-            [(0, 46, 1900), (1, 32, 2152), (2, 32, 1838), (5, 32, 1412)]
+        for (i, natural_then, tight_then) in [(0, 32, 134), (1, 32, 124), (2, 32, 130), (5, 32, 88)]
         {
             let limits = plan.report.rate_limits[i];
             let natural =
@@ -894,7 +949,7 @@ mod tests {
                 },
             )
             .unwrap();
-            let within = |now: usize, then: usize| now * 50 <= then * 51;
+            let within = |now: usize, then: usize| now * 50 <= then * 51 && now * 51 >= then * 50;
             assert!(
                 within(natural.intervals, natural_then),
                 "leg {}: {natural:?}",

@@ -31,6 +31,7 @@ use crate::attitude::Attitude;
 use crate::error::{f64_of, Error, Joint, LimitKind};
 use crate::kinematics::Branch;
 use crate::mapping::Stance;
+use crate::planner::certify_accel::{heel_jerk_bound, JerkMotion};
 use crate::planner::foot_ball::FootBall;
 use crate::planner::foothold::Swing;
 use crate::planner::SwingShape;
@@ -526,6 +527,16 @@ pub(crate) struct RateProof<T> {
     pub(crate) intervals: usize,
 }
 
+/// What the rate proof's second-order bound needs ([`prove_rates`]): the foot's motion with
+/// the profile's jerk between its knots and the knots where `s''` jumps, and the joints'
+/// accelerations `d²q/dτ²` at a normalised time.
+pub(crate) struct SecondOrder<'a, T: Real, G> {
+    /// The foot's jerk bound's inputs.
+    pub(crate) jerk: &'a JerkMotion<'a, T>,
+    /// `d²q/dτ²` at τ.
+    pub(crate) accelerations: G,
+}
+
 /// How many intervals a leg's rate proof may look at: past it, a proof against fixed limits
 /// gives up (the plan is refused), and a proof for the shortest period accepts looser bounds.
 pub const RATE_INTERVAL_BUDGET: usize = 1 << 14;
@@ -540,12 +551,22 @@ pub const RATE_INTERVAL_BUDGET: usize = 1 << 14;
 /// `|dq_j/dτ| ≤ |dq_j/dτ(m)| + h·M_j` on the interval. Intervals are halved until every joint's
 /// bound meets the goal. `point(τ)` gives the foot in the heel frame and `dq/dτ` there; `s_dot`
 /// gives `s'(τ)` and `s''(τ)`.
-pub(crate) fn prove_rates<T: Real>(
+///
+/// Where that bound misses the goal and `second` is given, the interval also gets the
+/// second-order bound `|dq_j/dτ| ≤ |dq_j/dτ(m)| + h·|d²q_j/dτ²(m)| + h²/2·G_j` (Taylor's
+/// theorem with the remainder bounded by `G_j`, the ball's bound on the joint's jerk,
+/// [`FootBall::jerk_bounds`]), and keeps the smaller. Near a smooth peak of a rate the
+/// acceleration at the midpoint is small, so this bound shrinks with `h²` where the first-order
+/// one shrinks with `h`: the tight goal of the shortest period is met with far fewer intervals.
+/// It is used only on intervals without a knot where `s''` jumps, and an interval the first
+/// bound proves is never looked at again, so it never loosens a proof.
+pub(crate) fn prove_rates<T: Real, G: Fn(T) -> Result<Vector3<T>, Error>>(
     leg: &Leg<T>,
     branch: &Branch<T>,
     motion: &Motion<T>,
     s_dot: impl Fn(T) -> (T, T),
     point: impl Fn(T) -> Result<(Vector3<T>, Vector3<T>), Error>,
+    second: Option<SecondOrder<'_, T, G>>,
     goal: RateGoal<T>,
 ) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let links = leg.links();
@@ -608,9 +629,36 @@ pub(crate) fn prove_rates<T: Real>(
                     upper = [0, 1, 2].map(|j| (f[j].abs() + h * m2[j]) * grow);
                     k = [0, 1, 2].map(|j| k[j].min(upper[j]));
                 }
-                // Past the budget a tight goal is relaxed to what this interval proves: the
-                // bound stays proven, the period it sets only gets longer.
-                if rtol.is_some() && used >= RATE_INTERVAL_BUDGET {
+                if let Some(second) = &second {
+                    let short = (0..3).any(|j| upper[j] > goals[j]);
+                    let jump_inside = second.jerk.knots.iter().any(|&kn| kn > a && kn < b);
+                    if short && !jump_inside {
+                        if let Ok(g) = (second.accelerations)(m) {
+                            let m2 = ball.acceleration_bounds(links, &k, v_bound, a_bound);
+                            let jerk = heel_jerk_bound(
+                                &second.jerk.motion,
+                                second.jerk.turn_cubed,
+                                sd_m,
+                                sdd_m,
+                                h,
+                            );
+                            let jerks = ball.jerk_bounds(links, &k, &m2, [v_bound, a_bound, jerk]);
+                            let half_h2 = h * h / two;
+                            for j in 0..3 {
+                                let taylor =
+                                    (f[j].abs() + h * g[j].abs() + half_h2 * jerks[j]) * grow;
+                                // (A NaN bound is not smaller: the first-order one stays.)
+                                if taylor < upper[j] {
+                                    upper[j] = taylor;
+                                }
+                            }
+                        }
+                    }
+                }
+                // Past the budget, or at the narrowest width, a tight goal is relaxed to what
+                // this interval proves: the bound stays proven, the period it sets only gets
+                // longer.
+                if rtol.is_some() && (used >= RATE_INTERVAL_BUDGET || b - a < min_width) {
                     for j in 0..3 {
                         goals[j] = goals[j].max(upper[j]);
                     }
@@ -663,6 +711,7 @@ pub(crate) mod tests {
     use super::*;
     use crate::kinematics::Family;
     use crate::mapping::BodyPose;
+    use crate::planner::certify_accel::turn_cubed;
     use crate::planner::profile_bounds::ProfilePeaks;
     use crate::profile::{AnyProfile, Quintic};
 
@@ -1288,11 +1337,12 @@ pub(crate) mod tests {
             Some(start) if tight => RateGoal::Tight { start, rtol: 1e-3 },
             _ => RateGoal::Below([1e9; 3]),
         };
-        prove_level_to(leg, path, kind, foot, family, goal)
+        prove_level_to(leg, path, kind, foot, family, goal, true)
     }
 
     /// As [`prove_level`], against the goal `goal(found, rates)` makes from the largest rates
-    /// found and the joint rates' magnitudes at τ.
+    /// found and the joint rates' magnitudes at τ, with the second-order bound (as the planner
+    /// runs it) or with the first-order one alone.
     fn prove_level_to(
         leg: &Leg<f64>,
         path: &AttitudePath<f64>,
@@ -1300,6 +1350,7 @@ pub(crate) mod tests {
         foot: FootMotion<'_, f64>,
         family: Family,
         goal: impl FnOnce(Option<[f64; 3]>, &dyn Fn(f64) -> [f64; 3]) -> RateGoal<f64>,
+        second_order: bool,
     ) -> TestProof {
         assert_eq!(turn_rate_bound(&path.delta()), 0.0);
         let mount = leg.mount();
@@ -1337,6 +1388,40 @@ pub(crate) mod tests {
         let motion = Motion::new(path, ProfilePeaks::of(&profile), foot);
         let rates = |tau: f64| point(tau).map_or([f64::NAN; 3], |(_, f)| f.abs().into());
         let goal = goal(found, &rates);
+        // The second-order bound's inputs, as the planner gives them: the joints' accelerations
+        // and the foot's motion with the profile's jerk between its knots.
+        let accelerations = |tau: f64| {
+            SECOND_ORDER_AT.with(|at| at.borrow_mut().push(tau));
+            let x = profile.sample(tau);
+            let (world, v, a) = match foot {
+                FootMotion::Swing(sw) => sw.at(tau),
+                FootMotion::Fixed(f) => (*f, Vector3::zeros(), Vector3::zeros()),
+            };
+            let p = world - path.position_at(x.position) - mount;
+            let v = v - path.translation() * x.velocity;
+            let a = a - path.translation() * x.acceleration;
+            let sol = leg.solve(&p)?;
+            let rates = leg.rates_at(&sol, &v)?;
+            leg.accelerations_at(&sol, &rates, &a)
+        };
+        let knots = profile.knots();
+        let knots = knots.as_slice();
+        let jerk = JerkMotion {
+            motion: Motion::new(
+                path,
+                ProfilePeaks {
+                    s3: profile.peak_jerk_between_knots(),
+                    ..ProfilePeaks::of(&profile)
+                },
+                foot,
+            ),
+            turn_cubed: turn_cubed(&path.delta()),
+            knots: if profile.peak_jerk().is_finite() || knots.len() < 3 {
+                &[]
+            } else {
+                &knots[1..knots.len() - 1]
+            },
+        };
         let proof = prove_rates(
             leg,
             &branch,
@@ -1346,6 +1431,10 @@ pub(crate) mod tests {
                 (x.velocity, x.acceleration)
             },
             point,
+            second_order.then_some(SecondOrder {
+                jerk: &jerk,
+                accelerations,
+            }),
             goal,
         );
         (proof, found, midpoints_map)
@@ -1412,6 +1501,80 @@ pub(crate) mod tests {
         }
     }
 
+    std::thread_local! {
+        /// The midpoints where [`prove_level_to`]'s proof asked for the joints' accelerations
+        /// (the second-order bound), in this test's thread.
+        static SECOND_ORDER_AT: std::cell::RefCell<Vec<f64>> =
+            const { std::cell::RefCell::new(Vec::new()) };
+    }
+
+    /// The half-width of the interval a rate proof's midpoint `m` belongs to: the one dyadic
+    /// width `w = 2⁻⁽⁵⁺ᵈ⁾` (halvings of the 32 starting intervals) with `m/w − 1/2` whole.
+    fn half_width_of(m: f64) -> f64 {
+        (0..40)
+            .map(|d| 1.0 / (32.0 * 2f64.powi(d)))
+            .find(|w| {
+                let k = m / w - 0.5;
+                k.fract() == 0.0
+            })
+            .expect("a dyadic midpoint")
+            / 2.0
+    }
+
+    /// The second-order bound is looked up only where the first-order one falls short, and
+    /// never on an interval with a knot of the trapezoid inside, where `s''` jumps and no
+    /// Taylor bound through it holds: a fixed foot under a body that shifts, against a goal
+    /// far above every rate (the starting intervals prove it at first order: no look-up),
+    /// and against a tight goal (look-ups, none across a knot), with the trapezoid and with
+    /// the S-curve (no knot where the acceleration jumps: look-ups anywhere).
+    #[test]
+    fn the_second_order_bound_is_used_only_where_needed_and_never_across_a_jump() {
+        let leg = wide_leg(2.0);
+        let foot = leg.mount() + Vector3::new(0.14, 0.02, -0.10);
+        let shift = pose([0.03, 0.1, 0.04], [0.0; 3]);
+        let path = AttitudePath::between(pose([0.0; 3], [0.0; 3]), shift).unwrap();
+        for kind in [2u8, 0] {
+            let knots = unit_profile(kind).knots();
+            let knots = knots.as_slice();
+            let inner = &knots[1..knots.len() - 1];
+            assert!(!inner.is_empty(), "profile {kind}");
+            for tight in [false, true] {
+                SECOND_ORDER_AT.with(|at| at.borrow_mut().clear());
+                let (proof, found, _) = prove_level(
+                    &leg,
+                    &path,
+                    kind,
+                    FootMotion::Fixed(&foot),
+                    Family::Ahead,
+                    tight,
+                );
+                let case = format!("profile {kind}, tight {tight}");
+                let (proof, found) = (proof.expect(&case), found.expect(&case));
+                for j in 0..3 {
+                    assert!(proof.bounds[j] >= found[j], "{case}: {proof:?}");
+                }
+                let at = SECOND_ORDER_AT.with(|at| at.borrow().clone());
+                if !tight {
+                    assert_eq!(proof.intervals, START_INTERVALS, "{case}");
+                    assert!(at.is_empty(), "{case}: {at:?}");
+                    continue;
+                }
+                assert!(at.len() > 4, "{case}: {at:?}");
+                let across = |m: f64| {
+                    let h = half_width_of(m);
+                    inner.iter().any(|&k| k > m - h && k < m + h)
+                };
+                if kind == 2 {
+                    let crossing: Vec<_> = at.iter().filter(|&&m| across(m)).collect();
+                    assert!(crossing.is_empty(), "{case}: across a knot at {crossing:?}");
+                } else {
+                    // The S-curve's knots are not jumps: the bound is used across them too.
+                    assert!(at.iter().any(|&m| across(m)), "{case}: {at:?}");
+                }
+            }
+        }
+    }
+
     /// Whether `m` is the midpoint of one of the narrowest intervals the halving looks at: of
     /// width 2⁻³⁰, the first below [`MIN_WIDTH`] from the starting width 2⁻⁵, so an odd
     /// multiple of 2⁻³¹.
@@ -1421,15 +1584,19 @@ pub(crate) mod tests {
     }
 
     /// A fixed goal a hair (1e-11 of itself) above one joint's peak rate, and far above the
-    /// others': no midpoint finds a rate above it and no interval wider than the narrowest
-    /// proves a bound below it, so the proof halves towards the peak until it gives up there,
-    /// naming that joint and a bound above its goal. Where the peak is at an end of the motion,
-    /// with the rate steepest there (the linear baseline's velocity steps), the bound's slack
-    /// and the rate's fall are both linear in the width, a few intervals per level stay
-    /// unproven, and the proof is refused at the narrowest width. Where the peak is a smooth
-    /// maximum inside, the rate falls only quadratically, ever more intervals around it stay
-    /// unproven as they narrow, and the budget runs out first. A fixed foot under a body that
-    /// shifts along all three axes.
+    /// others', for the first-order bound alone: no midpoint finds a rate above it and no
+    /// interval wider than the narrowest proves a bound below it, so the proof halves towards
+    /// the peak until it gives up there, naming that joint and a bound above its goal. Where
+    /// the peak is at an end of the motion, with the rate steepest there (the linear baseline's
+    /// velocity steps), the bound's slack and the rate's fall are both linear in the width, a
+    /// few intervals per level stay unproven, and the proof is refused at the narrowest width.
+    /// Where the peak is a smooth maximum inside, the rate falls only quadratically, ever more
+    /// intervals around it stay unproven as they narrow, and the budget runs out first.
+    ///
+    /// The second-order bound's slack is quadratic in the width, at a smooth maximum (where
+    /// the acceleration vanishes) and at an end (where its first-order term follows the rate's
+    /// rise): it proves every one of those goals, with a bound between the peak and the goal,
+    /// in few intervals. A fixed foot under a body that shifts along all three axes.
     #[test]
     fn a_goal_a_hair_above_a_peak_is_refused_naming_its_joint() {
         let leg = wide_leg(2.0);
@@ -1475,7 +1642,7 @@ pub(crate) mod tests {
                 RateGoal::Below(goals)
             };
             let foot = FootMotion::Fixed(&foot);
-            let (proof, _, _) = prove_level_to(&leg, &path, kind, foot, Family::Ahead, goal);
+            let (proof, _, _) = prove_level_to(&leg, &path, kind, foot, Family::Ahead, goal, false);
             let case = format!("profile {kind}, {joint}: peak {peak} at {at}");
             assert!(peak > 0.5, "{case}");
             assert_eq!(at > 1.0 - 1e-6, at_end, "{case}");
@@ -1494,6 +1661,16 @@ pub(crate) mod tests {
                     && (m - at).abs() < 1e-3 => {}
                 other => panic!("{case}: {other:?}"),
             }
+            // The same goal (the goal closure is deterministic) with the second-order bound.
+            let goal = |_: Option<[f64; 3]>, _: &dyn Fn(f64) -> [f64; 3]| {
+                let mut goals = [1e9; 3];
+                goals[j] = hair;
+                RateGoal::Below(goals)
+            };
+            let (second, _, _) = prove_level_to(&leg, &path, kind, foot, Family::Ahead, goal, true);
+            let proof = second.unwrap_or_else(|e| panic!("{case}, second order: {e:?}"));
+            assert!(proof.bounds[j] >= peak && proof.bounds[j] <= hair, "{case}");
+            assert!(proof.intervals < 1000, "{case}: {proof:?}");
         }
     }
 
