@@ -1352,9 +1352,22 @@ pub(crate) mod tests {
         goal: impl FnOnce(Option<[f64; 3]>, &dyn Fn(f64) -> [f64; 3]) -> RateGoal<f64>,
         second_order: bool,
     ) -> TestProof {
+        let profile = unit_profile(kind);
+        prove_level_on(leg, path, &profile, foot, family, goal, second_order)
+    }
+
+    /// As [`prove_level_to`], with `profile` at period 1.
+    fn prove_level_on(
+        leg: &Leg<f64>,
+        path: &AttitudePath<f64>,
+        profile: &Scaled<f64, AnyProfile<f64>>,
+        foot: FootMotion<'_, f64>,
+        family: Family,
+        goal: impl FnOnce(Option<[f64; 3]>, &dyn Fn(f64) -> [f64; 3]) -> RateGoal<f64>,
+        second_order: bool,
+    ) -> TestProof {
         assert_eq!(turn_rate_bound(&path.delta()), 0.0);
         let mount = leg.mount();
-        let profile = unit_profile(kind);
         let point = |tau: f64| {
             let x = profile.sample(tau);
             let (world, v) = match foot {
@@ -1385,7 +1398,7 @@ pub(crate) mod tests {
         }
         let n = START_INTERVALS as f64;
         let midpoints_map = (0..START_INTERVALS).all(|k| point((k as f64 + 0.5) / n).is_ok());
-        let motion = Motion::new(path, ProfilePeaks::of(&profile), foot);
+        let motion = Motion::new(path, ProfilePeaks::of(profile), foot);
         let rates = |tau: f64| point(tau).map_or([f64::NAN; 3], |(_, f)| f.abs().into());
         let goal = goal(found, &rates);
         // The second-order bound's inputs, as the planner gives them: the joints' accelerations
@@ -1411,7 +1424,7 @@ pub(crate) mod tests {
                 path,
                 ProfilePeaks {
                     s3: profile.peak_jerk_between_knots(),
-                    ..ProfilePeaks::of(&profile)
+                    ..ProfilePeaks::of(profile)
                 },
                 foot,
             ),
@@ -1533,22 +1546,27 @@ pub(crate) mod tests {
         let foot = leg.mount() + Vector3::new(0.14, 0.02, -0.10);
         let shift = pose([0.03, 0.1, 0.04], [0.0; 3]);
         let path = AttitudePath::between(pose([0.0; 3], [0.0; 3]), shift).unwrap();
-        for kind in [2u8, 0] {
-            let knots = unit_profile(kind).knots();
+        // The trapezoid's knots at 0.29 and 0.71, inside starting intervals (dyadic knots
+        // would only ever be interval ends); the S-curve's.
+        let trapezoid = AnyProfile::from(crate::Trapezoidal::new(1.0, 0.29).unwrap());
+        for (jumps, profile) in [
+            (true, Scaled::new(trapezoid, 1.0).unwrap()),
+            (false, unit_profile(0)),
+        ] {
+            let knots = profile.knots();
             let knots = knots.as_slice();
             let inner = &knots[1..knots.len() - 1];
-            assert!(!inner.is_empty(), "profile {kind}");
+            assert!(!inner.is_empty(), "{profile:?}");
             for tight in [false, true] {
                 SECOND_ORDER_AT.with(|at| at.borrow_mut().clear());
-                let (proof, found, _) = prove_level(
-                    &leg,
-                    &path,
-                    kind,
-                    FootMotion::Fixed(&foot),
-                    Family::Ahead,
-                    tight,
-                );
-                let case = format!("profile {kind}, tight {tight}");
+                let goal = |found: Option<[f64; 3]>, _: &dyn Fn(f64) -> [f64; 3]| match found {
+                    Some(start) if tight => RateGoal::Tight { start, rtol: 1e-3 },
+                    _ => RateGoal::Below([1e9; 3]),
+                };
+                let foot = FootMotion::Fixed(&foot);
+                let (proof, found, _) =
+                    prove_level_on(&leg, &path, &profile, foot, Family::Ahead, goal, true);
+                let case = format!("jumps {jumps}, tight {tight}");
                 let (proof, found) = (proof.expect(&case), found.expect(&case));
                 for j in 0..3 {
                     assert!(proof.bounds[j] >= found[j], "{case}: {proof:?}");
@@ -1564,7 +1582,7 @@ pub(crate) mod tests {
                     let h = half_width_of(m);
                     inner.iter().any(|&k| k > m - h && k < m + h)
                 };
-                if kind == 2 {
+                if jumps {
                     let crossing: Vec<_> = at.iter().filter(|&&m| across(m)).collect();
                     assert!(crossing.is_empty(), "{case}: across a knot at {crossing:?}");
                 } else {
