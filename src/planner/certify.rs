@@ -1534,6 +1534,16 @@ pub(crate) mod tests {
             / 2.0
     }
 
+    /// A wide leg, a foot fixed in W in front of it, and a body that shifts along all three
+    /// axes without turning.
+    fn foot_under_a_shift() -> (Leg<f64>, Vector3<f64>, AttitudePath<f64>) {
+        let leg = wide_leg(2.0);
+        let foot = leg.mount() + Vector3::new(0.14, 0.02, -0.10);
+        let shift = pose([0.03, 0.1, 0.04], [0.0; 3]);
+        let path = AttitudePath::between(pose([0.0; 3], [0.0; 3]), shift).unwrap();
+        (leg, foot, path)
+    }
+
     /// The second-order bound is looked up only where the first-order one falls short, and
     /// never on an interval with a knot of the trapezoid inside, where `s''` jumps and no
     /// Taylor bound through it holds: a fixed foot under a body that shifts, against a goal
@@ -1542,10 +1552,7 @@ pub(crate) mod tests {
     /// the S-curve (no knot where the acceleration jumps: look-ups anywhere).
     #[test]
     fn the_second_order_bound_is_used_only_where_needed_and_never_across_a_jump() {
-        let leg = wide_leg(2.0);
-        let foot = leg.mount() + Vector3::new(0.14, 0.02, -0.10);
-        let shift = pose([0.03, 0.1, 0.04], [0.0; 3]);
-        let path = AttitudePath::between(pose([0.0; 3], [0.0; 3]), shift).unwrap();
+        let (leg, foot, path) = foot_under_a_shift();
         // The trapezoid's knots at 0.29 and 0.71, inside starting intervals (dyadic knots
         // would only ever be interval ends); the S-curve's.
         let trapezoid = AnyProfile::from(crate::Trapezoidal::new(1.0, 0.29).unwrap());
@@ -1617,10 +1624,7 @@ pub(crate) mod tests {
     /// in few intervals. A fixed foot under a body that shifts along all three axes.
     #[test]
     fn a_goal_a_hair_above_a_peak_is_refused_naming_its_joint() {
-        let leg = wide_leg(2.0);
-        let foot = leg.mount() + Vector3::new(0.14, 0.02, -0.10);
-        let shift = pose([0.03, 0.1, 0.04], [0.0; 3]);
-        let path = AttitudePath::between(pose([0.0; 3], [0.0; 3]), shift).unwrap();
+        let (leg, foot, path) = foot_under_a_shift();
         // The profile, the joint, and whether its peak is at the end.
         for (kind, joint, at_end) in [
             (3, Joint::Coxa, false),
