@@ -620,10 +620,9 @@ fn leg_rate_proof<T: Real, const N: usize, P: Profile<T>>(
 ) -> Result<RateProof<T>, (T, RateFailure<T>)> {
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
-    let foot = foot_motion(plan, i);
-    let motion = Motion::new(unit.path(), ProfilePeaks::of(profile), foot);
+    let motion = Motion::new(unit.path(), ProfilePeaks::of(profile), foot_motion(plan, i));
     let knots = profile.knots();
-    let jerk = jerk_motion(plan, unit, i, knots.as_slice());
+    let jerk = jerk_motion(unit, motion, knots.as_slice());
     prove_rates(
         leg,
         &plan.branches[i],
@@ -641,19 +640,18 @@ fn leg_rate_proof<T: Real, const N: usize, P: Profile<T>>(
     )
 }
 
-/// Leg `i`'s foot motion for the bounds on its jerk: the profile's jerk between its knots
-/// bounds `s'''`, and where its acceleration jumps (no finite peak jerk) the inner `knots`
-/// are where a bound must not reach across.
-fn jerk_motion<'a, T: Real, const N: usize, P: Profile<T>>(
-    plan: &PosturePlan<T, N, P>,
+/// A foot's `motion` along `unit` made ready for the bounds on its jerk: the profile's jerk
+/// between its knots bounds `s'''`, and where its acceleration jumps (no finite peak jerk) the
+/// inner `knots` are where a bound must not reach across.
+fn jerk_motion<'a, T: Real, P: Profile<T>>(
     unit: &AttitudeTrajectory<T, Scaled<T, P>>,
-    i: usize,
+    motion: Motion<T>,
     knots: &'a [T],
 ) -> JerkMotion<'a, T> {
     let profile = unit.profile();
     let peaks = ProfilePeaks {
         s3: profile.peak_jerk_between_knots(),
-        ..ProfilePeaks::of(profile)
+        ..motion.profile
     };
     let jumps = !profile.peak_jerk().is_finite();
     let inner = if jumps && knots.len() > 2 {
@@ -662,7 +660,11 @@ fn jerk_motion<'a, T: Real, const N: usize, P: Profile<T>>(
         &[]
     };
     JerkMotion {
-        motion: Motion::new(unit.path(), peaks, foot_motion(plan, i)),
+        // Only the profile's peaks differ from the rate proof's motion.
+        motion: Motion {
+            profile: peaks,
+            ..motion
+        },
         turn_cubed: turn_cubed(&unit.path().delta()),
         knots: inner,
     }
@@ -680,7 +682,8 @@ fn prove_leg_accelerations<T: Real, const N: usize, P: Profile<T>>(
     let leg = &plan.config.robot.legs()[i];
     let profile = unit.profile();
     let knots = profile.knots();
-    let motion = jerk_motion(plan, unit, i, knots.as_slice());
+    let motion = Motion::new(unit.path(), ProfilePeaks::of(profile), foot_motion(plan, i));
+    let motion = jerk_motion(unit, motion, knots.as_slice());
     prove_accelerations(
         leg,
         &plan.branches[i],
